@@ -1,0 +1,18 @@
+"""ffplanner: motion planning for free-floating planar space manipulators.
+
+Model / data separation as in Pinocchio, swappable planning parts as in OMPL:
+
+* :mod:`ffplanner.model` — the arm (model YAML loader), :mod:`ffplanner.dem` — eq. (1);
+* :mod:`ffplanner.kinematics` — DEM forward kinematics, Build SM, inverse kinematics;
+* :mod:`ffplanner.dynamics`, :mod:`ffplanner.integrators` — DEM dynamics and propagation;
+* :mod:`ffplanner.urdf`, :mod:`ffplanner.pinocchio_models` — URDFs and Pinocchio models;
+* :mod:`ffplanner.collision` — the paper's SAT and Coal, cross-checked.
+"""
+
+from .dem import DEMParameters, compute_dem
+from .errors import InputError
+from .model import ArmModel, Body, load_model
+
+__version__ = "0.1.0"
+
+__all__ = ["ArmModel", "Body", "DEMParameters", "InputError", "compute_dem", "load_model"]

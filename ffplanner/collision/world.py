@@ -1,0 +1,248 @@
+"""The arm's world check with the paper's SAT: joint limits, obstacles, self-collision.
+
+The validity of a DEM configuration ``q`` (relative angles [rad]) is decided as in the
+paper's Collision Detection block: the actuated joints' limits are checked first (and
+SAT is skipped when they fail); then every SM body polygon (built through Build SM, in the
+inertial frame) is tested against every obstacle, and every pair of non-adjacent bodies
+against each other (adjacent bodies share a joint and are kept apart by the limits).
+Touching counts as collision.
+
+Everything for a batch of configurations runs in one compiled call (frames, transforms,
+SAT with an AABB prefilter, early exit), the path the planner uses for every integration
+step of every candidate expansion.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from ..dem import DEMParameters
+from ..kinematics import sm_body_frames
+from ..model import ArmModel
+from .sat import _sat_pair_nb, pack_polygons
+
+__all__ = ["SATWorld", "body_polygons", "polygon_distance"]
+
+
+def body_polygons(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> list[np.ndarray]:
+    """The SM bodies' convex polygons in the inertial frame [m] for configuration ``q``."""
+    origins, phi = sm_body_frames(model, dem, np.asarray(q, dtype=float))
+    out = []
+    for body, o, a in zip(model.bodies, origins, phi):
+        c, s = math.cos(a), math.sin(a)
+        out.append(body.shape @ np.array([[c, s], [-s, c]]) + o)
+    return out
+
+
+def _segment_point_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    ab = b - a
+    t = np.clip(np.einsum("...j,...j->...", p - a, ab) / np.einsum("...j,...j->...", ab, ab),
+                0.0, 1.0)
+    return np.hypot(*np.moveaxis(p - (a + t[..., None] * ab), -1, 0))
+
+
+def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Minimum distance [m] between two disjoint convex polygons (0 if they overlap)."""
+    from .sat import sat_collide
+
+    if sat_collide(a, b):
+        return 0.0
+    a2, b2 = np.roll(a, -1, axis=0), np.roll(b, -1, axis=0)
+    d1 = _segment_point_distance(b[:, None, :], a[None], a2[None]).min()
+    d2 = _segment_point_distance(a[:, None, :], b[None], b2[None]).min()
+    return float(min(d1, d2))
+
+
+@numba.njit(cache=True, nogil=True)
+def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, self_pairs,
+                  group, out):  # pragma: no cover - compiled
+    """out[g] = True if all ``group`` consecutive configurations of group g are valid."""
+    K = Q.shape[0]
+    n = W.shape[0]
+    V = shapes.shape[1]
+    world = np.empty((n, V, 2))
+    scratch = np.empty((V + obst.shape[1] + V, 2))
+    ox = np.empty(n)
+    oy = np.empty(n)
+    c = np.empty(n)
+    s = np.empty(n)
+    # body AABBs for the obstacle prefilter
+    bmin = np.empty((n, 2))
+    bmax = np.empty((n, 2))
+    G = K // group
+    for g in range(G):
+        ok = True
+        for r in range(g * group, (g + 1) * group):
+            q = Q[r]
+            for j in range(1, n):
+                if q[j] < lo[j - 1] or q[j] > hi[j - 1]:
+                    ok = False
+            if not ok:
+                break
+            phi = 0.0
+            ex = 0.0
+            ey = 0.0
+            for i in range(n):
+                phi += q[i]
+                c[i] = math.cos(phi)
+                s[i] = math.sin(phi)
+                ex += W[i] * c[i]
+                ey += W[i] * s[i]
+            px = ex
+            py = ey
+            for i in range(n - 1, -1, -1):
+                px -= lengths[i] * c[i]
+                py -= lengths[i] * s[i]
+                ox[i] = px
+                oy[i] = py
+            for i in range(n):
+                bmin[i, 0] = np.inf
+                bmin[i, 1] = np.inf
+                bmax[i, 0] = -np.inf
+                bmax[i, 1] = -np.inf
+                for v in range(shape_n[i]):
+                    x = shapes[i, v, 0]
+                    y = shapes[i, v, 1]
+                    wx = ox[i] + c[i] * x - s[i] * y
+                    wy = oy[i] + s[i] * x + c[i] * y
+                    world[i, v, 0] = wx
+                    world[i, v, 1] = wy
+                    bmin[i, 0] = min(bmin[i, 0], wx)
+                    bmin[i, 1] = min(bmin[i, 1], wy)
+                    bmax[i, 0] = max(bmax[i, 0], wx)
+                    bmax[i, 1] = max(bmax[i, 1], wy)
+            for i in range(n):
+                for o in range(obst.shape[0]):
+                    if _sat_pair_nb(world[i], shape_n[i], obst[o], obst_n[o], scratch, True):
+                        ok = False
+                        break
+                if not ok:
+                    break
+            if not ok:
+                break
+            for p in range(self_pairs.shape[0]):
+                a = self_pairs[p, 0]
+                b = self_pairs[p, 1]
+                if _sat_pair_nb(world[a], shape_n[a], world[b], shape_n[b], scratch, True):
+                    ok = False
+                    break
+            if not ok:
+                break
+        out[g] = ok
+
+
+@dataclass
+class SATWorld:
+    """Validity checker (OMPL's StateValidityChecker role) with the hand-written SAT.
+
+    ``obstacles`` are convex CCW polygons in the inertial frame [m].
+    """
+
+    model: ArmModel
+    dem: DEMParameters
+    obstacles: Sequence[np.ndarray] = ()
+
+    def __post_init__(self) -> None:
+        m = self.model
+        self._W = np.ascontiguousarray(self.dem.W, dtype=np.float64)
+        self._lengths = np.concatenate(([m.R[0]], (m.L + m.R)[1:])).astype(np.float64)
+        self._lo = np.ascontiguousarray(m.joint_lower, dtype=np.float64)
+        self._hi = np.ascontiguousarray(m.joint_upper, dtype=np.float64)
+        self._shapes, self._shape_n = pack_polygons([b.shape for b in m.bodies])
+        obs = [np.asarray(o, dtype=float) for o in self.obstacles]
+        if obs:
+            self._obst, self._obst_n = pack_polygons(obs)
+        else:
+            self._obst = np.zeros((0, 3, 2))
+            self._obst_n = np.zeros(0, dtype=np.int64)
+        n = m.n_bodies
+        pairs = [(i, j) for i in range(n) for j in range(i + 2, n)]
+        self.self_pairs = np.array(pairs, dtype=np.int64).reshape(-1, 2)
+
+    def valid(self, Q: np.ndarray) -> np.ndarray:
+        """Validity of each configuration in ``Q`` (..., n+1) -> bool (...)."""
+        Q = np.asarray(Q, dtype=np.float64)
+        shape = Q.shape[:-1]
+        flat = np.ascontiguousarray(Q.reshape(-1, Q.shape[-1]))
+        out = np.empty(flat.shape[0], dtype=np.bool_)
+        self._run(flat, 1, out)
+        return out.reshape(shape)
+
+    def valid_paths(self, Q: np.ndarray) -> np.ndarray:
+        """For (B, S, n+1) configurations: True where all S steps of row b are valid."""
+        Q = np.asarray(Q, dtype=np.float64)
+        B, S, n1 = Q.shape
+        out = np.empty(B, dtype=np.bool_)
+        self._run(np.ascontiguousarray(Q.reshape(B * S, n1)), S, out)
+        return out
+
+    def is_valid(self, q: np.ndarray) -> bool:
+        """Validity of one configuration."""
+        return bool(self.valid(np.asarray(q)[None])[0])
+
+    def within_limits(self, Q: np.ndarray) -> np.ndarray:
+        Q = np.asarray(Q)
+        return np.all((Q[..., 1:] >= self._lo) & (Q[..., 1:] <= self._hi), axis=-1)
+
+    def _run(self, flat: np.ndarray, group: int, out: np.ndarray) -> None:
+        _world_kernel(flat, self._W, self._lengths, self._lo, self._hi, self._shapes,
+                      self._shape_n, self._obst, self._obst_n, self.self_pairs, group, out)
+
+    def body_polygons(self, q: np.ndarray) -> list[np.ndarray]:
+        return body_polygons(self.model, self.dem, q)
+
+    def clearance(self, q: np.ndarray) -> float:
+        """Smallest distance [m] from any SM body to any obstacle (inf with no obstacles)."""
+        polys = self.body_polygons(q)
+        best = math.inf
+        for o in self.obstacles:
+            for p in polys:
+                best = min(best, polygon_distance(p, np.asarray(o)))
+        return best
+
+
+def _poly_edge_distances(P: np.ndarray, A: np.ndarray) -> np.ndarray:
+    """Min distance from the vertices of polygons P (..., V, 2) to the edges of A (E, 2)."""
+    A2 = np.roll(A, -1, axis=0)
+    ab = A2 - A  # (E, 2)
+    ap = P[..., :, None, :] - A  # (..., V, E, 2)
+    t = np.clip((ap * ab).sum(-1) / (ab * ab).sum(-1), 0.0, 1.0)
+    diff = ap - t[..., None] * ab
+    return np.sqrt((diff**2).sum(-1)).min(axis=(-1, -2))
+
+
+def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
+    """Smallest body-to-obstacle distance [m] over configurations ``Q`` (K, n+1).
+
+    0 if any configuration collides; inf with no obstacles.  Vectorized over K.
+    """
+    Q = np.atleast_2d(np.asarray(Q, dtype=float))
+    if not world.obstacles:
+        return math.inf
+    if not np.all(world.valid(Q)):
+        return 0.0
+    origins, phi = sm_body_frames(world.model, world.dem, Q)  # (K, n1, 2), (K, n1)
+    c, s = np.cos(phi), np.sin(phi)
+    best = math.inf
+    for i, body in enumerate(world.model.bodies):
+        x, y = body.shape[:, 0], body.shape[:, 1]
+        wx = origins[:, i, None, 0] + c[:, i, None] * x - s[:, i, None] * y
+        wy = origins[:, i, None, 1] + s[:, i, None] * x + c[:, i, None] * y
+        poly = np.stack([wx, wy], axis=-1)  # (K, V, 2)
+        for o in world.obstacles:
+            o = np.asarray(o, dtype=float)
+            d1 = _poly_edge_distances(poly, o)  # body vertices to obstacle edges
+            # obstacle vertices to body edges, per configuration
+            b2 = np.roll(poly, -1, axis=1)
+            ab = b2 - poly  # (K, V, 2)
+            ap = o[None, :, None, :] - poly[:, None, :, :]  # (K, Vo, V, 2)
+            t = np.clip((ap * ab[:, None]).sum(-1) / (ab * ab).sum(-1)[:, None], 0.0, 1.0)
+            diff = ap - t[..., None] * ab[:, None]
+            d2 = np.sqrt((diff**2).sum(-1)).min(axis=(-1, -2))
+            best = min(best, float(np.minimum(d1, d2).min()))
+    return best

@@ -1,0 +1,157 @@
+"""Time integration of the DEM: explicit Euler (the paper's) and RK4, forward or backward.
+
+A state is ``x = [q, dq]`` (relative angles [rad], rates [rad/s]), length 2(n+1).
+Torques are piecewise constant over a control.  A negative ``dt`` integrates backward in
+time (the paper's dt' = -dt for the goal tree).
+
+* :func:`simulate` is the per-call path: any object with ``forward_dynamics(q, dq, tau)``
+  (e.g. :class:`ffplanner.dynamics.PinocchioDEM`), one Python call per evaluation;
+* :class:`BatchPropagator` integrates many (start state, torque) pairs over many steps in
+  one compiled call, the path the planner uses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from .dem import DEMParameters
+from .dynamics import fd_kernel
+
+__all__ = ["METHODS", "simulate", "step", "BatchPropagator"]
+
+METHODS = {"euler": 0, "rk4": 1}
+
+
+def _check_method(method: str) -> int:
+    try:
+        return METHODS[method]
+    except KeyError:
+        raise ValueError(f"unknown integrator {method!r} (one of {sorted(METHODS)})") from None
+
+
+def step(dynamics, x: np.ndarray, tau: np.ndarray, dt: float, method: str = "rk4") -> np.ndarray:
+    """One integration step of length ``dt`` [s] (negative: backward in time)."""
+    n = len(x) // 2
+
+    def f(s: np.ndarray) -> np.ndarray:
+        return np.concatenate([s[n:], dynamics.forward_dynamics(s[:n], s[n:], tau)])
+
+    if _check_method(method) == 0:
+        return x + dt * f(x)
+    k1 = f(x)
+    k2 = f(x + 0.5 * dt * k1)
+    k3 = f(x + 0.5 * dt * k2)
+    k4 = f(x + dt * k3)
+    return x + (dt / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def simulate(dynamics, x0: np.ndarray, tau: np.ndarray, dt: float, steps: int,
+             method: str = "rk4") -> np.ndarray:
+    """States along ``steps`` steps under constant ``tau``; shape (steps + 1, 2(n+1))."""
+    out = np.empty((steps + 1, len(x0)))
+    out[0] = x0
+    x = np.asarray(x0, dtype=float)
+    for i in range(steps):
+        x = step(dynamics, x, tau, dt, method)
+        out[i + 1] = x
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _propagate(X0, TAU, W, lc, m, I, dt, steps, method, out):  # pragma: no cover - compiled
+    B = X0.shape[0]
+    n = W.shape[0]
+    work = np.empty((n, n + 6))
+    x = np.empty(2 * n)
+    xt = np.empty(2 * n)
+    k1 = np.empty(2 * n)
+    k2 = np.empty(2 * n)
+    k3 = np.empty(2 * n)
+    k4 = np.empty(2 * n)
+    acc = np.empty(n)
+    for b in range(B):
+        tau = TAU[b]
+        for i in range(2 * n):
+            x[i] = X0[b, i]
+        for st in range(steps):
+            if method == 0:
+                fd_kernel(x[:n], x[n:], tau, W, lc, m, I, acc, work)
+                for i in range(n):
+                    x[i] += dt * x[n + i]
+                    x[n + i] += dt * acc[i]
+            else:
+                for stage in range(4):
+                    if stage == 0:
+                        for i in range(2 * n):
+                            xt[i] = x[i]
+                        kk = k1
+                    elif stage == 1:
+                        for i in range(2 * n):
+                            xt[i] = x[i] + 0.5 * dt * k1[i]
+                        kk = k2
+                    elif stage == 2:
+                        for i in range(2 * n):
+                            xt[i] = x[i] + 0.5 * dt * k2[i]
+                        kk = k3
+                    else:
+                        for i in range(2 * n):
+                            xt[i] = x[i] + dt * k3[i]
+                        kk = k4
+                    fd_kernel(xt[:n], xt[n:], tau, W, lc, m, I, acc, work)
+                    for i in range(n):
+                        kk[i] = xt[n + i]
+                        kk[n + i] = acc[i]
+                for i in range(2 * n):
+                    x[i] += (dt / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            for i in range(2 * n):
+                out[b, st, i] = x[i]
+
+
+@dataclass
+class BatchPropagator:
+    """Compiled batched integration of the DEM.
+
+    ``dt`` [s] is the step (negative integrates backward in time), ``method`` "rk4" or
+    "euler".  Torques are those of the actuated joints [N m].
+    """
+
+    dem: DEMParameters
+    dt: float = 0.001
+    method: str = "rk4"
+
+    def __post_init__(self) -> None:
+        self._code = _check_method(self.method)
+        if not np.isfinite(self.dt) or self.dt == 0:
+            raise ValueError(f"dt must be finite and non-zero (got {self.dt})")
+        self._W = np.ascontiguousarray(self.dem.W, dtype=np.float64)
+        self._lc = np.ascontiguousarray(self.dem.lc, dtype=np.float64)
+        self._m = np.ascontiguousarray(self.dem.mass, dtype=np.float64)
+        self._I = np.ascontiguousarray(self.dem.inertia, dtype=np.float64)
+
+    @property
+    def n_joints(self) -> int:
+        return len(self._W)
+
+    def propagate(self, x0: np.ndarray, taus: np.ndarray, steps: int,
+                  dt: float | None = None) -> np.ndarray:
+        """Integrate each torque row of ``taus`` (B, n) for ``steps`` steps.
+
+        ``x0`` is one state (2(n+1),) shared by all rows, or one per row (B, 2(n+1)).
+        Returns the states after every step, shape (B, steps, 2(n+1)) (the start excluded).
+        """
+        taus = np.atleast_2d(np.asarray(taus, dtype=np.float64))
+        B = taus.shape[0]
+        n1 = self.n_joints
+        if taus.shape[1] != n1 - 1:
+            raise ValueError(f"taus must have {n1 - 1} columns, got {taus.shape[1]}")
+        x0 = np.asarray(x0, dtype=np.float64)
+        X0 = np.ascontiguousarray(np.broadcast_to(x0, (B, 2 * n1)))
+        full = np.zeros((B, n1))
+        full[:, 1:] = taus
+        out = np.empty((B, steps, 2 * n1))
+        _propagate(X0, full, self._W, self._lc, self._m, self._I,
+                   float(self.dt if dt is None else dt), int(steps), self._code, out)
+        return out

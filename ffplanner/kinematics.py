@@ -1,0 +1,211 @@
+"""Kinematics through the DEM: forward kinematics, Build SM and inverse kinematics.
+
+Frames: the inertial frame has its origin at the system CoM (fixed, no external force).
+Angles ``q`` are **relative** joint angles ``[theta_1, ..., theta_{n+1}]`` [rad], with
+``theta_1`` the base attitude; ``absolute_angles`` gives the links' inertial orientations.
+Every function accepts a batch: ``q`` of shape (..., n+1).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .dem import DEMParameters
+from .errors import InputError
+from .model import ArmModel
+
+__all__ = [
+    "absolute_angles",
+    "dem_joint_positions",
+    "end_effector",
+    "SMPose",
+    "build_sm",
+    "sm_body_frames",
+    "sm_base_velocity",
+    "solve_ik",
+    "workspace_radii",
+]
+
+
+def _e(phi: np.ndarray) -> np.ndarray:
+    return np.stack([np.cos(phi), np.sin(phi)], axis=-1)
+
+
+def absolute_angles(q: np.ndarray) -> np.ndarray:
+    """Absolute (inertial) link orientations [rad] from relative joint angles."""
+    return np.cumsum(np.asarray(q, dtype=float), axis=-1)
+
+
+def dem_joint_positions(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
+    """DEM joint positions, shape (..., n+2, 2): joint 1 (the CoM, origin) .. end-effector."""
+    seg = dem.W[:, None] * _e(absolute_angles(q))  # (..., n+1, 2)
+    zero = np.zeros(seg.shape[:-2] + (1, 2))
+    return np.concatenate([zero, np.cumsum(seg, axis=-2)], axis=-2)
+
+
+def end_effector(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
+    """End-effector position [m], inertial frame, shape (..., 2)."""
+    return np.einsum("i,...ij->...j", dem.W, _e(absolute_angles(q)))
+
+
+@dataclass(frozen=True)
+class SMPose:
+    """The full SM pose for one DEM configuration (inertial frame, metres, radians)."""
+
+    body_angles: np.ndarray  # (n+1,) absolute orientation of each body
+    body_origins: np.ndarray  # (n+1, 2) body-frame origins: base CoM, then joint i of link i
+    coms: np.ndarray  # (n+1, 2) body CoMs
+    end_effector: np.ndarray  # (2,)
+
+    @property
+    def base_position(self) -> np.ndarray:
+        return self.body_origins[0]
+
+    @property
+    def base_angle(self) -> float:
+        return float(self.body_angles[0])
+
+    @property
+    def joint_positions(self) -> np.ndarray:
+        """SM joints 2..n+1 and the end-effector, shape (n+1, 2)."""
+        return np.vstack([self.body_origins[1:], self.end_effector[None]])
+
+
+def sm_body_frames(model: ArmModel, dem: DEMParameters, q: np.ndarray):
+    """Build SM, batched: body-frame origins (..., n+1, 2) and absolute angles (..., n+1).
+
+    As the paper's Build SM block: start at the end-effector (common to SM and DEM) and
+    walk back along the chain, joint by joint, to the base CoM.
+    """
+    phi = absolute_angles(q)
+    e = _e(phi)
+    ee = np.einsum("i,...ij->...j", dem.W, e)
+    lengths = model.L + model.R
+    lengths = np.concatenate(([model.R[0]], lengths[1:]))  # base: CoM -> joint 2
+    # origin_j = EE - sum_{i >= j} len_i e_i  (reverse cumulative sum)
+    steps = lengths[:, None] * e
+    back = np.flip(np.cumsum(np.flip(steps, axis=-2), axis=-2), axis=-2)
+    origins = ee[..., None, :] - back
+    return origins, phi
+
+
+def build_sm(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> SMPose:
+    """The SM pose (base position and attitude, every link) for one DEM configuration."""
+    q = np.asarray(q, dtype=float)
+    if q.shape != (model.n_bodies,):
+        raise ValueError(f"q must have shape ({model.n_bodies},), got {q.shape}")
+    origins, phi = sm_body_frames(model, dem, q)
+    coms = origins.copy()
+    coms[1:] += model.L[1:, None] * _e(phi[1:])
+    return SMPose(body_angles=phi, body_origins=origins, coms=coms,
+                  end_effector=end_effector(dem, q))
+
+
+def sm_base_velocity(model: ArmModel, dem: DEMParameters, q: np.ndarray,
+                     dq: np.ndarray) -> np.ndarray:
+    """Inertial velocity of the base CoM [m/s] that keeps the system CoM fixed.
+
+    The base CoM is ``sum_i c_i e(phi_i)`` with ``c_1 = W_1 - R_1`` and
+    ``c_i = W_i - (L_i + R_i)``; its velocity is ``sum_i c_i dphi_i e_perp(phi_i)``.
+    """
+    phi = absolute_angles(q)
+    w = np.cumsum(np.asarray(dq, dtype=float), axis=-1)
+    lengths = np.concatenate(([model.R[0]], (model.L + model.R)[1:]))
+    c = dem.W - lengths
+    eperp = np.stack([-np.sin(phi), np.cos(phi)], axis=-1)
+    return np.einsum("i,...i,...ij->...j", c, w, eperp)
+
+
+# ----------------------------------------------------------------------------- IK
+
+
+def workspace_radii(dem: DEMParameters) -> tuple[float, float]:
+    """Inner and outer radius [m] of the DEM end-effector workspace, ignoring joint limits."""
+    W = dem.W
+    r_max = float(W.sum())
+    r_min = float(max(0.0, 2 * W.max() - W.sum()))
+    return r_min, r_max
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def solve_ik(
+    model: ArmModel,
+    dem: DEMParameters,
+    goal: np.ndarray,
+    rng: np.random.Generator,
+    count: int = 1,
+    max_tries: int = 20000,
+    accept: Callable[[np.ndarray], bool] | None = None,
+    batch: int = 256,
+) -> np.ndarray:
+    """Joint solutions for an end-effector goal [m, inertial frame], within joint limits.
+
+    The redundant degrees of freedom (the base attitude and, for arms of more than two
+    links, the first relative angles) are sampled at random from ``rng``; the last two
+    DEM links are then solved in closed form (both elbow branches).  ``accept`` may reject
+    a solution (e.g. one in collision).  Returns ``(count, n+1)`` relative angles [rad].
+
+    Raises :class:`InputError` if the goal is outside the workspace or no solution within
+    the limits (and accepted) is found in ``max_tries`` samples.
+    """
+    goal = np.asarray(goal, dtype=float)
+    if goal.shape != (2,) or not np.all(np.isfinite(goal)):
+        raise InputError(f"end-effector goal must be two finite numbers (got {goal})")
+    r_min, r_max = workspace_radii(dem)
+    r = float(np.hypot(*goal))
+    if r > r_max or r < r_min:
+        raise InputError(
+            f"goal end-effector [{goal[0]:.4f}, {goal[1]:.4f}] is out of reach: distance "
+            f"{r:.4f} m from the CoM, workspace {r_min:.4f}..{r_max:.4f} m"
+        )
+    n1 = model.n_bodies
+    lo = np.concatenate(([-np.pi], model.joint_lower))
+    hi = np.concatenate(([np.pi], model.joint_upper))
+    a, b = dem.W[-2], dem.W[-1]
+    found: list[np.ndarray] = []
+    tries = 0
+    while tries < max_tries and len(found) < count:
+        k = min(batch, max_tries - tries)
+        tries += k
+        free = rng.uniform(lo[: n1 - 2], hi[: n1 - 2], size=(k, n1 - 2))
+        phi_free = np.cumsum(free, axis=1)
+        P = (dem.W[: n1 - 2] * np.cos(phi_free)).sum(axis=1), (
+            dem.W[: n1 - 2] * np.sin(phi_free)
+        ).sum(axis=1)
+        dx, dy = goal[0] - P[0], goal[1] - P[1]
+        d2 = dx * dx + dy * dy
+        c = (d2 - a * a - b * b) / (2 * a * b)
+        ok = np.abs(c) <= 1.0
+        elbow_sign = rng.choice([-1.0, 1.0], size=k)
+        for sign_flip in (1.0, -1.0):
+            s = elbow_sign * sign_flip
+            t_last = s * np.arccos(np.clip(c, -1.0, 1.0))
+            phi_a = np.arctan2(dy, dx) - np.arctan2(b * np.sin(t_last), a + b * np.cos(t_last))
+            prev = phi_free[:, -1] if n1 > 2 else np.zeros(k)
+            t_a = phi_a - prev
+            if n1 > 2:
+                t_a = _wrap(t_a)
+            else:
+                t_a = _wrap(t_a)  # the base attitude itself, free in [-pi, pi)
+            qs = np.column_stack([free, t_a, t_last])
+            within = ok & np.all((qs >= lo) & (qs <= hi), axis=1)
+            for qi in qs[within]:
+                if accept is None or accept(qi):
+                    found.append(qi)
+                    if len(found) >= count:
+                        break
+            if len(found) >= count:
+                break
+    if len(found) < count:
+        raise InputError(
+            f"goal end-effector [{goal[0]:.4f}, {goal[1]:.4f}]: no inverse-kinematics "
+            f"solution within the joint limits{' and collision-free' if accept else ''} "
+            f"after {tries} samples"
+        )
+    return np.array(found[:count])

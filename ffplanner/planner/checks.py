@@ -1,0 +1,132 @@
+"""Re-simulation of a torque sequence: the checks a plan must pass to be ``solved``.
+
+Two re-simulations from the start state, forward in time, under piecewise-constant torques:
+
+* :func:`resimulate` — the planner's own integrator and step (the Model Integration block),
+  every step checked for collision, joint limits and the joint-rate bound;
+* :func:`continuous_check` — the real, continuous-time arm: scipy's DOP853 with tight
+  tolerances, sampled on the same time grid for the collision check.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..collision.world import SATWorld, min_clearance
+from ..integrators import BatchPropagator
+from ..kinematics import end_effector
+from ..scenario import Goal, Scenario
+from .result import Control
+
+__all__ = ["Resimulation", "goal_error", "in_goal", "resimulate", "continuous_check"]
+
+
+def goal_error(scenario: Scenario, state: np.ndarray) -> float:
+    """Distance to the goal point [m] (end-effector goals) or max joint error [rad]."""
+    g: Goal = scenario.goal
+    n1 = scenario.model.n_bodies
+    if g.end_effector is not None:
+        return float(np.hypot(*(end_effector(scenario.dem, state[:n1]) - g.end_effector)))
+    d = np.asarray(state[:n1]) - g.q
+    d[0] = (d[0] + math.pi) % (2 * math.pi) - math.pi
+    return float(np.abs(d).max())
+
+
+def in_goal(scenario: Scenario, state: np.ndarray) -> bool:
+    g = scenario.goal
+    tol = g.tolerance if g.end_effector is not None else g.q_tolerance
+    return goal_error(scenario, state) <= tol
+
+
+@dataclass
+class Resimulation:
+    """Outcome of a forward re-simulation."""
+
+    states: np.ndarray  # (len(controls), 2(n+1)) state after each control
+    trajectory: np.ndarray  # (total steps + 1, 2(n+1)) every step, the start included
+    valid: bool  # no collision, within joint limits and the rate bound at every step
+    first_invalid_step: int  # -1 if valid
+    goal_error: float
+    reached: bool
+
+    def checks(self, world: SATWorld, clearance_stride: int = 1) -> dict:
+        n1 = world.model.n_bodies
+        Q = self.trajectory[::clearance_stride, :n1]
+        return {
+            "goal_error_m": self.goal_error,
+            "min_clearance_m": min_clearance(world, Q) if self.valid else 0.0,
+            "collision_free": self.valid,
+            "reached_goal": self.reached,
+            "resimulated": True,
+        }
+
+
+def _step_ok(world: SATWorld, traj: np.ndarray, max_speed: float) -> np.ndarray:
+    n1 = world.model.n_bodies
+    ok = world.valid(traj[:, :n1])
+    return ok & np.all(np.abs(traj[:, n1:]) <= max_speed, axis=1)
+
+
+def resimulate(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
+               integrator: str, max_speed: float = math.inf,
+               start_state: np.ndarray | None = None) -> Resimulation:
+    """Integrate ``controls`` forward from the start with the planner's integrator."""
+    x = scenario.start_state if start_state is None else np.asarray(start_state, dtype=float)
+    prop = BatchPropagator(scenario.dem, dt=dt, method=integrator)
+    states = np.empty((len(controls), len(x)))
+    pieces = [x[None]]
+    for i, c in enumerate(controls):
+        traj = prop.propagate(x, np.asarray(c.tau)[None], int(c.steps))[0]
+        pieces.append(traj)
+        x = traj[-1]
+        states[i] = x
+    trajectory = np.concatenate(pieces, axis=0)
+    ok = _step_ok(world, trajectory, max_speed)
+    bad = np.flatnonzero(~ok)
+    err = goal_error(scenario, trajectory[-1])
+    return Resimulation(states=states, trajectory=trajectory, valid=bad.size == 0,
+                        first_invalid_step=int(bad[0]) if bad.size else -1, goal_error=err,
+                        reached=in_goal(scenario, trajectory[-1]))
+
+
+def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
+                     rtol: float = 1e-10, atol: float = 1e-12) -> dict:
+    """Re-simulate with DOP853 (adaptive, 8th order) under the same piecewise torques."""
+    from scipy.integrate import solve_ivp
+
+    from ..dynamics import DEMDynamics
+
+    dyn = DEMDynamics(scenario.dem)
+    n1 = scenario.model.n_bodies
+    x = scenario.start_state.copy()
+    samples = [x[None]]
+    for c in controls:
+        tau = np.asarray(c.tau, dtype=float)
+
+        def rhs(_t, s, tau=tau):
+            return np.concatenate([s[n1:], dyn.forward_dynamics(s[:n1], s[n1:], tau)])
+
+        T = c.steps * dt
+        t_eval = np.linspace(dt, T, int(c.steps))
+        sol = solve_ivp(rhs, (0.0, T), x, method="DOP853", rtol=rtol, atol=atol,
+                        t_eval=t_eval)
+        if not sol.success:  # pragma: no cover - DOP853 on a smooth ODE
+            return {"ok": False, "message": sol.message}
+        samples.append(sol.y.T)
+        x = sol.y[:, -1]
+    traj = np.concatenate(samples, axis=0)
+    valid = bool(np.all(world.valid(traj[:, :n1])))
+    err = goal_error(scenario, traj[-1])
+    return {
+        "method": "DOP853",
+        "rtol": rtol,
+        "atol": atol,
+        "goal_error_m": err,
+        "reached_goal": in_goal(scenario, traj[-1]),
+        "collision_free": valid,
+        "min_clearance_m": min_clearance(world, traj[:, :n1]) if valid else 0.0,
+        "ok": bool(valid and in_goal(scenario, traj[-1])),
+    }

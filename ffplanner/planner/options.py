@@ -1,0 +1,122 @@
+"""Planner options: one frozen dataclass, validated, with one-line errors naming the field."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import InputError
+
+__all__ = ["PlannerOptions", "ALGORITHMS", "METRICS"]
+
+ALGORITHMS = ("birrt", "rrt")
+METRICS = ("default", "paper")
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """Options of the kinodynamic RRT (SI units).
+
+    Inputs follow the paper's Table 1: per actuated joint ``k`` torques evenly spread over
+    ``[tau - delta_torque, tau + delta_torque]`` around the node's torque (clipped to the
+    limits); the Input Sampler draws ``m < k`` of them per joint, so ``m**n`` sets are
+    integrated per expansion, each for ``steps`` steps of ``dt`` seconds.
+    """
+
+    algorithm: str = "birrt"  # "birrt" (Algorithm 2) or "rrt" (Algorithm 1)
+    metric: str = "default"  # "default" (weighted state distance) or "paper" (eq. 4-5)
+    integrator: str = "rk4"  # "rk4" or "euler" (the paper's)
+    dt: float = 0.005  # s, integration step (also the collision-check resolution)
+    steps: int = 20  # integration steps per edge (edge duration = steps * dt)
+    k: int = 5  # discrete torques per joint (Table 1 columns)
+    m: int = 3  # torques sampled per joint per expansion (m < k)
+    delta_torque: float = 0.3  # Delta_i as a fraction of each joint's torque limit
+    goal_bias: float = 0.05  # p: probability of aiming at the other end
+    connect_bias: float = 0.2  # probability of aiming at the other tree's newest node
+    max_nodes: int = 25000  # node budget, both trees and restarts included
+    reset_iterations: int = 1000  # Reset block: iterations before judging an attempt
+    reset_distance: float = 0.08  # m: restart if trees got no closer (end-effectors)
+    connect_delta: float = 0.1  # delta: try a connection when rho < delta
+    goal_roots: int = 4  # IK goal states (at rest) rooting the backward tree
+    cvf_exhausted_share: float = 0.5  # tried share after which an all-failed node is dead
+    sample_speed: float = 0.4  # rad/s: sampled joint rates in +-sample_speed
+    velocity_weight: float = 0.25  # default metric: weight of joint-rate differences [s]
+    attitude_weight: float = 1.0  # default metric: weight of the base attitude (chord)
+    max_speed: float = 2.0  # rad/s: joint-rate bound (a state constraint)
+    bridge_segments: int = 3  # tight connection: constant-torque segments of `steps` each
+    bridge_iterations: int = 12  # Levenberg-Marquardt iterations of the bridge
+    goal_steer_radius: float = 0.05  # m (rad for joint goals): steer onto the goal from here
+    repair_controls: int = 8  # final repair: how many of the last controls it may adjust
+    repair_iterations: int = 15  # Levenberg-Marquardt iterations of the repair
+    progress_interval: float = 1.0  # s between progress callbacks
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any] | None, source: str = "planner options"
+                  ) -> PlannerOptions:
+        """Options from a mapping (e.g. a scenario's ``planner:`` block), validated."""
+        data = dict(data or {})
+        names = {f.name: f for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - set(names))
+        if unknown:
+            raise InputError(f"unknown planner option (known: {', '.join(sorted(names))})",
+                             source=source, field=unknown[0])
+        kwargs: dict[str, Any] = {}
+        for key, value in data.items():
+            default = names[key].default
+            if isinstance(default, str):
+                if not isinstance(value, str):
+                    raise InputError(f"must be a string (got {value!r})", source=source,
+                                     field=key)
+            elif isinstance(default, bool) or isinstance(value, bool):
+                raise InputError(f"must be a number (got {value!r})", source=source, field=key)
+            elif isinstance(default, int):
+                if not isinstance(value, int):
+                    raise InputError(f"must be an integer (got {value!r})", source=source,
+                                     field=key)
+            elif not isinstance(value, (int, float)):
+                raise InputError(f"must be a number (got {value!r})", source=source, field=key)
+            kwargs[key] = float(value) if isinstance(default, float) else value
+        opts = cls(**kwargs)
+        opts.validate(source)
+        return opts
+
+    def replace(self, **changes: Any) -> PlannerOptions:
+        opts = dataclasses.replace(self, **changes)
+        opts.validate()
+        return opts
+
+    def validate(self, source: str = "planner options") -> None:
+        def bad(fld: str, why: str) -> None:
+            raise InputError(f"{why} (got {getattr(self, fld)!r})", source=source, field=fld)
+
+        if self.algorithm not in ALGORITHMS:
+            bad("algorithm", f"must be one of {', '.join(ALGORITHMS)}")
+        if self.metric not in METRICS:
+            bad("metric", f"unknown metric; one of {', '.join(METRICS)}")
+        if self.integrator not in ("rk4", "euler"):
+            bad("integrator", "must be rk4 or euler")
+        for fld in ("dt", "delta_torque", "reset_distance", "connect_delta", "sample_speed",
+                    "velocity_weight", "attitude_weight", "max_speed", "goal_steer_radius",
+                    "progress_interval"):
+            v = getattr(self, fld)
+            if not math.isfinite(v) or v <= 0:
+                bad(fld, "must be finite and > 0")
+        if self.k < 2:
+            bad("k", "must be >= 2")
+        if not 1 <= self.m < self.k:
+            bad("m", "must satisfy 1 <= m < k")
+        for fld in ("steps", "max_nodes", "reset_iterations", "goal_roots", "repair_controls",
+                    "bridge_segments", "bridge_iterations", "repair_iterations"):
+            if getattr(self, fld) < 1:
+                bad(fld, "must be >= 1")
+        for fld in ("goal_bias", "connect_bias", "cvf_exhausted_share"):
+            v = getattr(self, fld)
+            if not 0 <= v <= 1:
+                bad(fld, "must be in [0, 1]")
+        if self.goal_bias + self.connect_bias > 1:
+            bad("connect_bias", "goal_bias + connect_bias must be <= 1")
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)

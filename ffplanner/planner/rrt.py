@@ -1,0 +1,467 @@
+"""The kinodynamic RRT of the paper (Fig. 5): Algorithm 1 (``rrt``) and 2 (``birrt``).
+
+Blocks of Fig. 5 and where they live:
+
+* Init Parameters / Init Map — :class:`PlannerOptions`, :class:`~ffplanner.scenario.Scenario`;
+* IK Solver — :func:`ffplanner.kinematics.solve_ik` (goal roots, at rest, collision-free);
+* Random Sampler — :meth:`KinodynamicRRT.sample_state`;
+* Closest Neighbor — :meth:`KinodynamicRRT.nearest` (CVF rejection, dead nodes skipped);
+* Input Sampler — :func:`~ffplanner.planner.inputs.sample_input_sets` over Table 1;
+* Model Integration — :class:`~ffplanner.integrators.BatchPropagator` (all sets at once);
+* Build SM / Collision Detection — :class:`~ffplanner.collision.world.SATWorld`;
+* Update Info — :meth:`Tree.add_cvf` and the tried-input bit vectors;
+* Select Best Set / Add to Tree — :meth:`KinodynamicRRT.extend`;
+* Check Connection — :meth:`KinodynamicRRT.try_connect` (rho < delta, re-simulate, repair);
+* Build Path — :meth:`KinodynamicRRT.build_controls`;
+* Reset — the restart in :meth:`KinodynamicRRT.solve`.
+
+The backward tree is integrated with dt' = -dt: a child c of node p satisfies
+"c under tau_c for T seconds forward reaches p".  A connection closes the remaining state
+gap is not closed exactly: the joined torque sequence is re-simulated forward from the start
+and, if it misses the goal region, its last controls are repaired by Levenberg-Marquardt
+shooting onto the goal; only a sequence whose re-simulation passes is returned.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from ..collision.world import SATWorld
+from ..errors import InputError
+from ..integrators import BatchPropagator
+from ..kinematics import end_effector, solve_ik
+from ..scenario import Scenario
+from .checks import goal_error, resimulate
+from .inputs import input_indices, input_table, sample_input_sets
+from .metric import make_metric
+from .options import PlannerOptions
+from .result import Control, PlanResult
+from .tree import Tree
+
+log = logging.getLogger(__name__)
+
+__all__ = ["KinodynamicRRT", "collision_report"]
+
+
+def collision_report(world: SATWorld, q: np.ndarray) -> str:
+    """Why configuration ``q`` is invalid, in words (joint limit, obstacle or self-collision)."""
+    from ..collision.sat import sat_collide
+
+    model = world.model
+    lo, hi = model.joint_lower, model.joint_upper
+    for j in range(model.n_actuated):
+        if not lo[j] <= q[j + 1] <= hi[j]:
+            return f"joint {j + 2} angle {q[j + 1]:.4f} outside [{lo[j]}, {hi[j]}]"
+    polys = world.body_polygons(q)
+    for body, p in zip(model.bodies, polys):
+        for i, o in enumerate(world.obstacles):
+            if sat_collide(p, o):
+                return f"body '{body.name}' collides with obstacle {i}"
+    for a, b in world.self_pairs:
+        if sat_collide(polys[a], polys[b]):
+            return f"self-collision of '{model.bodies[a].name}' and '{model.bodies[b].name}'"
+    return "valid"
+
+
+class KinodynamicRRT:
+    """One planning problem: the scenario, the options and a seeded random generator."""
+
+    def __init__(self, scenario: Scenario, options: PlannerOptions, rng: np.random.Generator):
+        self.scenario = scenario
+        self.opts = options
+        self.rng = rng
+        self.model = scenario.model
+        self.dem = scenario.dem
+        self.n1 = self.model.n_bodies
+        self.n = self.model.n_actuated
+        self.world = SATWorld(self.model, self.dem, scenario.obstacle_polygons)
+        self.prop = BatchPropagator(self.dem, dt=options.dt, method=options.integrator)
+        self.metric = make_metric(options.metric, self.dem, options.velocity_weight,
+                                  options.attitude_weight)
+        self.limits = self.model.torque_limits
+        self.delta = options.delta_torque * self.limits
+        self.n_inputs = options.k**self.n
+        self.lo = np.concatenate(([-math.pi], self.model.joint_lower))
+        self.hi = np.concatenate(([math.pi], self.model.joint_upper))
+        g = scenario.goal
+        self.goal_tol = g.tolerance if g.end_effector is not None else g.q_tolerance
+        self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
+                      "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
+                      "repairs": 0, "tree_nodes": [0, 0]}
+
+    # ------------------------------------------------------------------ set-up checks
+    def check_start(self) -> None:
+        q0 = self.scenario.start_q
+        if not self.world.is_valid(q0):
+            raise InputError(f"start configuration is invalid: {collision_report(self.world, q0)}",
+                             source=self.scenario.source, field="start.q")
+
+    def goal_states(self) -> np.ndarray:
+        """Goal roots at rest: IK solutions (collision-free) or the goal configuration."""
+        g = self.scenario.goal
+        zeros = np.zeros(self.n1)
+        if g.q is not None:
+            if not self.world.is_valid(g.q):
+                raise InputError(
+                    f"goal configuration is invalid: {collision_report(self.world, g.q)}",
+                    source=self.scenario.source, field="goal.q")
+            return np.concatenate([g.q, zeros])[None]
+        try:
+            qs = solve_ik(self.model, self.dem, g.end_effector, self.rng,
+                          count=self.opts.goal_roots, accept=self.world.is_valid)
+        except InputError as exc:
+            raise InputError(str(exc), source=self.scenario.source,
+                             field="goal.end_effector") from None
+        return np.hstack([qs, np.zeros_like(qs)])
+
+    # ------------------------------------------------------------------ blocks
+    def new_tree(self, direction: int) -> Tree:
+        feat_dim = self.metric.features(np.zeros(2 * self.n1), np.zeros(self.n)).shape[-1]
+        return Tree(2 * self.n1, self.n, self.n_inputs, feat_dim, direction)
+
+    def add_node(self, tree: Tree, state: np.ndarray, tau: np.ndarray, parent: int) -> int:
+        feat = self.metric.features(state, tau)
+        ee = end_effector(self.dem, state[: self.n1])
+        self.stats["nodes"] += 1
+        return tree.add(state, tau, parent, feat, ee)
+
+    def sample_state(self) -> np.ndarray:
+        """Random Sampler: a valid random configuration with random rates."""
+        for _ in range(100):
+            q = self.rng.uniform(self.lo, self.hi)
+            if self.world.is_valid(q):
+                break
+        dq = self.rng.uniform(-self.opts.sample_speed, self.opts.sample_speed, self.n1)
+        return np.concatenate([q, dq])
+
+    def target_features(self, state: np.ndarray, tau: np.ndarray | None = None) -> np.ndarray:
+        if tau is None:
+            tau = self.rng.uniform(-self.limits, self.limits)
+        return self.metric.features(state, tau)
+
+    def nearest(self, tree: Tree, target: np.ndarray, use_cvf: bool = True) -> int:
+        """Closest Neighbor: argmin rho over alive nodes, each rejected with prob. CVF."""
+        N = tree.size
+        d = self.metric.distance(tree.feats[:N], target)
+        if use_cvf:
+            reject = self.rng.random(N) < tree.cvf[:N]
+            d = np.where(reject | ~tree.alive[:N], np.inf, d)
+        i = int(np.argmin(d))
+        return -1 if not np.isfinite(d[i]) else i
+
+    def extend(self, tree: Tree, target: np.ndarray) -> int:
+        """Create_State: expand the nearest node towards ``target``; new index or -1."""
+        i = self.nearest(tree, target)
+        if i < 0:
+            return -1
+        opts = self.opts
+        cols = sample_input_sets(self.rng, self.n, opts.k, opts.m)
+        idx = input_indices(cols, opts.k)
+        fresh = ~tree.tried[i, idx]
+        if not fresh.any():
+            untried = np.flatnonzero(~tree.tried[i])
+            if untried.size == 0:
+                tree.alive[i] = False
+                return -1
+            idx = self.rng.choice(untried, size=min(len(cols), untried.size), replace=False)
+            cols = np.stack(np.unravel_index(idx, (opts.k,) * self.n), axis=1)
+        else:
+            cols, idx = cols[fresh], idx[fresh]
+        table = input_table(tree.taus[i], self.delta, self.limits, opts.k)
+        taus = table[np.arange(self.n)[None, :], cols]  # (B, n)
+        traj = self.prop.propagate(tree.states[i], taus, opts.steps,
+                                   dt=tree.direction * opts.dt)
+        self.stats["expansions"] += 1
+        ok = self.world.valid_paths(traj[..., : self.n1])
+        ok &= np.all(np.abs(traj[..., self.n1:]) <= opts.max_speed, axis=(1, 2))
+        # Update Info: tried inputs and the CVF
+        tree.tried[i, idx] = True
+        c = int((~ok).sum())
+        tree.add_cvf(i, c, len(ok))
+        tree.n_failed[i] += c
+        n_tried = int(tree.tried[i].sum())
+        if (n_tried >= opts.cvf_exhausted_share * self.n_inputs
+                and tree.n_failed[i] >= n_tried):
+            tree.alive[i] = False
+        if not ok.any():
+            return -1
+        # Select Best Set, Add to Tree
+        ends = traj[ok, -1]
+        feats = self.metric.features(ends, taus[ok])
+        b = int(np.argmin(self.metric.distance(feats, target)))
+        return self.add_node(tree, ends[b], taus[ok][b], i)
+
+    # ------------------------------------------------------------------ connection
+    def bridge(self, x_from: np.ndarray, x_to: np.ndarray, tau0: np.ndarray
+               ) -> list[Control] | None:
+        """Tight connection: constant-torque segments taking the actuated joints of
+        ``x_from`` exactly onto those of ``x_to`` (angles and rates), or None.
+
+        The base attitude is left free: the DEM dynamics do not depend on it (a rotation
+        of the whole arm about the CoM is a symmetry), so an attitude offset only rotates
+        the rest of the motion, which the final repair corrects.  The passive rate follows
+        from the conserved angular momentum.  Levenberg-Marquardt on the segment torques,
+        the Jacobian by forward differences in one batched integration per segment.
+        """
+        opts = self.opts
+        S, n, n1 = opts.bridge_segments, self.n, self.n1
+        lim = np.tile(self.limits, S)
+        u = np.clip(np.tile(tau0, S), -lim, lim)
+        idx = np.r_[1:n1, n1 + 1:2 * n1]
+
+        def shoot(U: np.ndarray) -> np.ndarray:
+            X = np.broadcast_to(x_from, (U.shape[0], 2 * n1)).copy()
+            for k in range(S):
+                X = self.prop.propagate(X, U[:, k * n:(k + 1) * n], opts.steps)[:, -1]
+            return X[:, idx] - x_to[idx]
+
+        u, r = _levenberg_marquardt(shoot, u, lim, opts.bridge_iterations,
+                                    lambda r: float(np.abs(r).max()) <= 1e-9)
+        if np.abs(r).max() > 1e-7:
+            return None
+        return [Control(tau=u[k * n:(k + 1) * n].copy(), steps=opts.steps) for k in range(S)]
+
+    def steer_to_goal(self, x0: np.ndarray, taus: np.ndarray, steps: list[int]
+                      ) -> list[Control] | None:
+        """Local steering onto the goal region from state ``x0``.
+
+        Adjusts the torques ``taus`` (R, n) of R constant-torque segments (``steps`` each)
+        by Levenberg-Marquardt so that the end-effector lands on the goal point (joint
+        goals: on the goal angles), with a small weight on the final rates so the arm
+        arrives nearly at rest.  Torques stay within limits.  Returns the controls, or None
+        if the goal residual does not drop below a tenth of the goal tolerance.  Collisions
+        are checked by the caller's forward re-simulation.
+        """
+        n, n1 = self.n, self.n1
+        g = self.scenario.goal
+        R = len(steps)
+        lim = np.tile(self.limits, R)
+        u = np.clip(np.asarray(taus, dtype=float).ravel(), -lim, lim)
+        w_rate = 0.05
+        tol = (g.tolerance if g.end_effector is not None else g.q_tolerance) * 0.1
+        m = 2 if g.end_effector is not None else n1
+
+        def shoot(U: np.ndarray) -> np.ndarray:
+            X = np.broadcast_to(x0, (U.shape[0], 2 * n1)).copy()
+            for k in range(R):
+                X = self.prop.propagate(X, U[:, k * n:(k + 1) * n], steps[k])[:, -1]
+            if g.end_effector is not None:
+                err = end_effector(self.dem, X[:, :n1]) - g.end_effector
+            else:
+                err = X[:, :n1] - g.q
+                err[:, 0] = (err[:, 0] + math.pi) % (2 * math.pi) - math.pi
+            return np.hstack([err, w_rate * X[:, n1:]])
+
+        def goal_part(r: np.ndarray) -> float:
+            return float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
+
+        u, r = _levenberg_marquardt(
+            shoot, u, lim, self.opts.repair_iterations,
+            lambda r: goal_part(r) <= tol and float(np.abs(r[m:]).max()) <= w_rate * 0.05)
+        if goal_part(r) > tol:
+            return None
+        return [Control(tau=u[k * n:(k + 1) * n].copy(), steps=steps[k]) for k in range(R)]
+
+    def repair(self, controls: list[Control], first: int) -> list[Control] | None:
+        """The final repair: re-steer the last controls (from index ``first`` on, at most
+        ``repair_controls`` of them) of a joined sequence onto the goal."""
+        first = max(first, len(controls) - self.opts.repair_controls)
+        if first >= len(controls):
+            return None
+        x0 = self.scenario.start_state
+        for c in controls[:first]:
+            x0 = self.prop.propagate(x0, c.tau[None], c.steps)[0, -1]
+        tail = controls[first:]
+        steered = self.steer_to_goal(x0, np.array([c.tau for c in tail]),
+                                     [c.steps for c in tail])
+        return None if steered is None else controls[:first] + steered
+
+    def try_goal(self, fwd: Tree, i: int):
+        """Goal steering from a forward node whose end-effector is near the goal."""
+        self.stats["goal_steer_attempts"] += 1
+        S = self.opts.bridge_segments
+        steered = self.steer_to_goal(fwd.states[i], np.tile(fwd.taus[i], (S, 1)),
+                                     [self.opts.steps] * S)
+        if steered is None:
+            return None
+        controls = self.forward_controls(fwd, i) + steered
+        sim = self.verify(controls)
+        return None if sim is None else (controls, sim)
+
+    def forward_controls(self, tree: Tree, i: int) -> list[Control]:
+        """Controls from the forward tree's root to node i."""
+        path = tree.path_to_root(i)[::-1]
+        return [Control(tau=tree.taus[j].copy(), steps=self.opts.steps) for j in path[1:]]
+
+    def backward_controls(self, tree: Tree, j: int) -> list[Control]:
+        """Controls from the backward tree's node j forward in time to its root."""
+        path = tree.path_to_root(j)
+        return [Control(tau=tree.taus[k].copy(), steps=self.opts.steps) for k in path[:-1]]
+
+    def build_controls(self, fwd: Tree, i: int, bwd: Tree | None, j: int) -> list[Control]:
+        """Build Path: the forward half then the backward half, in forward time."""
+        out = self.forward_controls(fwd, i)
+        if bwd is not None:
+            out += self.backward_controls(bwd, j)
+        return out
+
+    def try_connect(self, fwd: Tree, i: int, bwd: Tree, j: int):
+        """Check Connection: bridge the actuated-joint gap, join the halves, re-simulate,
+        and repair the end if it misses the goal."""
+        self.stats["connection_attempts"] += 1
+        bridge = self.bridge(fwd.states[i], bwd.states[j], fwd.taus[i])
+        if bridge is None:
+            self.stats["connection_failures"] += 1
+            return None
+        controls = self.forward_controls(fwd, i) + bridge + self.backward_controls(bwd, j)
+        sim = self.verify(controls)
+        if sim is not None:
+            return controls, sim
+        n_fwd = int(fwd.depth[i]) + len(bridge)
+        repaired = self.repair(controls, n_fwd)
+        if repaired is not None:
+            sim = self.verify(repaired)
+            if sim is not None:
+                self.stats["repairs"] += 1
+                return repaired, sim
+        self.stats["connection_failures"] += 1
+        return None
+
+    def verify(self, controls: list[Control]):
+        """The plan passes only if its forward re-simulation is valid and ends in the goal."""
+        sim = resimulate(self.scenario, self.world, controls, self.opts.dt, self.opts.integrator,
+                         self.opts.max_speed)
+        return sim if (sim.valid and sim.reached) else None
+
+    # ------------------------------------------------------------------ search
+    def solve(self, progress: Callable[[dict], None] | None = None) -> PlanResult:
+        """Run the search until a verified plan is found or the node budget is spent."""
+        opts = self.opts
+        t0 = time.perf_counter()
+        self.check_start()
+        goals = self.goal_states()
+        start = self.scenario.start_state
+        zeros = np.zeros(self.n)
+        bi = opts.algorithm == "birrt"
+        last_report = t0
+        fwd = bwd = None
+        found: tuple[list[Control], object] | None = None
+        while found is None and self.stats["nodes"] < opts.max_nodes:
+            fwd = self.new_tree(+1)
+            self.add_node(fwd, start, zeros, -1)
+            bwd = None
+            if bi:
+                bwd = self.new_tree(-1)
+                for gs in goals:
+                    self.add_node(bwd, gs, zeros, -1)
+            best_gap = math.inf
+            it = 0
+            while found is None and self.stats["nodes"] < opts.max_nodes:
+                it += 1
+                self.stats["iterations"] += 1
+                u = self.rng.random()
+                newest = (fwd.size - 1, bwd.size - 1 if bwd is not None else -1)
+                if u < opts.goal_bias:
+                    g = goals[self.rng.integers(len(goals))]
+                    targets = (self.target_features(g, zeros), self.target_features(start, zeros))
+                elif bi and u < opts.goal_bias + opts.connect_bias:
+                    targets = (bwd.feats[newest[1]], fwd.feats[newest[0]])
+                else:
+                    x = self.sample_state()
+                    f = self.target_features(x)
+                    targets = (f, f)
+                trees = (fwd, bwd) if bi else (fwd,)
+                for t_idx, tree in enumerate(trees):
+                    k = self.extend(tree, targets[t_idx])
+                    if k < 0:
+                        continue
+                    if tree is fwd:
+                        err = goal_error(self.scenario, fwd.states[k])
+                        if err <= self.goal_tol:
+                            controls = self.forward_controls(fwd, k)
+                            sim = self.verify(controls)
+                            if sim is not None:
+                                found = (controls, sim)
+                                break
+                        if err <= opts.goal_steer_radius:
+                            found = self.try_goal(fwd, k)
+                            if found is not None:
+                                break
+                    if not bi:
+                        best_gap = min(best_gap, goal_error(self.scenario, fwd.states[k]))
+                        continue
+                    other = bwd if tree is fwd else fwd
+                    j = self.nearest(other, tree.feats[k], use_cvf=False)
+                    gap = float(np.hypot(*(other.ee[j] - tree.ee[k])))
+                    best_gap = min(best_gap, gap)
+                    rho = float(self.metric.distance(other.feats[j:j + 1], tree.feats[k])[0])
+                    if rho < opts.connect_delta:
+                        a, b = (k, j) if tree is fwd else (j, k)
+                        joined = self.try_connect(fwd, a, bwd, b)
+                        if joined is not None:
+                            found = joined
+                            break
+                now = time.perf_counter()
+                if progress is not None and now - last_report >= opts.progress_interval:
+                    last_report = now
+                    progress({**self.stats, "best_gap_m": best_gap, "elapsed_s": now - t0})
+                if (found is None and it == opts.reset_iterations
+                        and best_gap > opts.reset_distance):
+                    self.stats["restarts"] += 1
+                    log.debug("reset after %d iterations (gap %.3f m)", it, best_gap)
+                    break
+        self.stats["tree_nodes"] = [int(fwd.size), int(bwd.size) if bwd is not None else 0]
+        elapsed = time.perf_counter() - t0
+        stats = {**self.stats, "time_s": elapsed}
+        trees = {"forward": fwd.ee[: fwd.size].copy()}
+        if bwd is not None:
+            trees["backward"] = bwd.ee[: bwd.size].copy()
+        common = dict(scenario=self.scenario.to_dict(), integrator=opts.integrator, dt=opts.dt,
+                      start_state=start.copy(), stats=stats, options=opts.to_dict(),
+                      trees=trees)
+        if found is None:
+            return PlanResult(status="failed", message=f"no path within {opts.max_nodes} nodes",
+                              **common)
+        controls, sim = found
+        checks = sim.checks(self.world)
+        return PlanResult(status="solved", controls=controls, states=sim.states, checks=checks,
+                          message="solved", **common)
+
+
+def _levenberg_marquardt(residual: Callable[[np.ndarray], np.ndarray], u: np.ndarray,
+                         lim: np.ndarray, iterations: int, done: Callable[[np.ndarray], bool],
+                         h: float = 1e-7) -> tuple[np.ndarray, np.ndarray]:
+    """Box-constrained (clipped) Levenberg-Marquardt; ``residual`` maps rows of U to rows of r.
+
+    The forward-difference Jacobian is evaluated in one batched call (rows u + h e_i).
+    """
+    P = len(u)
+    lam = 1e-3
+    r = residual(u[None])[0]
+    cost = float(r @ r)
+    for _ in range(iterations):
+        if done(r):
+            break
+        R = residual(np.vstack([u, u + h * np.eye(P)]))
+        J = (R[1:] - R[0]).T / h
+        g, H = J.T @ r, J.T @ J
+        improved = False
+        for _ in range(6):
+            du = -np.linalg.solve(H + lam * (np.diag(np.diag(H)) + 1e-9 * np.eye(P)), g)
+            u_new = np.clip(u + du, -lim, lim)
+            r_new = residual(u_new[None])[0]
+            c_new = float(r_new @ r_new)
+            if c_new < cost:
+                u, r, cost = u_new, r_new, c_new
+                lam = max(lam / 10, 1e-12)
+                improved = True
+                break
+            lam *= 10
+        if not improved:
+            break
+    return u, r

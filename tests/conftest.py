@@ -1,0 +1,30 @@
+"""Shared fixtures: the UARM-E model and its DEM, loaded once."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+from hypothesis import settings
+
+from ffplanner.dem import compute_dem
+from ffplanner.model import load_model
+
+settings.register_profile("ffplanner", derandomize=True, deadline=None, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ffplanner"))
+
+
+@pytest.fixture(scope="session")
+def uarm():
+    return load_model("uarm-e")
+
+
+@pytest.fixture(scope="session")
+def uarm_dem(uarm):
+    return compute_dem(uarm)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(12345)
