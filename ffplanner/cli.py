@@ -48,6 +48,109 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_value(text: str):
+    import yaml
+
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+
+
+def _writable(path: str | None, flag: str) -> Path | None:
+    if path is None:
+        return None
+    p = Path(path)
+    if not p.parent.exists() or not p.parent.is_dir():
+        raise InputError(f"folder {str(p.parent)!r} does not exist", source=str(p), field=flag)
+    if p.is_dir():
+        raise InputError("is a directory", source=str(p), field=flag)
+    return p
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    import time
+
+    from .planner import PlannerOptions, plan
+    from .scenario import load_scenario
+
+    out = _writable(args.out, "--out")
+    plot = _writable(args.plot, "--plot")
+    html = _writable(args.html, "--html")
+    scenario = load_scenario(args.scenario)
+    overrides = {}
+    for item in args.set or []:
+        if "=" not in item:
+            raise InputError("must be KEY=VALUE", source="--set", field=item)
+        key, value = item.split("=", 1)
+        overrides[key.strip()] = _parse_value(value)
+    for key in ("algorithm", "metric", "integrator", "dt", "max_nodes"):
+        value = getattr(args, key)
+        if value is not None:
+            overrides[key] = value
+    # validate before any search (bad options: exit 2, nothing written)
+    PlannerOptions.from_dict({**scenario.planner, **overrides},
+                             source=f"{scenario.source}: planner")
+    t0 = time.perf_counter()
+
+    def progress(st: dict) -> None:
+        sys.stderr.write(
+            f"ffplanner: {st['elapsed_s']:6.1f} s  {st['nodes']:6d} nodes  "
+            f"{st['iterations']:6d} iterations  {st['restarts']} restarts  "
+            f"closest to goal {st['best_goal_m']:.3f} m\n")
+
+    result = plan(scenario, seed=args.seed, options=overrides,
+                  progress=None if args.quiet else progress,
+                  verify_continuous=not args.no_continuous_check)
+    st = result.stats
+    line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
+            f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
+            f"{st['restarts']} restarts, {st['time_s']:.2f} s")
+    if result.solved:
+        c = result.checks
+        line += (f"; {len(result.controls)} controls, {result.duration:.1f} s of motion, "
+                 f"goal error {c['goal_error_m'] * 1000:.2f} mm, clearance "
+                 f"{c['min_clearance_m'] * 1000:.1f} mm")
+        if "continuous" in c:
+            line += f", DOP853 check {'passed' if c['continuous']['ok'] else 'FAILED'}"
+    print(line)
+    if out is not None:
+        out.write_text(result.to_json() + "\n")
+        log.info("wrote %s", out)
+    if plot is not None:
+        from .plotting import plan_figure
+
+        plan_figure(result.to_dict(), plot)
+        log.info("wrote %s", plot)
+    if html is not None:
+        from .viewer import write_html
+
+        write_html(result, html)
+        log.info("wrote %s", html)
+    log.debug("total %.2f s", time.perf_counter() - t0)
+    return 0 if result.solved else 1
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from .planner.result import load_plan_json
+    from .plotting import save_figures
+
+    plan_data = load_plan_json(args.plan)
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise InputError("is not a directory", source=str(out), field="--out")
+    out.mkdir(parents=True, exist_ok=True)
+    for path in save_figures(plan_data, out):
+        print(path)
+    return 0
+
+
+def _cmd_view(args: argparse.Namespace) -> int:
+    from .viewer import cli_view
+
+    return cli_view(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="ffplanner", description=__doc__.splitlines()[0])
     p.add_argument("-v", "--verbose", action="store_true", help="debug logging")
@@ -62,6 +165,38 @@ def build_parser() -> argparse.ArgumentParser:
     u.add_argument("model", nargs="?", default="uarm-e")
     u.add_argument("--out-dir", default=".", help="folder for <name>_sm.urdf, <name>_dem.urdf")
     u.set_defaults(func=_cmd_urdf)
+
+    pl = sub.add_parser("plan", help="plan a torque sequence (default: the paper task)")
+    pl.add_argument("scenario", nargs="?", default=None,
+                    help="scenario YAML or built-in name (paper_task, two_obstacles, "
+                         "narrow_passage)")
+    pl.add_argument("--seed", type=int, default=0)
+    pl.add_argument("--out", help="write the plan JSON here")
+    pl.add_argument("--plot", help="write the trees + path figure (PNG) here")
+    pl.add_argument("--html", help="write a self-contained meshcat playback HTML here")
+    pl.add_argument("--algorithm", choices=None, help="birrt (default) or rrt")
+    pl.add_argument("--metric", help="default or paper")
+    pl.add_argument("--integrator", help="rk4 (default) or euler")
+    pl.add_argument("--dt", type=float, help="integration step [s]")
+    pl.add_argument("--max-nodes", dest="max_nodes", type=int, help="node budget")
+    pl.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="any planner option, e.g. --set k=7 (repeatable)")
+    pl.add_argument("--no-continuous-check", action="store_true",
+                    help="skip the DOP853 re-simulation of the solved plan")
+    pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    pl.set_defaults(func=_cmd_plan)
+
+    pt = sub.add_parser("plot", help="the paper's figures (Figs. 6-9) from a plan file")
+    pt.add_argument("plan")
+    pt.add_argument("--out", default=".", help="folder for trees.png, path.png, timeseries.png")
+    pt.set_defaults(func=_cmd_plot)
+
+    v = sub.add_parser("view", help="meshcat playback of a plan file in the browser")
+    v.add_argument("plan")
+    v.add_argument("--html", help="write a self-contained HTML file instead of serving")
+    v.add_argument("--port", type=int)
+    v.add_argument("--no-block", action="store_true", help="return after starting the server")
+    v.set_defaults(func=_cmd_view)
     return p
 
 

@@ -21,76 +21,100 @@ import numpy as np
 from .dem import DEMParameters
 from .model import ArmModel
 
-__all__ = ["DEMDynamics", "PinocchioDEM", "fd_kernel"]
+__all__ = ["DEMDynamics", "PinocchioDEM", "fd_kernel", "fd_work"]
+
+
+#: rows of the ``work`` scratch of :func:`fd_kernel` beyond the n rows of the mass matrix
+WORK_EXTRA_ROWS = 6
+
+
+def fd_work(n_joints: int) -> np.ndarray:
+    """Scratch for :func:`fd_kernel`: C-contiguous (n + 6, n) (M, then one row per vector)."""
+    return np.empty((n_joints + WORK_EXTRA_ROWS, n_joints))
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _fd_core(qa, qo, da, do, tau, W, lc, m, I, out, work):  # pragma: no cover - compiled
+    """ddq into ``out`` with ``q = qa[qo:qo+n]``, ``dq = da[do:do+n]`` (no views made).
+
+    ``work`` is (n + 6, n), C-contiguous: rows 0..n-1 the mass matrix (then its Cholesky
+    factor), rows n.. cos, sin, absolute rates, Jacobian x, Jacobian y, bias; every access
+    is unit-stride.  The arithmetic (and its order) is fixed: results are bitwise
+    deterministic.
+    """
+    n = W.shape[0]
+    rc = n
+    rs = n + 1
+    rw = n + 2
+    rx = n + 3
+    ry = n + 4
+    rh = n + 5
+    phi = 0.0
+    w = 0.0
+    for i in range(n):
+        phi += qa[qo + i]
+        w += da[do + i]
+        work[rc, i] = math.cos(phi)
+        work[rs, i] = math.sin(phi)
+        work[rw, i] = w
+        work[rh, i] = 0.0
+        for j in range(n):
+            work[i, j] = 0.0
+    ax_prev = 0.0  # centripetal acceleration of joint i (sum over k < i)
+    ay_prev = 0.0
+    for i in range(n):
+        ci = work[rc, i]
+        si = work[rs, i]
+        w2 = work[rw, i] * work[rw, i]
+        ax = ax_prev - lc[i] * w2 * ci
+        ay = ay_prev - lc[i] * w2 * si
+        ax_prev -= W[i] * w2 * ci
+        ay_prev -= W[i] * w2 * si
+        # d c_i / d q_j = sum_{k=j}^{i-1} W_k e_perp(phi_k) + lc_i e_perp(phi_i),  j <= i
+        px = -lc[i] * si
+        py = lc[i] * ci
+        for j in range(i, -1, -1):
+            if j < i:
+                px -= W[j] * work[rs, j]
+                py += W[j] * work[rc, j]
+            work[rx, j] = px
+            work[ry, j] = py
+        mi = m[i]
+        Ii = I[i]
+        for j in range(i + 1):
+            jxj = work[rx, j]
+            jyj = work[ry, j]
+            work[rh, j] += mi * (jxj * ax + jyj * ay)
+            for k in range(j + 1):
+                work[j, k] += mi * (jxj * work[rx, k] + jyj * work[ry, k]) + Ii
+    # Cholesky M = L L^T in the lower triangle of M, then solve
+    for j in range(n):
+        d = work[j, j]
+        for k in range(j):
+            d -= work[j, k] * work[j, k]
+        d = math.sqrt(d)
+        work[j, j] = d
+        for i in range(j + 1, n):
+            v = work[i, j]
+            for k in range(j):
+                v -= work[i, k] * work[j, k]
+            work[i, j] = v / d
+    for i in range(n):
+        v = tau[i] - work[rh, i]
+        for k in range(i):
+            v -= work[i, k] * out[k]
+        out[i] = v / work[i, i]
+    for i in range(n - 1, -1, -1):
+        v = out[i]
+        for k in range(i + 1, n):
+            v -= work[k, i] * out[k]
+        out[i] = v / work[i, i]
 
 
 @numba.njit(cache=True, nogil=True)
 def fd_kernel(q, dq, tau, W, lc, m, I, out, work):  # pragma: no cover - compiled
-    """ddq of the DEM into ``out``; ``tau`` has all n+1 joints; ``work`` (n+1, n+6) scratch."""
-    n = q.shape[0]
-    M = work[:, :n]
-    c = work[:, n]
-    s = work[:, n + 1]
-    wa = work[:, n + 2]
-    jx = work[:, n + 3]
-    jy = work[:, n + 4]
-    h = work[:, n + 5]
-    phi = 0.0
-    w = 0.0
-    for i in range(n):
-        phi += q[i]
-        w += dq[i]
-        c[i] = math.cos(phi)
-        s[i] = math.sin(phi)
-        wa[i] = w
-        h[i] = 0.0
-        for j in range(n):
-            M[i, j] = 0.0
-    ax_prev = 0.0  # centripetal acceleration of joint i (sum over k < i)
-    ay_prev = 0.0
-    for i in range(n):
-        w2 = wa[i] * wa[i]
-        ax = ax_prev - lc[i] * w2 * c[i]
-        ay = ay_prev - lc[i] * w2 * s[i]
-        ax_prev -= W[i] * w2 * c[i]
-        ay_prev -= W[i] * w2 * s[i]
-        # d c_i / d q_j = sum_{k=j}^{i-1} W_k e_perp(phi_k) + lc_i e_perp(phi_i),  j <= i
-        px = -lc[i] * s[i]
-        py = lc[i] * c[i]
-        for j in range(i, -1, -1):
-            if j < i:
-                px -= W[j] * s[j]
-                py += W[j] * c[j]
-            jx[j] = px
-            jy[j] = py
-        mi = m[i]
-        Ii = I[i]
-        for j in range(i + 1):
-            h[j] += mi * (jx[j] * ax + jy[j] * ay)
-            for k in range(j + 1):
-                M[j, k] += mi * (jx[j] * jx[k] + jy[j] * jy[k]) + Ii
-    # Cholesky M = L L^T in the lower triangle of M, then solve
-    for j in range(n):
-        d = M[j, j]
-        for k in range(j):
-            d -= M[j, k] * M[j, k]
-        d = math.sqrt(d)
-        M[j, j] = d
-        for i in range(j + 1, n):
-            v = M[i, j]
-            for k in range(j):
-                v -= M[i, k] * M[j, k]
-            M[i, j] = v / d
-    for i in range(n):
-        v = tau[i] - h[i]
-        for k in range(i):
-            v -= M[i, k] * out[k]
-        out[i] = v / M[i, i]
-    for i in range(n - 1, -1, -1):
-        v = out[i]
-        for k in range(i + 1, n):
-            v -= M[k, i] * out[k]
-        out[i] = v / M[i, i]
+    """ddq of the DEM into ``out``; ``tau`` has all n+1 joints; ``work`` from :func:`fd_work`."""
+    _fd_core(q, 0, dq, 0, tau, W, lc, m, I, out, work)
 
 
 class DEMDynamics:
@@ -103,7 +127,7 @@ class DEMDynamics:
         self.m = np.ascontiguousarray(dem.mass, dtype=np.float64)
         self.I = np.ascontiguousarray(dem.inertia, dtype=np.float64)
         self.n_joints = len(self.W)
-        self._work = np.empty((self.n_joints, self.n_joints + 6))
+        self._work = fd_work(self.n_joints)
 
     def forward_dynamics(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """Joint accelerations [rad/s^2] for actuated torques ``tau`` (length n) [N m]."""

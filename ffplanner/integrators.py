@@ -18,7 +18,7 @@ import numba
 import numpy as np
 
 from .dem import DEMParameters
-from .dynamics import fd_kernel
+from .dynamics import WORK_EXTRA_ROWS, _fd_core
 
 __all__ = ["METHODS", "simulate", "step", "BatchPropagator"]
 
@@ -62,51 +62,49 @@ def simulate(dynamics, x0: np.ndarray, tau: np.ndarray, dt: float, steps: int,
 
 @numba.njit(cache=True, nogil=True)
 def _propagate(X0, TAU, W, lc, m, I, dt, steps, method, out):  # pragma: no cover - compiled
+    """Integrate each row b of X0 under TAU[b] (all n+1 joints) into out[b, step, :].
+
+    No views or allocations inside the loops; the RK4 stages are the rows of ``k``.
+    The arithmetic is that of :func:`step` (same order): results are bitwise deterministic.
+    """
     B = X0.shape[0]
     n = W.shape[0]
-    work = np.empty((n, n + 6))
-    x = np.empty(2 * n)
-    xt = np.empty(2 * n)
-    k1 = np.empty(2 * n)
-    k2 = np.empty(2 * n)
-    k3 = np.empty(2 * n)
-    k4 = np.empty(2 * n)
+    n2 = 2 * n
+    work = np.empty((n + WORK_EXTRA_ROWS, n))
+    x = np.empty(n2)
+    xt = np.empty(n2)
+    k = np.empty((4, n2))
     acc = np.empty(n)
+    half = 0.5 * dt
+    sixth = dt / 6.0
     for b in range(B):
         tau = TAU[b]
-        for i in range(2 * n):
+        for i in range(n2):
             x[i] = X0[b, i]
         for st in range(steps):
             if method == 0:
-                fd_kernel(x[:n], x[n:], tau, W, lc, m, I, acc, work)
+                _fd_core(x, 0, x, n, tau, W, lc, m, I, acc, work)
                 for i in range(n):
                     x[i] += dt * x[n + i]
                     x[n + i] += dt * acc[i]
             else:
                 for stage in range(4):
                     if stage == 0:
-                        for i in range(2 * n):
+                        for i in range(n2):
                             xt[i] = x[i]
-                        kk = k1
-                    elif stage == 1:
-                        for i in range(2 * n):
-                            xt[i] = x[i] + 0.5 * dt * k1[i]
-                        kk = k2
-                    elif stage == 2:
-                        for i in range(2 * n):
-                            xt[i] = x[i] + 0.5 * dt * k2[i]
-                        kk = k3
+                    elif stage == 3:
+                        for i in range(n2):
+                            xt[i] = x[i] + dt * k[2, i]
                     else:
-                        for i in range(2 * n):
-                            xt[i] = x[i] + dt * k3[i]
-                        kk = k4
-                    fd_kernel(xt[:n], xt[n:], tau, W, lc, m, I, acc, work)
+                        for i in range(n2):
+                            xt[i] = x[i] + half * k[stage - 1, i]
+                    _fd_core(xt, 0, xt, n, tau, W, lc, m, I, acc, work)
                     for i in range(n):
-                        kk[i] = xt[n + i]
-                        kk[n + i] = acc[i]
-                for i in range(2 * n):
-                    x[i] += (dt / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            for i in range(2 * n):
+                        k[stage, i] = xt[n + i]
+                        k[stage, n + i] = acc[i]
+                for i in range(n2):
+                    x[i] += sixth * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
+            for i in range(n2):
                 out[b, st, i] = x[i]
 
 

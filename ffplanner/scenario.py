@@ -120,6 +120,12 @@ def _vec(value: Any, n: int | None, src: str, fld: str) -> np.ndarray:
 
 def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
     where = f"obstacles[{i}]"
+    label = None
+    if isinstance(spec, dict) and "label" in spec:
+        spec = dict(spec)
+        label = spec.pop("label")
+        if not isinstance(label, str):
+            raise InputError("label must be a string", source=src, field=where)
     if not isinstance(spec, dict) or len(spec) != 1:
         raise InputError("must be {box: {...}} or {polygon: [[x, y], ...]}", source=src,
                          field=where)
@@ -145,7 +151,7 @@ def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
         local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
         rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
         poly = local @ rot.T + c
-        return Obstacle(polygon=poly, label=f"obstacle {i} (box)", spec=dict(spec))
+        return Obstacle(polygon=poly, label=label or f"obstacle {i} (box)", spec=dict(spec))
     if kind == "polygon":
         fld = f"{where} (polygon)"
         if not isinstance(value, list) or not all(isinstance(p, list) and len(p) == 2
@@ -153,12 +159,12 @@ def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
             raise InputError("must be a list of [x, y] points", source=src, field=fld)
         pts = np.array([[_num(v, src, fld) for v in p] for p in value], dtype=float)
         poly = check_convex_ccw(pts, src, fld)
-        return Obstacle(polygon=poly, label=f"obstacle {i} (polygon)", spec=dict(spec))
+        return Obstacle(polygon=poly, label=label or f"obstacle {i} (polygon)", spec=dict(spec))
     raise InputError(f"unknown obstacle kind {kind!r} (box or polygon)", source=src,
                      field=where)
 
 
-_KEYS = {"name", "description", "model", "start", "goal", "obstacles", "planner"}
+_KEYS = {"name", "description", "model", "start", "goal", "obstacles", "planner", "source"}
 
 
 def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | None = None

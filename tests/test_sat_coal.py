@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from ffplanner.collision import (
@@ -68,8 +68,19 @@ def box(w: float, h: float, theta: float = 0.0, center=(0.0, 0.0)) -> np.ndarray
     return p @ rot(theta).T + np.asarray(center, dtype=float)
 
 
+def clean(poly: np.ndarray) -> np.ndarray:
+    """Drop each vertex equal to the next one (cyclically): no zero-length edges.
+
+    A translation can merge vertices that were distinct (say 5e-83 apart) by rounding; the
+    reference helpers below need every edge to have a direction (SAT skips such edges too).
+    """
+    p = np.asarray(poly, dtype=float)
+    return p[np.any(p != np.roll(p, -1, axis=0), axis=1)]
+
+
 def boundary_distance(a: np.ndarray, b: np.ndarray) -> float:
     """Exact minimum distance between the polygon boundaries (vertex-to-segment, both ways)."""
+    a, b = clean(a), clean(b)
     best = math.inf
     for p, q in ((a, b), (b, a)):
         s0 = q
@@ -86,7 +97,10 @@ def signed_distance(a: np.ndarray, b: np.ndarray) -> float:
     """Exact 2-D signed distance: > 0 separation, <= 0 minus the penetration depth.
 
     Penetration depth of convex polygons = min overlap over all edge normals of both.
+    Zero-length edges are dropped first (their normal is NaN and would poison ``ov.min()``,
+    silently discarding every axis of that polygon).
     """
+    a, b = clean(a), clean(b)
     best_overlap = math.inf
     for poly in (a, b):
         e = np.roll(poly, -1, axis=0) - poly
@@ -112,8 +126,15 @@ def point_segment_distance(p, a, b) -> float:
     return float(np.hypot(*(p - (a + t * ab))))
 
 
+SEGMENT_TOUCH_TOL = 1e-10
+"""Endpoint-to-segment gap (m) counted as touching by :func:`segments_intersect`. The brute
+force oracle is only compared where the exact distance is > 1e-9, so any gap up to 1e-10 is
+safely "touching"; a smaller tolerance (1e-13 before) left a hole: a crossing whose endpoint
+lies 1e-12 beyond the other segment (orientations below the robust threshold) was missed."""
+
+
 def segments_intersect(p1, p2, q1, q2) -> bool:
-    """Closed segment intersection: robust strict crossing, else endpoint distance ~ 0."""
+    """Closed segment intersection: robust strict crossing, else endpoint gap <= tolerance."""
 
     def orient(a, b, c):
         return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
@@ -128,11 +149,12 @@ def segments_intersect(p1, p2, q1, q2) -> bool:
         point_segment_distance(q1, p1, p2),
         point_segment_distance(q2, p1, p2),
     )
-    return gap <= 1e-13
+    return gap <= SEGMENT_TOUCH_TOL
 
 
 def brute_force_intersect(a: np.ndarray, b: np.ndarray) -> bool:
     """Polygons (closed) intersect iff a vertex lies in the other or two edges intersect."""
+    a, b = clean(a), clean(b)
     if any(point_in_convex(v, b) for v in a) or any(point_in_convex(v, a) for v in b):
         return True
     for i in range(len(a)):
@@ -314,6 +336,8 @@ def hull_polygons(draw) -> np.ndarray:
     scale = draw(log_scale)
     center = np.array([draw(coord), draw(coord)])
     h = hull(np.array(raw) * scale)
+    if len(h) >= 3:  # drop near-coincident vertices (e.g. 5e-83 apart): not a real edge
+        h = h[np.hypot(*(np.roll(h, -1, axis=0) - h).T) > 1e-9 * scale]
     area = signed_area(h) if len(h) >= 3 else 0.0
     if area <= 1e-4 * scale * scale:  # degenerate draw: fall back to a triangle
         h = np.array([[-1.0, -1.0], [1.0, -1.0], [0.0, 1.0]]) * scale
@@ -366,8 +390,18 @@ def test_random_pairs(a, b):
         assert brute_force_intersect(a, b) == s
 
 
+# Regression: found when the whole suite ran (Hypothesis draws constants from every loaded
+# local module, so the examples depend on which modules are imported). After the shift, b's
+# vertices (5e-83, 0) and (0, 0) round to the same point: a zero-length edge whose NaN normal
+# made the reference ``signed_distance`` drop all of b's axes and report a false overlap.
 @settings(max_examples=2500, **HYP)
 @given(a=any_polygon, b=any_polygon, dx=st.floats(-1.5, 1.5), dy=st.floats(-1.5, 1.5))
+@example(
+    a=np.array([[-1.0, 0.0], [0.0, 0.0], [0.0, 0.5]]),
+    b=np.array([[-1.0, -1.0], [0.0, -1.0], [5.04157542e-83, 0.0], [0.0, 0.0]]),
+    dx=1.0,
+    dy=0.0,
+)
 def test_close_pairs(a, b, dx, dy):
     """b moved next to a (centroids within ~1.5 size units): lots of overlaps and misses."""
     size = max(np.ptp(a, axis=0).max(), np.ptp(b, axis=0).max())

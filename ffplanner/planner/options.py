@@ -27,6 +27,7 @@ class PlannerOptions:
 
     algorithm: str = "birrt"  # "birrt" (Algorithm 2) or "rrt" (Algorithm 1)
     metric: str = "default"  # "default" (weighted state distance) or "paper" (eq. 4-5)
+    sampling: str = "state"  # "state" (random states) or "workspace" (end-effector points)
     integrator: str = "rk4"  # "rk4" or "euler" (the paper's)
     dt: float = 0.005  # s, integration step (also the collision-check resolution)
     steps: int = 20  # integration steps per edge (edge duration = steps * dt)
@@ -46,10 +47,12 @@ class PlannerOptions:
     attitude_weight: float = 1.0  # default metric: weight of the base attitude (chord)
     max_speed: float = 2.0  # rad/s: joint-rate bound (a state constraint)
     bridge_segments: int = 3  # tight connection: constant-torque segments of `steps` each
-    bridge_iterations: int = 12  # Levenberg-Marquardt iterations of the bridge
-    goal_steer_radius: float = 0.05  # m (rad for joint goals): steer onto the goal from here
-    repair_controls: int = 8  # final repair: how many of the last controls it may adjust
-    repair_iterations: int = 15  # Levenberg-Marquardt iterations of the repair
+    bridge_iterations: int = 12  # Jacobian evaluations of the bridge's least squares
+    goal_dive: int = 10  # greedy edges towards the goal after a goal-biased expansion
+    goal_steer_radius: float = 0.03  # m (rad for joint goals): steer onto the goal from here
+    goal_rate_weight: float = 0.002  # s: weight of final joint rates in goal steering
+    repair_controls: int = 10  # final repair: how many of the last controls it may adjust
+    repair_iterations: int = 20  # Jacobian evaluations of the repair's least squares
     progress_interval: float = 1.0  # s between progress callbacks
 
     @classmethod
@@ -95,11 +98,13 @@ class PlannerOptions:
             bad("algorithm", f"must be one of {', '.join(ALGORITHMS)}")
         if self.metric not in METRICS:
             bad("metric", f"unknown metric; one of {', '.join(METRICS)}")
+        if self.sampling not in ("state", "workspace"):
+            bad("sampling", "must be state or workspace")
         if self.integrator not in ("rk4", "euler"):
             bad("integrator", "must be rk4 or euler")
         for fld in ("dt", "delta_torque", "reset_distance", "connect_delta", "sample_speed",
                     "velocity_weight", "attitude_weight", "max_speed", "goal_steer_radius",
-                    "progress_interval"):
+                    "goal_rate_weight", "progress_interval"):
             v = getattr(self, fld)
             if not math.isfinite(v) or v <= 0:
                 bad(fld, "must be finite and > 0")
@@ -107,8 +112,8 @@ class PlannerOptions:
             bad("k", "must be >= 2")
         if not 1 <= self.m < self.k:
             bad("m", "must satisfy 1 <= m < k")
-        for fld in ("steps", "max_nodes", "reset_iterations", "goal_roots", "repair_controls",
-                    "bridge_segments", "bridge_iterations", "repair_iterations"):
+        for fld in ("steps", "max_nodes", "reset_iterations", "goal_roots", "goal_dive",
+                    "repair_controls", "bridge_segments", "bridge_iterations", "repair_iterations"):
             if getattr(self, fld) < 1:
                 bad(fld, "must be >= 1")
         for fld in ("goal_bias", "connect_bias", "cvf_exhausted_share"):

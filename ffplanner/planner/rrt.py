@@ -68,6 +68,15 @@ def collision_report(world: SATWorld, q: np.ndarray) -> str:
     return "valid"
 
 
+class PointTarget:
+    """An end-effector point [m, inertial frame] to aim at (end-effector distance)."""
+
+    __slots__ = ("point",)
+
+    def __init__(self, point: np.ndarray):
+        self.point = np.asarray(point, dtype=float)
+
+
 class KinodynamicRRT:
     """One planning problem: the scenario, the options and a seeded random generator."""
 
@@ -124,11 +133,12 @@ class KinodynamicRRT:
         feat_dim = self.metric.features(np.zeros(2 * self.n1), np.zeros(self.n)).shape[-1]
         return Tree(2 * self.n1, self.n, self.n_inputs, feat_dim, direction)
 
-    def add_node(self, tree: Tree, state: np.ndarray, tau: np.ndarray, parent: int) -> int:
+    def add_node(self, tree: Tree, state: np.ndarray, tau: np.ndarray, parent: int,
+                 steps: int | None = None) -> int:
         feat = self.metric.features(state, tau)
         ee = end_effector(self.dem, state[: self.n1])
         self.stats["nodes"] += 1
-        return tree.add(state, tau, parent, feat, ee)
+        return tree.add(state, tau, parent, feat, ee, self.opts.steps if steps is None else steps)
 
     def sample_state(self) -> np.ndarray:
         """Random Sampler: a valid random configuration with random rates."""
@@ -144,21 +154,37 @@ class KinodynamicRRT:
             tau = self.rng.uniform(-self.limits, self.limits)
         return self.metric.features(state, tau)
 
-    def nearest(self, tree: Tree, target: np.ndarray, use_cvf: bool = True) -> int:
-        """Closest Neighbor: argmin rho over alive nodes, each rejected with prob. CVF."""
+    def _rho(self, tree: Tree, target) -> np.ndarray:
+        """rho from every node to ``target`` (features, or a :class:`PointTarget`)."""
         N = tree.size
-        d = self.metric.distance(tree.feats[:N], target)
+        if isinstance(target, PointTarget):
+            return np.hypot(*(tree.ee[:N] - target.point).T)
+        return self.metric.distance(tree.feats[:N], target)
+
+    def nearest(self, tree: Tree, target: np.ndarray | None, use_cvf: bool = True) -> int:
+        """Closest Neighbor: argmin rho over alive nodes, each rejected with prob. CVF.
+
+        ``target`` None aims at the end-effector goal point (end-effector distance)."""
+        N = tree.size
+        d = self._rho(tree, target)
         if use_cvf:
             reject = self.rng.random(N) < tree.cvf[:N]
             d = np.where(reject | ~tree.alive[:N], np.inf, d)
         i = int(np.argmin(d))
         return -1 if not np.isfinite(d[i]) else i
 
-    def extend(self, tree: Tree, target: np.ndarray) -> int:
-        """Create_State: expand the nearest node towards ``target``; new index or -1."""
+    def extend(self, tree: Tree, target: np.ndarray | None) -> int:
+        """Create_State: expand the nearest node towards ``target``; new index or -1.
+
+        ``target`` None means the end-effector goal region (forward tree, goal bias)."""
         i = self.nearest(tree, target)
         if i < 0:
             return -1
+        return self.expand_node(tree, i, target)
+
+    def expand_node(self, tree: Tree, i: int, target: np.ndarray | None) -> int:
+        """Input Sampler, Model Integration, Collision Detection, Update Info, Select Best
+        Set and Add to Tree for node ``i``; returns the new node or -1."""
         opts = self.opts
         cols = sample_input_sets(self.rng, self.n, opts.k, opts.m)
         idx = input_indices(cols, opts.k)
@@ -190,11 +216,38 @@ class KinodynamicRRT:
             tree.alive[i] = False
         if not ok.any():
             return -1
+        if tree.direction > 0:
+            # a forward edge that passes through the goal region ends there
+            hit = self._goal_hits(traj[ok])
+            if hit is not None:
+                b, step = hit
+                return self.add_node(tree, traj[ok][b, step], taus[ok][b], i, steps=step + 1)
         # Select Best Set, Add to Tree
         ends = traj[ok, -1]
-        feats = self.metric.features(ends, taus[ok])
-        b = int(np.argmin(self.metric.distance(feats, target)))
+        if isinstance(target, PointTarget):
+            ee = end_effector(self.dem, ends[:, : self.n1])
+            b = int(np.argmin(np.hypot(*(ee - target.point).T)))
+        else:
+            feats = self.metric.features(ends, taus[ok])
+            b = int(np.argmin(self.metric.distance(feats, target)))
         return self.add_node(tree, ends[b], taus[ok][b], i)
+
+    def _goal_hits(self, traj: np.ndarray) -> tuple[int, int] | None:
+        """First (candidate, step) of forward trajectories (B, S, 2(n+1)) inside the goal."""
+        g = self.scenario.goal
+        n1 = self.n1
+        if g.end_effector is not None:
+            ee = end_effector(self.dem, traj[..., :n1])
+            inside = np.hypot(*np.moveaxis(ee - g.end_effector, -1, 0)) <= 0.9 * g.tolerance
+        else:
+            d = traj[..., :n1] - g.q
+            d[..., 0] = (d[..., 0] + math.pi) % (2 * math.pi) - math.pi
+            inside = np.abs(d).max(axis=-1) <= 0.9 * g.q_tolerance
+        if not inside.any():
+            return None
+        first = np.where(inside.any(axis=1), inside.argmax(axis=1), inside.shape[1])
+        b = int(np.argmin(first))
+        return b, int(first[b])
 
     # ------------------------------------------------------------------ connection
     def bridge(self, x_from: np.ndarray, x_to: np.ndarray, tau0: np.ndarray
@@ -205,7 +258,7 @@ class KinodynamicRRT:
         The base attitude is left free: the DEM dynamics do not depend on it (a rotation
         of the whole arm about the CoM is a symmetry), so an attitude offset only rotates
         the rest of the motion, which the final repair corrects.  The passive rate follows
-        from the conserved angular momentum.  Levenberg-Marquardt on the segment torques,
+        from the conserved angular momentum.  Bounded least squares on the segment torques,
         the Jacobian by forward differences in one batched integration per segment.
         """
         opts = self.opts
@@ -220,8 +273,7 @@ class KinodynamicRRT:
                 X = self.prop.propagate(X, U[:, k * n:(k + 1) * n], opts.steps)[:, -1]
             return X[:, idx] - x_to[idx]
 
-        u, r = _levenberg_marquardt(shoot, u, lim, opts.bridge_iterations,
-                                    lambda r: float(np.abs(r).max()) <= 1e-9)
+        u, r = _least_squares(shoot, u, lim, opts.bridge_iterations)
         if np.abs(r).max() > 1e-7:
             return None
         return [Control(tau=u[k * n:(k + 1) * n].copy(), steps=opts.steps) for k in range(S)]
@@ -231,18 +283,20 @@ class KinodynamicRRT:
         """Local steering onto the goal region from state ``x0``.
 
         Adjusts the torques ``taus`` (R, n) of R constant-torque segments (``steps`` each)
-        by Levenberg-Marquardt so that the end-effector lands on the goal point (joint
-        goals: on the goal angles), with a small weight on the final rates so the arm
-        arrives nearly at rest.  Torques stay within limits.  Returns the controls, or None
+        by bounded least squares (scipy's trust-region reflective, with the forward-difference
+        Jacobian integrated in one batched call) so that the end-effector lands on the goal
+        point (joint goals: on the goal angles), with a small weight ``goal_rate_weight`` [s]
+        on the final rates so that, of the torques that reach the goal, slower arrivals win.
+        Torques stay within limits.  Returns the controls, or None
         if the goal residual does not drop below a tenth of the goal tolerance.  Collisions
         are checked by the caller's forward re-simulation.
         """
         n, n1 = self.n, self.n1
         g = self.scenario.goal
+        base = np.asarray(taus, dtype=float)
         R = len(steps)
         lim = np.tile(self.limits, R)
-        u = np.clip(np.asarray(taus, dtype=float).ravel(), -lim, lim)
-        w_rate = 0.05
+        w_rate = self.opts.goal_rate_weight
         tol = (g.tolerance if g.end_effector is not None else g.q_tolerance) * 0.1
         m = 2 if g.end_effector is not None else n1
 
@@ -257,13 +311,10 @@ class KinodynamicRRT:
                 err[:, 0] = (err[:, 0] + math.pi) % (2 * math.pi) - math.pi
             return np.hstack([err, w_rate * X[:, n1:]])
 
-        def goal_part(r: np.ndarray) -> float:
-            return float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
-
-        u, r = _levenberg_marquardt(
-            shoot, u, lim, self.opts.repair_iterations,
-            lambda r: goal_part(r) <= tol and float(np.abs(r[m:]).max()) <= w_rate * 0.05)
-        if goal_part(r) > tol:
+        u, r = _least_squares(shoot, np.clip(base.ravel(), -lim, lim), lim,
+                              self.opts.repair_iterations)
+        err = float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
+        if err > tol:
             return None
         return [Control(tau=u[k * n:(k + 1) * n].copy(), steps=steps[k]) for k in range(R)]
 
@@ -282,26 +333,24 @@ class KinodynamicRRT:
         return None if steered is None else controls[:first] + steered
 
     def try_goal(self, fwd: Tree, i: int):
-        """Goal steering from a forward node whose end-effector is near the goal."""
+        """Goal steering for a forward node whose end-effector passes near the goal:
+        repair the last controls of its path so that the path ends in the goal."""
         self.stats["goal_steer_attempts"] += 1
-        S = self.opts.bridge_segments
-        steered = self.steer_to_goal(fwd.states[i], np.tile(fwd.taus[i], (S, 1)),
-                                     [self.opts.steps] * S)
+        steered = self.repair(self.forward_controls(fwd, i), 0)
         if steered is None:
             return None
-        controls = self.forward_controls(fwd, i) + steered
-        sim = self.verify(controls)
-        return None if sim is None else (controls, sim)
+        sim = self.verify(steered)
+        return None if sim is None else (steered, sim)
 
     def forward_controls(self, tree: Tree, i: int) -> list[Control]:
         """Controls from the forward tree's root to node i."""
         path = tree.path_to_root(i)[::-1]
-        return [Control(tau=tree.taus[j].copy(), steps=self.opts.steps) for j in path[1:]]
+        return [Control(tau=tree.taus[j].copy(), steps=int(tree.steps[j])) for j in path[1:]]
 
     def backward_controls(self, tree: Tree, j: int) -> list[Control]:
         """Controls from the backward tree's node j forward in time to its root."""
         path = tree.path_to_root(j)
-        return [Control(tau=tree.taus[k].copy(), steps=self.opts.steps) for k in path[:-1]]
+        return [Control(tau=tree.taus[k].copy(), steps=int(tree.steps[k])) for k in path[:-1]]
 
     def build_controls(self, fwd: Tree, i: int, bwd: Tree | None, j: int) -> list[Control]:
         """Build Path: the forward half then the backward half, in forward time."""
@@ -339,6 +388,49 @@ class KinodynamicRRT:
         return sim if (sim.valid and sim.reached) else None
 
     # ------------------------------------------------------------------ search
+    def on_new_node(self, tree: Tree, k: int, fwd: Tree, bwd: Tree | None):
+        """Goal check, goal steering and Check Connection for a new node; a plan or None."""
+        opts = self.opts
+        if tree is fwd:
+            err = goal_error(self.scenario, fwd.states[k])
+            if err <= self.goal_tol:
+                controls = self.forward_controls(fwd, k)
+                sim = self.verify(controls)
+                if sim is not None:
+                    return controls, sim
+            if err < self.best_goal and err <= opts.goal_steer_radius:
+                found = self.try_goal(fwd, k)
+                if found is not None:
+                    return found
+            self.best_goal = min(self.best_goal, err)
+        if bwd is None:
+            return None
+        other = bwd if tree is fwd else fwd
+        j = self.nearest(other, tree.feats[k], use_cvf=False)
+        gap = float(np.hypot(*(other.ee[j] - tree.ee[k])))
+        self.best_gap = min(self.best_gap, gap)
+        rho = float(self.metric.distance(other.feats[j:j + 1], tree.feats[k])[0])
+        if rho < opts.connect_delta:
+            a, b = (k, j) if tree is fwd else (j, k)
+            return self.try_connect(fwd, a, bwd, b)
+        return None
+
+    def dive(self, fwd: Tree, k: int, bwd: Tree | None):
+        """Greedy descent to the goal: keep expanding the newest node while its
+        end-effector gets closer to the goal (up to ``goal_dive`` edges)."""
+        for _ in range(self.opts.goal_dive):
+            before = goal_error(self.scenario, fwd.states[k])
+            k2 = self.expand_node(fwd, k, self.goal_target)
+            if k2 < 0:
+                return None
+            found = self.on_new_node(fwd, k2, fwd, bwd)
+            if found is not None:
+                return found
+            if goal_error(self.scenario, fwd.states[k2]) >= before:
+                return None
+            k = k2
+        return None
+
     def solve(self, progress: Callable[[dict], None] | None = None) -> PlanResult:
         """Run the search until a verified plan is found or the node budget is spent."""
         opts = self.opts
@@ -348,9 +440,11 @@ class KinodynamicRRT:
         start = self.scenario.start_state
         zeros = np.zeros(self.n)
         bi = opts.algorithm == "birrt"
+        ee_goal = self.scenario.goal.end_effector is not None
+        self.goal_target = PointTarget(self.scenario.goal.end_effector) if ee_goal else None
         last_report = t0
         fwd = bwd = None
-        found: tuple[list[Control], object] | None = None
+        found = None
         while found is None and self.stats["nodes"] < opts.max_nodes:
             fwd = self.new_tree(+1)
             self.add_node(fwd, start, zeros, -1)
@@ -359,61 +453,47 @@ class KinodynamicRRT:
                 bwd = self.new_tree(-1)
                 for gs in goals:
                     self.add_node(bwd, gs, zeros, -1)
-            best_gap = math.inf
+            self.best_gap = math.inf
+            self.best_goal = math.inf
             it = 0
             while found is None and self.stats["nodes"] < opts.max_nodes:
                 it += 1
                 self.stats["iterations"] += 1
                 u = self.rng.random()
-                newest = (fwd.size - 1, bwd.size - 1 if bwd is not None else -1)
-                if u < opts.goal_bias:
+                goal_aim = u < opts.goal_bias
+                if goal_aim:
                     g = goals[self.rng.integers(len(goals))]
-                    targets = (self.target_features(g, zeros), self.target_features(start, zeros))
+                    aim = (self.goal_target if ee_goal and opts.metric == "default"
+                           else self.target_features(g, zeros))
+                    targets = (aim, self.target_features(start, zeros))
                 elif bi and u < opts.goal_bias + opts.connect_bias:
-                    targets = (bwd.feats[newest[1]], fwd.feats[newest[0]])
-                else:
-                    x = self.sample_state()
-                    f = self.target_features(x)
+                    targets = (bwd.feats[bwd.size - 1], fwd.feats[fwd.size - 1])
+                elif opts.sampling == "workspace":
+                    r = self.dem.reach * math.sqrt(self.rng.random())
+                    a = self.rng.uniform(-math.pi, math.pi)
+                    f = PointTarget(np.array([r * math.cos(a), r * math.sin(a)]))
                     targets = (f, f)
-                trees = (fwd, bwd) if bi else (fwd,)
-                for t_idx, tree in enumerate(trees):
-                    k = self.extend(tree, targets[t_idx])
+                else:
+                    f = self.target_features(self.sample_state())
+                    targets = (f, f)
+                for tree, target in zip((fwd, bwd) if bi else (fwd,), targets):
+                    k = self.extend(tree, target)
                     if k < 0:
                         continue
-                    if tree is fwd:
-                        err = goal_error(self.scenario, fwd.states[k])
-                        if err <= self.goal_tol:
-                            controls = self.forward_controls(fwd, k)
-                            sim = self.verify(controls)
-                            if sim is not None:
-                                found = (controls, sim)
-                                break
-                        if err <= opts.goal_steer_radius:
-                            found = self.try_goal(fwd, k)
-                            if found is not None:
-                                break
-                    if not bi:
-                        best_gap = min(best_gap, goal_error(self.scenario, fwd.states[k]))
-                        continue
-                    other = bwd if tree is fwd else fwd
-                    j = self.nearest(other, tree.feats[k], use_cvf=False)
-                    gap = float(np.hypot(*(other.ee[j] - tree.ee[k])))
-                    best_gap = min(best_gap, gap)
-                    rho = float(self.metric.distance(other.feats[j:j + 1], tree.feats[k])[0])
-                    if rho < opts.connect_delta:
-                        a, b = (k, j) if tree is fwd else (j, k)
-                        joined = self.try_connect(fwd, a, bwd, b)
-                        if joined is not None:
-                            found = joined
-                            break
+                    found = self.on_new_node(tree, k, fwd, bwd)
+                    if found is None and tree is fwd and target is self.goal_target:
+                        found = self.dive(fwd, k, bwd)
+                    if found is not None:
+                        break
                 now = time.perf_counter()
                 if progress is not None and now - last_report >= opts.progress_interval:
                     last_report = now
-                    progress({**self.stats, "best_gap_m": best_gap, "elapsed_s": now - t0})
+                    progress({**self.stats, "best_gap_m": self.best_gap,
+                              "best_goal_m": self.best_goal, "elapsed_s": now - t0})
                 if (found is None and it == opts.reset_iterations
-                        and best_gap > opts.reset_distance):
+                        and min(self.best_gap, self.best_goal) > opts.reset_distance):
                     self.stats["restarts"] += 1
-                    log.debug("reset after %d iterations (gap %.3f m)", it, best_gap)
+                    log.debug("reset after %d iterations (gap %.3f m)", it, self.best_gap)
                     break
         self.stats["tree_nodes"] = [int(fwd.size), int(bwd.size) if bwd is not None else 0]
         elapsed = time.perf_counter() - t0
@@ -433,35 +513,28 @@ class KinodynamicRRT:
                           message="solved", **common)
 
 
-def _levenberg_marquardt(residual: Callable[[np.ndarray], np.ndarray], u: np.ndarray,
-                         lim: np.ndarray, iterations: int, done: Callable[[np.ndarray], bool],
-                         h: float = 1e-7) -> tuple[np.ndarray, np.ndarray]:
-    """Box-constrained (clipped) Levenberg-Marquardt; ``residual`` maps rows of U to rows of r.
+def _least_squares(residual: Callable[[np.ndarray], np.ndarray], u0: np.ndarray,
+                   lim: np.ndarray, max_jac: int, h: float = 1e-7
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Bounded least squares, |u| <= lim, with scipy's trust-region reflective method.
 
-    The forward-difference Jacobian is evaluated in one batched call (rows u + h e_i).
+    ``residual`` maps rows of U (B, P) to rows of r (B, M); the forward-difference
+    Jacobian is one batched call with the rows u + h e_i.
     """
-    P = len(u)
-    lam = 1e-3
-    r = residual(u[None])[0]
-    cost = float(r @ r)
-    for _ in range(iterations):
-        if done(r):
-            break
-        R = residual(np.vstack([u, u + h * np.eye(P)]))
-        J = (R[1:] - R[0]).T / h
-        g, H = J.T @ r, J.T @ J
-        improved = False
-        for _ in range(6):
-            du = -np.linalg.solve(H + lam * (np.diag(np.diag(H)) + 1e-9 * np.eye(P)), g)
-            u_new = np.clip(u + du, -lim, lim)
-            r_new = residual(u_new[None])[0]
-            c_new = float(r_new @ r_new)
-            if c_new < cost:
-                u, r, cost = u_new, r_new, c_new
-                lam = max(lam / 10, 1e-12)
-                improved = True
-                break
-            lam *= 10
-        if not improved:
-            break
-    return u, r
+    from scipy.optimize import least_squares
+
+    P = len(u0)
+    eye = h * np.eye(P)
+
+    def fun(u: np.ndarray) -> np.ndarray:
+        return residual(u[None])[0]
+
+    def jac(u: np.ndarray) -> np.ndarray:
+        step = np.where(u + h > lim, -eye, eye)  # stay inside the bounds
+        R = residual(np.vstack([u, u + step]))
+        return (R[1:] - R[0]).T / np.diag(step)
+
+    u0 = np.clip(u0, -lim * (1 - 1e-9), lim * (1 - 1e-9))
+    sol = least_squares(fun, u0, jac=jac, bounds=(-lim, lim), method="trf", x_scale="jac",
+                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=max_jac * 2)
+    return sol.x, sol.fun

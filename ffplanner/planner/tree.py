@@ -30,18 +30,19 @@ class Tree:
         self.feats = np.empty((capacity, n_feat))
         self.ee = np.empty((capacity, 2))
         self.depth = np.empty(capacity, dtype=np.int64)
+        self.steps = np.empty(capacity, dtype=np.int64)
 
     def _grow(self) -> None:
         for name in ("states", "taus", "parent", "cvf", "tried", "n_failed", "alive", "feats",
-                     "ee", "depth"):
+                     "ee", "depth", "steps"):
             arr = getattr(self, name)
             new = np.empty((2 * arr.shape[0],) + arr.shape[1:], dtype=arr.dtype)
             new[: self.size] = arr[: self.size]
             setattr(self, name, new)
 
     def add(self, state: np.ndarray, tau: np.ndarray, parent: int, feat: np.ndarray,
-            ee: np.ndarray) -> int:
-        """Append a node; returns its index."""
+            ee: np.ndarray, steps: int) -> int:
+        """Append a node reached by ``tau`` held ``steps`` steps; returns its index."""
         if self.size == self.states.shape[0]:
             self._grow()
         i = self.size
@@ -55,6 +56,7 @@ class Tree:
         self.feats[i] = feat
         self.ee[i] = ee
         self.depth[i] = 0 if parent < 0 else self.depth[parent] + 1
+        self.steps[i] = steps
         self.size += 1
         return i
 
