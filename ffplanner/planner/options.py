@@ -27,14 +27,14 @@ class PlannerOptions:
 
     algorithm: str = "birrt"  # "birrt" (Algorithm 2) or "rrt" (Algorithm 1)
     metric: str = "default"  # "default" (weighted state distance) or "paper" (eq. 4-5)
-    sampling: str = "state"  # "state" (random states) or "workspace" (end-effector points)
+    sampling: str = "workspace"  # "state" (random states) or "workspace" (end-effector points)
     integrator: str = "rk4"  # "rk4" or "euler" (the paper's)
     dt: float = 0.005  # s, integration step (also the collision-check resolution)
-    steps: int = 20  # integration steps per edge (edge duration = steps * dt)
+    steps: int = 30  # integration steps per edge (edge duration = steps * dt)
     k: int = 5  # discrete torques per joint (Table 1 columns)
     m: int = 3  # torques sampled per joint per expansion (m < k)
     delta_torque: float = 0.3  # Delta_i as a fraction of each joint's torque limit
-    goal_bias: float = 0.05  # p: probability of aiming at the other end
+    goal_bias: float = 0.15  # p: probability of aiming at the other end
     connect_bias: float = 0.2  # probability of aiming at the other tree's newest node
     max_nodes: int = 25000  # node budget, both trees and restarts included
     reset_iterations: int = 1000  # Reset block: iterations before judging an attempt
@@ -49,9 +49,9 @@ class PlannerOptions:
     bridge_segments: int = 3  # tight connection: constant-torque segments of `steps` each
     bridge_iterations: int = 12  # Jacobian evaluations of the bridge's least squares
     goal_dive: int = 10  # greedy edges towards the goal after a goal-biased expansion
-    goal_steer_radius: float = 0.03  # m (rad for joint goals): steer onto the goal from here
+    goal_steer_radius: float = 0.05  # m (rad for joint goals): steer onto the goal from here
     goal_rate_weight: float = 0.002  # s: weight of final joint rates in goal steering
-    repair_controls: int = 10  # final repair: how many of the last controls it may adjust
+    repair_controls: int = 20  # final repair: how many of the last controls it may adjust
     repair_iterations: int = 20  # Jacobian evaluations of the repair's least squares
     progress_interval: float = 1.0  # s between progress callbacks
 

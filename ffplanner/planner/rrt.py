@@ -288,7 +288,7 @@ class KinodynamicRRT:
         point (joint goals: on the goal angles), with a small weight ``goal_rate_weight`` [s]
         on the final rates so that, of the torques that reach the goal, slower arrivals win.
         Torques stay within limits.  Returns the controls, or None
-        if the goal residual does not drop below a tenth of the goal tolerance.  Collisions
+        if the goal residual does not drop below half the goal tolerance.  Collisions
         are checked by the caller's forward re-simulation.
         """
         n, n1 = self.n, self.n1
@@ -297,7 +297,7 @@ class KinodynamicRRT:
         R = len(steps)
         lim = np.tile(self.limits, R)
         w_rate = self.opts.goal_rate_weight
-        tol = (g.tolerance if g.end_effector is not None else g.q_tolerance) * 0.1
+        tol = (g.tolerance if g.end_effector is not None else g.q_tolerance) * 0.5
         m = 2 if g.end_effector is not None else n1
 
         def shoot(U: np.ndarray) -> np.ndarray:
