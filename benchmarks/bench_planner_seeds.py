@@ -21,7 +21,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_propagation import machine_line  # noqa: E402
 
 log = logging.getLogger("bench_planner_seeds")
-BEGIN, END = "<!-- bench:planner-seeds -->", "<!-- /bench:planner-seeds -->"
+
+
+def markers(tag: str) -> tuple[str, str]:
+    name = "planner-seeds" + (f"-{tag}" if tag else "")
+    return f"<!-- bench:{name} -->", f"<!-- /bench:{name} -->"
 
 
 def one(args: tuple[str | None, int, dict]) -> dict:
@@ -36,8 +40,12 @@ def one(args: tuple[str | None, int, dict]) -> dict:
             "clearance_m": r.checks.get("min_clearance_m")}
 
 
-def section(rows: list[dict], command: str, scenario: str) -> str:
-    lines = [BEGIN, f"## Planner: {len(rows)} seeds on `{scenario}`", "",
+def section(rows: list[dict], command: str, scenario: str, options: dict, tag: str) -> str:
+    BEGIN, END = markers(tag)
+    title = f"## Planner: {len(rows)} seeds on `{scenario}`"
+    if options:
+        title += " with " + ", ".join(f"`{k}={v}`" for k, v in options.items())
+    lines = [BEGIN, title, "",
              f"Command: `{command}`  ", f"Machine: {machine_line()}", "",
              "| seed | status | nodes | iterations | restarts | time [s] | controls | "
              "motion [s] | goal error [mm] | clearance [mm] |",
@@ -65,25 +73,32 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", type=int, default=20)
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--write", type=Path)
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="planner option (repeatable)")
+    p.add_argument("--tag", default="", help="section name suffix in BENCHMARKS.md")
     args = p.parse_args(argv)
+    import yaml
+
+    options = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)}
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    jobs = [(args.scenario, s, {}) for s in range(args.seeds)]
+    jobs = [(args.scenario, s, options) for s in range(args.seeds)]
     with ProcessPoolExecutor(args.workers) as ex:
         rows = list(ex.map(one, jobs))
     cmd = "python benchmarks/bench_planner_seeds.py " + " ".join(argv or sys.argv[1:])
-    text = section(rows, cmd, args.scenario or "paper_task")
+    text = section(rows, cmd, args.scenario or "paper_task", options, args.tag)
+    BEGIN, END = markers(args.tag)
     print(text)
     if args.write:
-        from bench_propagation import replace_section
-
         old = args.write.read_text() if args.write.exists() else None
         import re
 
         pattern = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END), re.DOTALL)
         if old and pattern.search(old):
             new = pattern.sub(lambda _m: text, old, count=1)
+        elif old is None:
+            new = "# Benchmarks\n\n" + text
         else:
-            new = replace_section(old, "") if old is None else old.rstrip("\n") + "\n\n" + text
+            new = old.rstrip("\n") + "\n\n" + text
         args.write.write_text(new.rstrip("\n") + "\n")
     return 0
 

@@ -30,7 +30,11 @@ def _cmd_dem(args: argparse.Namespace) -> int:
 
     model = load_model(args.model)
     print(f"DEM of {model.name} (eq. 1; m'_1 is arbitrary, shown as the base mass)")
-    print(format_dem_table(compute_dem(model), decimals=args.decimals))
+    dem = compute_dem(model)
+    print(format_dem_table(dem, decimals=args.decimals))
+    if model.name == "uarm-e":
+        print(f"note: eq. (1) gives W_3 = {dem.W[2]:.5f} m and l_c3 = {dem.lc[2]:.5f} m exactly; "
+              "the paper's Table 3 prints them rounded up as 0.201 and 0.089")
     return 0
 
 

@@ -157,7 +157,8 @@ _BODY_KEYS_LINK = _BODY_KEYS_BASE | {"joint_limits", "torque_limit"}
 _MODEL_KEYS = {"name", "bodies", "description"}
 
 
-def _number(value: Any, where: str, fname: str) -> float:
+def finite_number(value: Any, where: str, fname: str) -> float:
+    """``value`` as a finite float, else an :class:`InputError` naming ``where`` and ``fname``."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InputError(f"must be a number (got {value!r})", source=where, field=fname)
     x = float(value)
@@ -171,7 +172,7 @@ def _point_list(value: Any, where: str, fname: str) -> np.ndarray:
         isinstance(p, list) and len(p) == 2 for p in value
     ):
         raise InputError("must be a list of [x, y] points", source=where, field=fname)
-    pts = np.array([[_number(c, where, fname) for c in p] for p in value], dtype=float)
+    pts = np.array([[finite_number(c, where, fname) for c in p] for p in value], dtype=float)
     return pts
 
 
@@ -227,16 +228,16 @@ def _shape(spec: Any, where: str, body_length: float, is_base: bool) -> np.ndarr
             value = value["size"]
         if not isinstance(value, list) or len(value) != 2:
             raise InputError("must be [sx, sy]", source=where, field="shape.box")
-        sx, sy = (_number(v, where, "shape.box") for v in value)
+        sx, sy = (finite_number(v, where, "shape.box") for v in value)
         if not isinstance(center, list) or len(center) != 2:
             raise InputError("center must be [x, y]", source=where, field="shape.box.center")
-        cx, cy = (_number(v, where, "shape.box.center") for v in center)
+        cx, cy = (finite_number(v, where, "shape.box.center") for v in center)
         if sx <= 0 or sy <= 0:
             raise InputError(f"sizes must be > 0 (got [{sx}, {sy}])", source=where,
                              field="shape.box")
         return _rect(cx - sx / 2, cx + sx / 2, cy - sy / 2, cy + sy / 2)
     if kind == "width":
-        w = _number(value, where, "shape.width")
+        w = finite_number(value, where, "shape.width")
         if w <= 0:
             raise InputError(f"must be > 0 (got {w})", source=where, field="shape.width")
         if is_base:
@@ -268,10 +269,10 @@ def _body(spec: Any, index: int, source: str) -> Body:
     missing = sorted(required - set(spec) - {"name"})
     if missing:
         raise InputError("missing", source=where, field=missing[0])
-    mass = _number(spec["mass"], where, "mass")
-    inertia = _number(spec["inertia"], where, "inertia")
-    L = _number(spec["L"], where, "L")
-    R = _number(spec["R"], where, "R")
+    mass = finite_number(spec["mass"], where, "mass")
+    inertia = finite_number(spec["inertia"], where, "inertia")
+    L = finite_number(spec["L"], where, "L")
+    R = finite_number(spec["R"], where, "R")
     if mass <= 0:
         raise InputError(f"must be > 0 (got {mass})", source=where, field="mass")
     if inertia <= 0:
@@ -292,12 +293,12 @@ def _body(spec: Any, index: int, source: str) -> Body:
         jl = spec["joint_limits"]
         if not isinstance(jl, list) or len(jl) != 2:
             raise InputError("must be [lower, upper] in rad", source=where, field="joint_limits")
-        lo, hi = (_number(v, where, "joint_limits") for v in jl)
+        lo, hi = (finite_number(v, where, "joint_limits") for v in jl)
         if not lo < hi:
             raise InputError(f"lower must be < upper (got [{lo}, {hi}])", source=where,
                              field="joint_limits")
         limits = (lo, hi)
-        tmax = _number(spec["torque_limit"], where, "torque_limit")
+        tmax = finite_number(spec["torque_limit"], where, "torque_limit")
         if tmax <= 0:
             raise InputError(f"must be > 0 (got {tmax})", source=where, field="torque_limit")
     return Body(name=name, mass=mass, inertia=inertia, L=L, R=R, shape=shape,

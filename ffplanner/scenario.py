@@ -19,6 +19,7 @@ from .model import (
     ArmModel,
     builtin_model_path,
     check_convex_ccw,
+    finite_number,
     load_model,
     model_from_dict,
     models_dir,
@@ -102,13 +103,7 @@ class Scenario:
         }
 
 
-def _num(value: Any, src: str, fld: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"must be a number (got {value!r})", source=src, field=fld)
-    x = float(value)
-    if not math.isfinite(x):
-        raise InputError(f"must be finite (got {value!r})", source=src, field=fld)
-    return x
+_num = finite_number
 
 
 def _vec(value: Any, n: int | None, src: str, fld: str) -> np.ndarray:

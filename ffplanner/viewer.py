@@ -62,6 +62,7 @@ import zmq
 
 from .errors import InputError
 from .kinematics import dem_joint_positions, end_effector, sm_body_frames
+from .model import finite_number
 from .planner.result import PLAN_FORMAT, PlanResult, load_plan_json
 from .scenario import Scenario, scenario_from_dict
 
@@ -166,13 +167,7 @@ class PlanView:
         return self.scenario.dem
 
 
-def _num(value: Any, src: str, fld: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"must be a number (got {value!r})", source=src, field=fld)
-    x = float(value)
-    if not math.isfinite(x):
-        raise InputError(f"must be finite (got {value!r})", source=src, field=fld)
-    return x
+_num = finite_number
 
 
 def _vec(value: Any, n: int, src: str, fld: str) -> np.ndarray:

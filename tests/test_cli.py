@@ -131,6 +131,9 @@ BAD_PLANS = {
     "not a plan": json.dumps({"format": "something/else", "status": "solved"}),
     "a JSON list": "[1, 2, 3]",
     "plan without controls": json.dumps({"format": PLAN_FORMAT, "status": "solved"}),
+    "plan with an empty scenario": json.dumps({
+        "format": PLAN_FORMAT, "status": "solved", "scenario": {}, "integrator": "rk4",
+        "dt": 0.005, "start_state": [0.0] * 6, "controls": []}),
 }
 
 

@@ -58,11 +58,18 @@ def rooted_tree(p: KinodynamicRRT, state: np.ndarray, direction: int = +1) -> Tr
 
 
 def grow_chain(p: KinodynamicRRT, tree: Tree, length: int) -> list[int]:
-    """Expand the newest node ``length`` times towards random samples (a hand-grown path)."""
+    """Expand the newest node ``length`` times (a hand-grown path), each time towards a
+    nearby configuration at rest (far random targets soon break the joint-rate bound)."""
     nodes = [tree.size - 1]
     while len(nodes) <= length:
-        k = p.expand_node(tree, nodes[-1], p.target_features(p.sample_state()))
-        assert k >= 0, "an expansion in free space near the start or goal should succeed"
+        for _ in range(5):
+            x = tree.states[nodes[-1]].copy()
+            x[: p.n1] += p.rng.uniform(-0.3, 0.3, p.n1)
+            x[p.n1:] = 0.0
+            k = p.expand_node(tree, nodes[-1], p.target_features(x, np.zeros(p.n)))
+            if k >= 0:
+                break
+        assert k >= 0, "expansions in free space near the start or the goal should succeed"
         nodes.append(k)
     return nodes
 
@@ -185,8 +192,8 @@ def test_expand_node_marks_tried_sets_and_never_retries_until_exhausted(paper):
     tree = rooted_tree(p, paper.start_state)
     target = p.target_features(p.sample_state())
     # at rest with tau = 0 the Table 1 columns are distinct (no clipping): torques <-> columns
-    assert len(np.unique(input_table(tree.taus[0], p.delta, p.limits, p.opts.k))) == \
-        p.n * p.opts.k
+    table = input_table(tree.taus[0], p.delta, p.limits, p.opts.k)
+    assert all(len(np.unique(row)) == p.opts.k for row in table)
     tried: set[int] = set()
     expansions = 0
     while not np.all(tree.tried[0]):
@@ -207,7 +214,7 @@ def test_expand_node_marks_tried_sets_and_never_retries_until_exhausted(paper):
         # Select Best Set / Add to Tree: the new node is the valid candidate closest to
         # the target, a child of node 0 reached by one of the integrated torques
         assert k == size and tree.parent[k] == 0 and tree.steps[k] == p.opts.steps
-        ends = p.prop.propagate(tree.states[0], taus, p.opts.steps)[:, -1]
+        ends = rec.prop.propagate(tree.states[0], taus, p.opts.steps)[:, -1]
         d = p.metric.distance(p.metric.features(ends, taus), target)
         b = int(np.argmin(d))
         np.testing.assert_array_equal(tree.taus[k], taus[b])
@@ -513,10 +520,11 @@ def test_build_path_controls_resimulate_through_the_tree_nodes(paper):
     np.testing.assert_allclose(sim_b.states[-1], bwd.states[0], atol=1e-9, rtol=0)
     assert sim_b.valid
     # Build Path joins the two halves in forward time
-    both = p.build_controls(fwd, i, bwd, j)
-    assert [(tuple(c.tau), c.steps) for c in both] == [(tuple(c.tau), c.steps)
-                                                       for c in fc + bc]
-    assert p.build_controls(fwd, i, None, -1) == fc
+    def flat(controls):
+        return [(tuple(c.tau.tolist()), c.steps) for c in controls]
+
+    assert flat(p.build_controls(fwd, i, bwd, j)) == flat(fc + bc)
+    assert flat(p.build_controls(fwd, i, None, -1)) == flat(fc)
 
 
 # ----------------------------------------------------------------------------- Check Connection
@@ -591,6 +599,29 @@ def test_reset_restarts_and_counts_nodes_across_restarts(paper, monkeypatch):
     assert r.stats["nodes"] == sum(t.size for t in trees)
 
 
+def test_restarts_counts_only_restarts_that_happened(paper, monkeypatch):
+    """When the node budget runs out in the iteration that fires the Reset block, no new
+    attempt follows: stats["restarts"] must still be the number of fresh tree pairs - 1."""
+    trees: list[Tree] = []
+    new_tree = KinodynamicRRT.new_tree
+
+    def recording_new_tree(self, direction):
+        t = new_tree(self, direction)
+        trees.append(t)
+        return t
+
+    monkeypatch.setattr(KinodynamicRRT, "new_tree", recording_new_tree)
+    wrong = []
+    for budget in range(100, 250, 3):
+        trees.clear()
+        r = plan(paper, seed=0, options={"reset_iterations": 5, "reset_distance": 1e-6,
+                                         "max_nodes": budget})
+        attempts = sum(t.direction > 0 for t in trees)
+        if r.stats["restarts"] != attempts - 1:
+            wrong.append((budget, attempts, r.stats["restarts"]))
+    assert not wrong, f"(max_nodes, attempts, stats['restarts']): {wrong}"
+
+
 # ----------------------------------------------------------------------------- end to end
 
 
@@ -654,6 +685,7 @@ QUICK_BUDGET = 6000
 def quick_plan():
     """The first seed of 0..15 that solves the paper task within a small node budget."""
     solved, tried = search_seeds(range(16), {"max_nodes": QUICK_BUDGET}, want=1)
+    print(f"paper task, {QUICK_BUDGET} nodes:", tried)
     if not solved:
         pytest.fail(f"no seed solved the paper task within {QUICK_BUDGET} nodes: {tried}")
     return solved[0]
@@ -755,13 +787,13 @@ def test_base_reaction_is_conservation_of_angular_momentum(paper):
     for x in traj[::300]:
         M = pin.crba(pm, data, x[:3])
         assert abs(M[0] @ x[3:]) < 1e-9  # zero angular momentum about the CoM
-    # and the straight-path integral reproduces the simulated base attitude
-    # for a path that is straight in joint space: constant torque ratio is not, so use
-    # the simulated joint path itself, piecewise straight
+    # and integrating the base reaction along the simulated joint path (piecewise
+    # straight, step by step) reproduces the simulated base attitude
     th = paper.start_q[0]
-    for a, b in zip(traj[:-1:10], traj[10::10]):
-        th = _straight_joint_path(pm, data, np.r_[th, a[1:3]], np.r_[0, b[1:3]], 5)[-1, 0]
-    assert th == pytest.approx(traj[-1, 0], abs=2e-4)
+    for a, b in zip(traj[:-1], traj[1:]):
+        th = _straight_joint_path(pm, data, np.r_[th, a[1:3]], np.r_[0.0, b[1:3]], 2)[-1, 0]
+    assert th == pytest.approx(traj[-1, 0], abs=1e-6)
+    assert abs(traj[-1, 0] - paper.start_q[0]) > 0.05  # the base did turn
 
 
 def test_direct_motion_hits_the_box(paper):

@@ -43,7 +43,7 @@ def _erd_urdf(fname: str) -> Path:
     try:
         dist = importlib.metadata.distribution("example-robot-data")
     except importlib.metadata.PackageNotFoundError:
-        pytest.skip("example-robot-data is not installed")
+        pytest.fail("example-robot-data is not installed (a dependency of ffplanner)")
     path = Path(str(dist.locate_file(f"{ROBOTS}/{rel}")))
     assert path.is_file(), path
     return path
@@ -476,9 +476,8 @@ def test_bad_number_names_the_joint(tmp_path):
 
 
 def test_round_trip_of_the_generated_sm_urdf(tmp_path):
-    urdf = pytest.importorskip("ffplanner.urdf")
-    if not hasattr(urdf, "sm_urdf"):
-        pytest.skip("ffplanner.urdf.sm_urdf not available")
+    from ffplanner import urdf
+
     uarm = load_model("uarm-e")
     path = tmp_path / "uarm_sm.urdf"
     path.write_text(urdf.sm_urdf(uarm))

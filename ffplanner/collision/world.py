@@ -59,8 +59,8 @@ def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
 
 
 @numba.njit(cache=True, nogil=True)
-def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, self_pairs,
-                  group, out):  # pragma: no cover - compiled
+def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
+                  self_pairs, group, out):  # pragma: no cover - compiled
     """out[g] = True if all ``group`` consecutive configurations of group g are valid."""
     K = Q.shape[0]
     n = W.shape[0]
@@ -118,7 +118,10 @@ def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, self_pai
                     bmax[i, 1] = max(bmax[i, 1], wy)
             for i in range(n):
                 for o in range(obst.shape[0]):
-                    if _sat_pair_nb(world[i], shape_n[i], obst[o], obst_n[o], scratch, True):
+                    if (bmax[i, 0] < omin[o, 0] or omax[o, 0] < bmin[i, 0]
+                            or bmax[i, 1] < omin[o, 1] or omax[o, 1] < bmin[i, 1]):
+                        continue  # bounding boxes apart: no SAT needed
+                    if _sat_pair_nb(world[i], shape_n[i], obst[o], obst_n[o], scratch, False):
                         ok = False
                         break
                 if not ok:
@@ -160,6 +163,8 @@ class SATWorld:
         else:
             self._obst = np.zeros((0, 3, 2))
             self._obst_n = np.zeros(0, dtype=np.int64)
+        self._omin = np.array([o.min(axis=0) for o in obs]).reshape(-1, 2)
+        self._omax = np.array([o.max(axis=0) for o in obs]).reshape(-1, 2)
         n = m.n_bodies
         pairs = [(i, j) for i in range(n) for j in range(i + 2, n)]
         self.self_pairs = np.array(pairs, dtype=np.int64).reshape(-1, 2)
@@ -191,7 +196,8 @@ class SATWorld:
 
     def _run(self, flat: np.ndarray, group: int, out: np.ndarray) -> None:
         _world_kernel(flat, self._W, self._lengths, self._lo, self._hi, self._shapes,
-                      self._shape_n, self._obst, self._obst_n, self.self_pairs, group, out)
+                      self._shape_n, self._obst, self._obst_n, self._omin, self._omax,
+                      self.self_pairs, group, out)
 
     def body_polygons(self, q: np.ndarray) -> list[np.ndarray]:
         return body_polygons(self.model, self.dem, q)

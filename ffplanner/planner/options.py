@@ -51,6 +51,7 @@ class PlannerOptions:
     goal_dive: int = 10  # greedy edges towards the goal after a goal-biased expansion
     goal_steer_radius: float = 0.05  # m (rad for joint goals): steer onto the goal from here
     goal_rate_weight: float = 0.002  # s: weight of final joint rates in goal steering
+    steer_knots: int = 5  # goal steering / repair: torque offsets per joint over the tail
     repair_controls: int = 20  # final repair: how many of the last controls it may adjust
     repair_iterations: int = 20  # Jacobian evaluations of the repair's least squares
     progress_interval: float = 1.0  # s between progress callbacks
@@ -113,7 +114,8 @@ class PlannerOptions:
         if not 1 <= self.m < self.k:
             bad("m", "must satisfy 1 <= m < k")
         for fld in ("steps", "max_nodes", "reset_iterations", "goal_roots", "goal_dive",
-                    "repair_controls", "bridge_segments", "bridge_iterations", "repair_iterations"):
+                    "repair_controls", "steer_knots", "bridge_segments", "bridge_iterations",
+                    "repair_iterations"):
             if getattr(self, fld) < 1:
                 bad(fld, "must be >= 1")
         for fld in ("goal_bias", "connect_bias", "cvf_exhausted_share"):

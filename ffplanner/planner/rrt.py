@@ -282,9 +282,10 @@ class KinodynamicRRT:
                       ) -> list[Control] | None:
         """Local steering onto the goal region from state ``x0``.
 
-        Adjusts the torques ``taus`` (R, n) of R constant-torque segments (``steps`` each)
-        by bounded least squares (scipy's trust-region reflective, with the forward-difference
-        Jacobian integrated in one batched call) so that the end-effector lands on the goal
+        Adjusts the torques ``taus`` (R, n) of R constant-torque segments (``steps`` each),
+        by ``steer_knots`` piecewise-constant offsets per joint, with bounded least squares
+        (scipy's trust-region reflective; the forward-difference Jacobian integrated in one
+        batched call) so that the end-effector lands on the goal
         point (joint goals: on the goal angles), with a small weight ``goal_rate_weight`` [s]
         on the final rates so that, of the torques that reach the goal, slower arrivals win.
         Torques stay within limits.  Returns the controls, or None
@@ -295,15 +296,21 @@ class KinodynamicRRT:
         g = self.scenario.goal
         base = np.asarray(taus, dtype=float)
         R = len(steps)
-        lim = np.tile(self.limits, R)
+        K = min(self.opts.steer_knots, R)
+        group = (np.arange(R) * K) // R  # control k moves with knot group[k]
+        lim = self.limits
         w_rate = self.opts.goal_rate_weight
         tol = (g.tolerance if g.end_effector is not None else g.q_tolerance) * 0.5
         m = 2 if g.end_effector is not None else n1
 
-        def shoot(U: np.ndarray) -> np.ndarray:
-            X = np.broadcast_to(x0, (U.shape[0], 2 * n1)).copy()
+        def torques(C: np.ndarray) -> np.ndarray:  # (B, K n) -> (B, R, n)
+            return np.clip(base[None] + C.reshape(-1, K, n)[:, group], -lim, lim)
+
+        def shoot(C: np.ndarray) -> np.ndarray:
+            U = torques(C)
+            X = np.broadcast_to(x0, (C.shape[0], 2 * n1)).copy()
             for k in range(R):
-                X = self.prop.propagate(X, U[:, k * n:(k + 1) * n], steps[k])[:, -1]
+                X = self.prop.propagate(X, U[:, k], steps[k])[:, -1]
             if g.end_effector is not None:
                 err = end_effector(self.dem, X[:, :n1]) - g.end_effector
             else:
@@ -311,12 +318,13 @@ class KinodynamicRRT:
                 err[:, 0] = (err[:, 0] + math.pi) % (2 * math.pi) - math.pi
             return np.hstack([err, w_rate * X[:, n1:]])
 
-        u, r = _least_squares(shoot, np.clip(base.ravel(), -lim, lim), lim,
+        c, r = _least_squares(shoot, np.zeros(K * n), np.tile(2 * lim, K),
                               self.opts.repair_iterations)
         err = float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
         if err > tol:
             return None
-        return [Control(tau=u[k * n:(k + 1) * n].copy(), steps=steps[k]) for k in range(R)]
+        U = torques(c[None])[0]
+        return [Control(tau=U[k].copy(), steps=steps[k]) for k in range(R)]
 
     def repair(self, controls: list[Control], first: int) -> list[Control] | None:
         """The final repair: re-steer the last controls (from index ``first`` on, at most
