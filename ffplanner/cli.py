@@ -138,7 +138,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 def _cmd_plot(args: argparse.Namespace) -> int:
     from .planner.result import load_plan_json
     from .plotting import save_figures
+    from .viewer import plan_view
 
+    plan_view(args.plan)  # validates: one-line errors naming the file and the field
     plan_data = load_plan_json(args.plan)
     out = Path(args.out)
     if out.exists() and not out.is_dir():

@@ -141,7 +141,8 @@ class KinodynamicRRT:
         return tree.add(state, tau, parent, feat, ee, self.opts.steps if steps is None else steps)
 
     def sample_state(self) -> np.ndarray:
-        """Random Sampler: a valid random configuration with random rates."""
+        """Random Sampler: a valid random configuration with random rates (after 100
+        invalid draws the last draw is returned: targets need not be valid)."""
         for _ in range(100):
             q = self.rng.uniform(self.lo, self.hi)
             if self.world.is_valid(q):
@@ -499,6 +500,7 @@ class KinodynamicRRT:
                     progress({**self.stats, "best_gap_m": self.best_gap,
                               "best_goal_m": self.best_goal, "elapsed_s": now - t0})
                 if (found is None and it == opts.reset_iterations
+                        and self.stats["nodes"] < opts.max_nodes
                         and min(self.best_gap, self.best_goal) > opts.reset_distance):
                     self.stats["restarts"] += 1
                     log.debug("reset after %d iterations (gap %.3f m)", it, self.best_gap)
