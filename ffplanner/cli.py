@@ -43,13 +43,18 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
     from .urdf import write_urdfs
 
     model = load_model(args.model)
-    out = Path(args.out_dir)
-    if out.exists() and not out.is_dir():
-        raise InputError("is not a directory", source=str(out), field="--out-dir")
-    out.mkdir(parents=True, exist_ok=True)
-    for path in write_urdfs(model, out):
+    for path in write_urdfs(model, _out_dir(args.out_dir, "--out-dir")):
         print(path)
     return 0
+
+
+def _out_dir(path: str, flag: str) -> Path:
+    """An output folder, created if missing; a file in the way is bad input."""
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise InputError("is not a directory", source=str(out), field=flag)
+    out.mkdir(parents=True, exist_ok=True)
+    return out
 
 
 def _parse_value(text: str):
@@ -142,11 +147,7 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
     plan_view(args.plan)  # validates: one-line errors naming the file and the field
     plan_data = load_plan_json(args.plan)
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise InputError("is not a directory", source=str(out), field="--out")
-    out.mkdir(parents=True, exist_ok=True)
-    for path in save_figures(plan_data, out):
+    for path in save_figures(plan_data, _out_dir(args.out, "--out")):
         print(path)
     return 0
 
