@@ -140,6 +140,27 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     return 0 if result.solved else 1
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    import json
+
+    from .bench import campaign_stats, check_db_path, format_table, run_campaign, stats_document
+    from .scenario import load_scenario
+
+    check_db_path(args.db)  # bad input before any search, nothing written
+    scenario = load_scenario(args.scenario)
+    trials = run_campaign(scenario, args.planner or ["birrt"], args.trials, db_path=args.db,
+                          workers=args.workers, max_nodes=args.max_nodes, seed0=args.seed0,
+                          progress=not args.quiet)
+    stats = campaign_stats(trials)
+    if args.json:
+        print(json.dumps(stats_document(scenario.name, stats, trials), indent=2))
+    else:
+        print(f"{scenario.name}: {args.trials} trials per planner, seeds {args.seed0}.."
+              f"{args.seed0 + args.trials - 1}, budget {args.max_nodes} nodes")
+        print(format_table(stats))
+    return 0
+
+
 def _cmd_plot(args: argparse.Namespace) -> int:
     from .planner.result import load_plan_json
     from .plotting import save_figures
@@ -192,6 +213,21 @@ def build_parser() -> argparse.ArgumentParser:
                     help="skip the DOP853 re-simulation of the solved plan")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     pl.set_defaults(func=_cmd_plan)
+
+    b = sub.add_parser("bench", help="a benchmark campaign of seeded trials, stored in SQLite")
+    b.add_argument("scenario", nargs="?", default=None,
+                   help="scenario YAML or built-in name (default: the paper task)")
+    b.add_argument("--trials", type=int, required=True, help="trials (seeds) per planner")
+    b.add_argument("--planner", nargs="+", action="extend", metavar="NAME",
+                   help="birrt (default), birrt-paper, rrt, rrt-paper (repeatable)")
+    b.add_argument("--workers", type=int, default=1, help="worker processes")
+    b.add_argument("--db", help="SQLite results file (resumable; finished trials are skipped)")
+    b.add_argument("--json", action="store_true", help="print a JSON document of the stats")
+    b.add_argument("--max-nodes", dest="max_nodes", type=int, default=25000,
+                   help="node budget per trial (the paper's: 25000)")
+    b.add_argument("--seed0", type=int, default=0, help="first seed")
+    b.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    b.set_defaults(func=_cmd_bench)
 
     pt = sub.add_parser("plot", help="the paper's figures (Figs. 6-9) from a plan file")
     pt.add_argument("plan")

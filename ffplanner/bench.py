@@ -1,0 +1,350 @@
+"""Benchmark campaigns: many seeded trials per planner, stored in SQLite, summarised.
+
+A campaign runs trial ``(planner, seed)`` for seeds ``seed0 .. seed0 + trials - 1`` of every
+planner.  Each finished trial is written to the ``trials`` table and committed at once, so
+a killed campaign loses no finished trial; re-running the same campaign skips the
+``(scenario, planner, seed)`` already stored and duplicates none.  With ``workers > 1`` the
+trials run in a process pool and the parent writes the results as they arrive; a trial's
+result (all but its timing) depends only on the scenario, the options and the seed, so it
+is the same whatever the number of workers.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import os
+import sqlite3
+import statistics
+import sys
+import time
+from collections.abc import Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any, TextIO
+
+from .errors import InputError
+from .planner import PlannerOptions, plan
+from .scenario import Scenario, load_scenario
+
+__all__ = ["PLANNERS", "PAPER", "BENCH_FORMAT", "planner_options", "run_campaign",
+           "campaign_stats", "format_table", "stats_document", "check_db_path"]
+
+log = logging.getLogger("ffplanner.bench")
+
+BENCH_FORMAT = "ffplanner.bench/1"
+
+#: planner name -> planner options (on top of the scenario's ``planner:`` block)
+PLANNERS: dict[str, dict[str, Any]] = {
+    "birrt": {},
+    "birrt-paper": {"metric": "paper"},
+    "rrt": {"algorithm": "rrt"},
+    "rrt-paper": {"algorithm": "rrt", "metric": "paper"},
+}
+
+#: the paper's own figures (Section 5): 100 runs, 25,000-node budget, time not reported
+PAPER: dict[str, Any] = {
+    "planner": "paper (Sec. 5)", "trials": 100, "solved": 89, "success_rate": 0.89,
+    "nodes_mean": 3827.0, "nodes_median": None, "nodes_min": 1604, "nodes_max": 16445,
+    "path_nodes_median": None, "path_nodes_min": 89, "path_nodes_max": 111,
+    "motion_s_median": None, "time_s_median": None, "time_s_p90": None,
+    "max_nodes": 25000,
+}
+
+_COLUMNS = ("scenario", "planner", "seed", "status", "nodes", "iterations", "restarts",
+            "time_s", "controls", "motion_s", "goal_error_m", "options")
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS trials (
+    scenario TEXT NOT NULL,
+    planner TEXT NOT NULL,
+    seed INT NOT NULL,
+    status TEXT NOT NULL,
+    nodes INT,
+    iterations INT,
+    restarts INT,
+    time_s REAL,
+    controls INT,
+    motion_s REAL,
+    goal_error_m REAL,
+    options TEXT,
+    PRIMARY KEY (scenario, planner, seed)
+)
+"""
+
+
+def planner_options(name: str, max_nodes: int) -> dict[str, Any]:
+    """The options of a registered planner with the node budget ``max_nodes``."""
+    if name not in PLANNERS:
+        raise InputError(f"unknown planner {name!r} (known: {', '.join(PLANNERS)})",
+                         field="--planner")
+    return {**PLANNERS[name], "max_nodes": max_nodes}
+
+
+def check_db_path(path: str | Path | None) -> Path | None:
+    """The database path, checked before anything is written (its folder must be writable)."""
+    if path is None:
+        return None
+    p = Path(path)
+    folder = p.parent
+    if not folder.is_dir():
+        raise InputError(f"folder {str(folder)!r} does not exist", source=str(p), field="--db")
+    if p.is_dir():
+        raise InputError("is a directory", source=str(p), field="--db")
+    if not os.access(folder, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise InputError("is not writable", source=str(p), field="--db")
+    return p
+
+
+def _check_int(value: Any, flag: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise InputError(f"must be an integer >= 1 (got {value!r})", field=flag)
+    return value
+
+
+def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: int
+               ) -> dict[str, Any]:
+    """One trial (runs in a worker process when ``workers > 1``)."""
+    result = plan(scenario, seed=seed, options=options)
+    solved = result.solved
+    return {
+        "scenario": scenario.name,
+        "planner": planner,
+        "seed": int(seed),
+        "status": result.status,
+        "nodes": int(result.stats.get("nodes", 0)),
+        "iterations": int(result.stats.get("iterations", 0)),
+        "restarts": int(result.stats.get("restarts", 0)),
+        "time_s": float(result.stats.get("time_s", 0.0)),
+        "controls": len(result.controls),
+        "motion_s": float(result.duration) if solved else None,
+        "goal_error_m": (float(result.checks["goal_error_m"])
+                         if solved and result.checks.get("goal_error_m") is not None else None),
+        "options": json.dumps(options, sort_keys=True),
+    }
+
+
+class _Store:
+    """The ``trials`` table of a SQLite file, or an in-memory stand-in when there is no file."""
+
+    def __init__(self, path: Path | None):
+        self.path = path
+        self.conn = sqlite3.connect(":memory:" if path is None else str(path))
+        try:
+            self.conn.execute(_SCHEMA)
+            self.conn.execute(f"SELECT {', '.join(_COLUMNS)} FROM trials LIMIT 1").fetchall()
+            self.conn.commit()
+        except sqlite3.DatabaseError as exc:
+            self.conn.close()
+            raise InputError(f"not a ffplanner results database ({exc})",
+                             source=str(path), field="--db") from None
+
+    def existing(self, scenario: str, planner: str, seeds: Iterable[int]
+                 ) -> dict[int, dict[str, Any]]:
+        seeds = list(seeds)
+        cur = self.conn.execute(
+            f"SELECT {', '.join(_COLUMNS)} FROM trials WHERE scenario = ? AND planner = ? "
+            "AND seed BETWEEN ? AND ?", (scenario, planner, min(seeds), max(seeds)))
+        return {row[2]: dict(zip(_COLUMNS, row)) for row in cur.fetchall()}
+
+    def add(self, trial: dict[str, Any]) -> None:
+        self.conn.execute(
+            f"INSERT OR IGNORE INTO trials ({', '.join(_COLUMNS)}) "
+            f"VALUES ({', '.join('?' for _ in _COLUMNS)})", [trial[c] for c in _COLUMNS])
+        self.conn.commit()
+
+    def close(self) -> None:
+        self.conn.close()
+
+
+class _Progress:
+    """A one-line ``\\r`` counter on a TTY stderr; a log line every ``every`` trials otherwise."""
+
+    def __init__(self, total: int, enabled: bool = True, stream: TextIO | None = None):
+        self.total = total
+        self.done = 0
+        self.solved = 0
+        self.stream = stream if stream is not None else sys.stderr
+        self.enabled = enabled and total > 0
+        self.tty = self.enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.every = max(1, total // 10)
+        self.t0 = time.perf_counter()
+
+    def update(self, trial: dict[str, Any]) -> None:
+        self.done += 1
+        self.solved += trial["status"] == "solved"
+        if not self.enabled:
+            return
+        elapsed = time.perf_counter() - self.t0
+        text = (f"bench: {self.done}/{self.total} trials, {self.solved} solved, "
+                f"{elapsed:.0f} s")
+        if self.tty:
+            self.stream.write("\r" + text)
+            self.stream.flush()
+        elif self.done % self.every == 0 or self.done == self.total:
+            log.info("%s", text)
+
+    def close(self) -> None:
+        if self.tty and self.done:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str], trials: int,
+                 db_path: str | Path | None = None, workers: int = 1, max_nodes: int = 25000,
+                 seed0: int = 0, progress: bool = True) -> list[dict[str, Any]]:
+    """Run (or resume) a campaign; return every trial of it, stored ones included.
+
+    Trials are ordered by planner (in the order given) then seed.  Bad input raises
+    :class:`InputError` before anything is written.
+    """
+    trials = _check_int(trials, "--trials")
+    workers = _check_int(workers, "--workers")
+    max_nodes = _check_int(max_nodes, "--max-nodes")
+    if isinstance(seed0, bool) or not isinstance(seed0, int) or seed0 < 0:
+        raise InputError(f"must be an integer >= 0 (got {seed0!r})", field="--seed0")
+    planners = list(dict.fromkeys(planners)) or ["birrt"]
+    options = {name: planner_options(name, max_nodes) for name in planners}
+    db = check_db_path(db_path)
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    for name, opts in options.items():  # validate every planner before any search
+        PlannerOptions.from_dict({**scenario.planner, **opts},
+                                 source=f"{scenario.source}: planner {name}")
+    seeds = range(seed0, seed0 + trials)
+
+    store = _Store(db)
+    try:
+        results: dict[tuple[str, int], dict[str, Any]] = {}
+        for name in planners:
+            stored = store.existing(scenario.name, name, seeds)
+            for seed, row in stored.items():
+                results[(name, seed)] = row
+                if json.loads(row["options"] or "{}") != options[name]:
+                    log.warning("%s seed %d: stored with other options %s (kept)", name, seed,
+                                row["options"])
+        pending = [(name, seed) for seed in seeds for name in planners
+                   if (name, seed) not in results]
+        if results:
+            log.info("%d of %d trials already in %s; %d to run", len(results),
+                     len(planners) * trials, db, len(pending))
+        bar = _Progress(len(pending), enabled=progress)
+
+        def finish(trial: dict[str, Any]) -> None:
+            store.add(trial)
+            results[(trial["planner"], trial["seed"])] = trial
+            bar.update(trial)
+
+        try:
+            if workers == 1 or len(pending) <= 1:
+                for name, seed in pending:
+                    finish(_run_trial(scenario, name, options[name], seed))
+            else:
+                with ProcessPoolExecutor(max_workers=min(workers, len(pending))) as pool:
+                    futures = [pool.submit(_run_trial, scenario, name, options[name], seed)
+                               for name, seed in pending]
+                    try:
+                        for fut in as_completed(futures):
+                            finish(fut.result())
+                    except BaseException:
+                        for fut in futures:
+                            fut.cancel()
+                        raise
+        finally:
+            bar.close()
+        return [results[(name, seed)] for name in planners for seed in seeds]
+    finally:
+        store.close()
+
+
+def _median(values: list[float]) -> float | None:
+    return float(statistics.median(values)) if values else None
+
+
+def _percentile(values: list[float], q: float) -> float | None:
+    """Linear-interpolation percentile (``q`` in [0, 100])."""
+    if not values:
+        return None
+    v = sorted(values)
+    pos = (len(v) - 1) * q / 100.0
+    lo, hi = math.floor(pos), math.ceil(pos)
+    return float(v[lo] + (v[hi] - v[lo]) * (pos - lo))
+
+
+def campaign_stats(trials: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Statistics per planner (in first-seen order).
+
+    Node and path figures are over solved trials; planning times over all trials.
+    """
+    by_planner: dict[str, list[dict[str, Any]]] = {}
+    for t in trials:
+        by_planner.setdefault(t["planner"], []).append(t)
+    out: dict[str, dict[str, Any]] = {}
+    for name, rows in by_planner.items():
+        solved = [r for r in rows if r["status"] == "solved"]
+        nodes = [r["nodes"] for r in solved]
+        path = [r["controls"] for r in solved]
+        motion = [r["motion_s"] for r in solved if r["motion_s"] is not None]
+        times = [r["time_s"] for r in rows if r["time_s"] is not None]
+        budgets = {json.loads(r["options"] or "{}").get("max_nodes") for r in rows}
+        out[name] = {
+            "planner": name,
+            "trials": len(rows),
+            "solved": len(solved),
+            "success_rate": len(solved) / len(rows),
+            "nodes_mean": float(statistics.fmean(nodes)) if nodes else None,
+            "nodes_median": _median(nodes),
+            "nodes_min": min(nodes) if nodes else None,
+            "nodes_max": max(nodes) if nodes else None,
+            "path_nodes_median": _median(path),
+            "path_nodes_min": min(path) if path else None,
+            "path_nodes_max": max(path) if path else None,
+            "motion_s_median": _median(motion),
+            "time_s_median": _median(times),
+            "time_s_p90": _percentile(times, 90),
+            "max_nodes": budgets.pop() if len(budgets) == 1 else None,
+        }
+    return out
+
+
+def _fmt(value: Any, digits: int = 0) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, float):
+        return f"{value:.{digits}f}"
+    return str(value)
+
+
+def _range(lo: Any, hi: Any) -> str:
+    return "—" if lo is None else f"{lo}–{hi}"
+
+
+def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -> str:
+    """A Markdown table of :func:`campaign_stats`, the paper's own row first."""
+    head = ("| planner | budget | trials | solved | success | nodes mean | nodes median "
+            "| nodes min–max | path nodes median | path nodes min–max | motion s median "
+            "| time s median | time s p90 |")
+    lines = [head, "|" + "---|" * head.count(" | ") + "---|"]
+    rows = ([PAPER] if include_paper else []) + list(stats.values())
+    for s in rows:
+        lines.append("| " + " | ".join([
+            str(s["planner"]), _fmt(s.get("max_nodes")), str(s["trials"]), str(s["solved"]),
+            f"{100 * s['success_rate']:.0f} %", _fmt(s["nodes_mean"]),
+            _fmt(s["nodes_median"]), _range(s["nodes_min"], s["nodes_max"]),
+            _fmt(s["path_nodes_median"]), _range(s["path_nodes_min"], s["path_nodes_max"]),
+            _fmt(s["motion_s_median"], 1), _fmt(s["time_s_median"], 2),
+            _fmt(s["time_s_p90"], 2)]) + " |")
+    return "\n".join(lines)
+
+
+def stats_document(scenario: str, stats: dict[str, dict[str, Any]],
+                   trials: list[dict[str, Any]]) -> dict[str, Any]:
+    """The JSON document of ``ffplanner bench --json``."""
+    return {
+        "format": BENCH_FORMAT,
+        "scenario": scenario,
+        "stats": stats,
+        "paper": PAPER,
+        "trials": [{**t, "options": json.loads(t["options"] or "{}")} for t in trials],
+    }
