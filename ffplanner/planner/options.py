@@ -40,6 +40,7 @@ class PlannerOptions:
     reset_iterations: int = 1000  # Reset block: iterations before judging an attempt
     reset_distance: float = 0.08  # m: restart if trees got no closer (end-effectors)
     connect_delta: float = 0.1  # delta: try a connection when rho < delta
+    connect_tries: int = 3  # connection attempts per node as the other tree's target
     goal_roots: int = 4  # IK goal states (at rest) rooting the backward tree
     cvf_exhausted_share: float = 0.5  # tried share after which an all-failed node is dead
     sample_speed: float = 0.4  # rad/s: sampled joint rates in +-sample_speed
@@ -114,6 +115,7 @@ class PlannerOptions:
         if not 1 <= self.m < self.k:
             bad("m", "must satisfy 1 <= m < k")
         for fld in ("steps", "max_nodes", "reset_iterations", "goal_roots", "goal_dive",
+                    "connect_tries",
                     "repair_controls", "steer_knots", "bridge_segments", "bridge_iterations",
                     "repair_iterations"):
             if getattr(self, fld) < 1:

@@ -419,7 +419,8 @@ class KinodynamicRRT:
         gap = float(np.hypot(*(other.ee[j] - tree.ee[k])))
         self.best_gap = min(self.best_gap, gap)
         rho = float(self.metric.distance(other.feats[j:j + 1], tree.feats[k])[0])
-        if rho < opts.connect_delta:
+        if rho < opts.connect_delta and other.connect_tries[j] < opts.connect_tries:
+            other.connect_tries[j] += 1  # a node that keeps failing as a target is skipped
             a, b = (k, j) if tree is fwd else (j, k)
             return self.try_connect(fwd, a, bwd, b)
         return None

@@ -31,10 +31,11 @@ class Tree:
         self.ee = np.empty((capacity, 2))
         self.depth = np.empty(capacity, dtype=np.int64)
         self.steps = np.empty(capacity, dtype=np.int64)
+        self.connect_tries = np.empty(capacity, dtype=np.int64)
 
     def _grow(self) -> None:
         for name in ("states", "taus", "parent", "cvf", "tried", "n_failed", "alive", "feats",
-                     "ee", "depth", "steps"):
+                     "ee", "depth", "steps", "connect_tries"):
             arr = getattr(self, name)
             new = np.empty((2 * arr.shape[0],) + arr.shape[1:], dtype=arr.dtype)
             new[: self.size] = arr[: self.size]
@@ -57,6 +58,7 @@ class Tree:
         self.ee[i] = ee
         self.depth[i] = 0 if parent < 0 else self.depth[parent] + 1
         self.steps[i] = steps
+        self.connect_tries[i] = 0
         self.size += 1
         return i
 
