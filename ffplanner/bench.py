@@ -41,6 +41,10 @@ PLANNERS: dict[str, dict[str, Any]] = {
     "birrt-paper": {"metric": "paper"},
     "rrt": {"algorithm": "rrt"},
     "rrt-paper": {"algorithm": "rrt", "metric": "paper"},
+    # OMPL's control planners (ffplanner.baselines): a time budget per trial, not nodes
+    "ompl-RRT": {"ompl": "RRT"},
+    "ompl-KPIECE1": {"ompl": "KPIECE1"},
+    "ompl-EST": {"ompl": "EST"},
 }
 
 #: the paper's own figures (Section 5): 100 runs, 25,000-node budget, time not reported
@@ -74,12 +78,28 @@ CREATE TABLE IF NOT EXISTS trials (
 """
 
 
-def planner_options(name: str, max_nodes: int) -> dict[str, Any]:
-    """The options of a registered planner with the node budget ``max_nodes``."""
+def planner_options(name: str, max_nodes: int, time_budget: float = 10.0) -> dict[str, Any]:
+    """The options of a registered planner with the node budget ``max_nodes``.
+
+    OMPL planners (``ompl-*``) get the time budget ``time_budget`` [s] instead; ours
+    ignore it.
+    """
     if name not in PLANNERS:
         raise InputError(f"unknown planner {name!r} (known: {', '.join(PLANNERS)})",
                          field="--planner")
+    if "ompl" in PLANNERS[name]:
+        return {**PLANNERS[name], "time_budget": time_budget}
     return {**PLANNERS[name], "max_nodes": max_nodes}
+
+
+def _run_ompl_trial(scenario: Scenario, options: dict[str, Any], seed: int):
+    """An OMPL trial: the scenario's dt, steps, max_speed and integrator, OMPL's search."""
+    from .baselines import solve_ompl
+
+    opts = PlannerOptions.from_dict(scenario.planner, source=scenario.source)
+    return solve_ompl(scenario, options["ompl"], seed=seed, time_budget=options["time_budget"],
+                      dt=opts.dt, steps=opts.steps, max_speed=opts.max_speed,
+                      integrator=opts.integrator)
 
 
 def check_db_path(path: str | Path | None) -> Path | None:
@@ -106,7 +126,10 @@ def _check_int(value: Any, flag: str) -> int:
 def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: int
                ) -> dict[str, Any]:
     """One trial (runs in a worker process when ``workers > 1``)."""
-    result = plan(scenario, seed=seed, options=options)
+    if "ompl" in options:
+        result = _run_ompl_trial(scenario, options, seed)
+    else:
+        result = plan(scenario, seed=seed, options=options)
     solved = result.solved
     return {
         "scenario": scenario.name,
@@ -193,10 +216,12 @@ class _Progress:
 
 def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str], trials: int,
                  db_path: str | Path | None = None, workers: int = 1, max_nodes: int = 25000,
-                 seed0: int = 0, progress: bool = True) -> list[dict[str, Any]]:
+                 seed0: int = 0, progress: bool = True, time_budget: float = 10.0
+                 ) -> list[dict[str, Any]]:
     """Run (or resume) a campaign; return every trial of it, stored ones included.
 
-    Trials are ordered by planner (in the order given) then seed.  Bad input raises
+    ``time_budget`` [s] is the budget of each OMPL trial (``ompl-*`` planners); ours use
+    ``max_nodes``.  Trials are ordered by planner (in the order given) then seed.  Bad input raises
     :class:`InputError` before anything is written.
     """
     trials = _check_int(trials, "--trials")
@@ -204,14 +229,24 @@ def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str]
     max_nodes = _check_int(max_nodes, "--max-nodes")
     if isinstance(seed0, bool) or not isinstance(seed0, int) or seed0 < 0:
         raise InputError(f"must be an integer >= 0 (got {seed0!r})", field="--seed0")
+    if (isinstance(time_budget, bool) or not isinstance(time_budget, (int, float))
+            or not math.isfinite(time_budget) or time_budget <= 0):
+        raise InputError(f"must be finite and > 0 (got {time_budget!r})", field="--time-budget")
     planners = list(dict.fromkeys(planners)) or ["birrt"]
-    options = {name: planner_options(name, max_nodes) for name in planners}
+    options = {name: planner_options(name, max_nodes, float(time_budget)) for name in planners}
     db = check_db_path(db_path)
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     for name, opts in options.items():  # validate every planner before any search
-        PlannerOptions.from_dict({**scenario.planner, **opts},
+        ours = {k: v for k, v in opts.items() if k not in ("ompl", "time_budget")}
+        PlannerOptions.from_dict({**scenario.planner, **ours},
                                  source=f"{scenario.source}: planner {name}")
+        if "ompl" in opts:
+            try:
+                import ompl  # noqa: F401
+            except ImportError:
+                raise InputError("needs the ompl package (pip install ompl)",
+                                 field="--planner") from None
     seeds = range(seed0, seed0 + trials)
 
     store = _Store(db)

@@ -150,7 +150,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     trials = run_campaign(scenario, args.planner or ["birrt"], args.trials, db_path=args.db,
                           workers=args.workers, max_nodes=args.max_nodes, seed0=args.seed0,
-                          progress=not args.quiet)
+                          progress=not args.quiet, time_budget=args.time_budget)
     stats = campaign_stats(trials)
     if args.json:
         print(json.dumps(stats_document(scenario.name, stats, trials), indent=2))
@@ -219,12 +219,15 @@ def build_parser() -> argparse.ArgumentParser:
                    help="scenario YAML or built-in name (default: the paper task)")
     b.add_argument("--trials", type=int, required=True, help="trials (seeds) per planner")
     b.add_argument("--planner", nargs="+", action="extend", metavar="NAME",
-                   help="birrt (default), birrt-paper, rrt, rrt-paper (repeatable)")
+                   help="birrt (default), birrt-paper, rrt, rrt-paper, ompl-RRT, ompl-KPIECE1, "
+                   "ompl-EST (repeatable)")
     b.add_argument("--workers", type=int, default=1, help="worker processes")
     b.add_argument("--db", help="SQLite results file (resumable; finished trials are skipped)")
     b.add_argument("--json", action="store_true", help="print a JSON document of the stats")
     b.add_argument("--max-nodes", dest="max_nodes", type=int, default=25000,
                    help="node budget per trial (the paper's: 25000)")
+    b.add_argument("--time-budget", dest="time_budget", type=float, default=10.0,
+                   help="seconds per trial of the ompl-* planners (ours ignore it)")
     b.add_argument("--seed0", type=int, default=0, help="first seed")
     b.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     b.set_defaults(func=_cmd_bench)

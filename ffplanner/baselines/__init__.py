@@ -1,0 +1,7 @@
+"""Baseline planners from other libraries, run on our problems for comparison."""
+
+from __future__ import annotations
+
+__all__ = ["OMPL_PLANNERS", "solve_ompl"]
+
+from .ompl_control import OMPL_PLANNERS, solve_ompl
