@@ -6,7 +6,9 @@ a killed campaign loses no finished trial; re-running the same campaign skips th
 ``(scenario, planner, seed)`` already stored and duplicates none.  With ``workers > 1`` the
 trials run in a process pool and the parent writes the results as they arrive; a trial's
 result (all but its timing) depends only on the scenario, the options and the seed, so it
-is the same whatever the number of workers.
+is the same whatever the number of workers.  With ``dask="tcp://host:port"`` the trials run
+on an existing Dask cluster instead (one task per trial, ``distributed`` needed), stored the
+same way as they arrive.
 """
 
 from __future__ import annotations
@@ -125,7 +127,7 @@ def _check_int(value: Any, flag: str) -> int:
 
 def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: int
                ) -> dict[str, Any]:
-    """One trial (runs in a worker process when ``workers > 1``)."""
+    """One trial (runs in a worker process when ``workers > 1``, on a Dask worker with ``dask``)."""
     if "ompl" in options:
         result = _run_ompl_trial(scenario, options, seed)
     else:
@@ -146,6 +148,47 @@ def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: 
                          if solved and result.checks.get("goal_error_m") is not None else None),
         "options": json.dumps(options, sort_keys=True),
     }
+
+
+def _dask_client(address: str, timeout: float = 5.0):
+    """A ``distributed.Client`` of the cluster at ``address``; :class:`InputError` otherwise."""
+    if not isinstance(address, str) or not address.strip():
+        raise InputError(f"must be a scheduler address (got {address!r})", field="--dask")
+    try:
+        from distributed import Client
+    except ImportError:
+        raise InputError('needs the distributed package (pip install "dask[distributed]")',
+                         field="--dask") from None
+    try:
+        from distributed.comm import parse_address
+        from distributed.comm.registry import get_backend
+
+        get_backend(parse_address(address)[0])  # a bad scheme before any Client exists
+    except (ValueError, TypeError) as exc:
+        raise InputError(f"not a Dask scheduler address {address!r} ({exc})",
+                         field="--dask") from None
+    try:
+        return Client(address, timeout=f"{timeout}s", set_as_default=False)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        reason = " ".join(str(exc).split()) or type(exc).__name__
+        raise InputError(f"cannot connect to the Dask scheduler {address!r} ({reason})",
+                         field="--dask") from None
+
+
+def _run_dask(client, scenario: Scenario, pending: list[tuple[str, int]],
+              options: dict[str, dict[str, Any]], finish) -> None:
+    """Run ``pending`` on ``client``'s cluster, one task per trial, each finished on arrival."""
+    from distributed import as_completed as dask_completed
+
+    remote = client.scatter(scenario, broadcast=True, hash=False)
+    futures = [client.submit(_run_trial, remote, name, options[name], seed, pure=False)
+               for name, seed in pending]
+    try:
+        for fut in dask_completed(futures, loop=client.loop):
+            finish(fut.result())
+    except BaseException:
+        client.cancel(futures)
+        raise
 
 
 class _Store:
@@ -216,13 +259,15 @@ class _Progress:
 
 def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str], trials: int,
                  db_path: str | Path | None = None, workers: int = 1, max_nodes: int = 25000,
-                 seed0: int = 0, progress: bool = True, time_budget: float = 10.0
-                 ) -> list[dict[str, Any]]:
+                 seed0: int = 0, progress: bool = True, time_budget: float = 10.0,
+                 dask: str | None = None) -> list[dict[str, Any]]:
     """Run (or resume) a campaign; return every trial of it, stored ones included.
 
     ``time_budget`` [s] is the budget of each OMPL trial (``ompl-*`` planners); ours use
-    ``max_nodes``.  Trials are ordered by planner (in the order given) then seed.  Bad input raises
-    :class:`InputError` before anything is written.
+    ``max_nodes``.  Trials are ordered by planner (in the order given) then seed.  ``dask`` is
+    the address of a running Dask scheduler to run the trials on (exclusive with
+    ``workers > 1``); the results are the same as a local run's.  Bad input, an unreachable
+    scheduler included, raises :class:`InputError` before anything is written.
     """
     trials = _check_int(trials, "--trials")
     workers = _check_int(workers, "--workers")
@@ -247,8 +292,24 @@ def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str]
             except ImportError:
                 raise InputError("needs the ompl package (pip install ompl)",
                                  field="--planner") from None
+    if dask is not None and workers != 1:
+        raise InputError("cannot be used with --workers (they are mutually exclusive)",
+                         field="--dask")
     seeds = range(seed0, seed0 + trials)
 
+    client = _dask_client(dask) if dask is not None else None  # before anything is written
+    try:
+        return _campaign(scenario, planners, options, seeds, db, workers, progress, client)
+    finally:
+        if client is not None:
+            client.close()
+
+
+def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[str, Any]],
+              seeds: range, db: Path | None, workers: int, progress: bool, client
+              ) -> list[dict[str, Any]]:
+    """The checked campaign of :func:`run_campaign`: resume, run what is missing, store it."""
+    trials = len(seeds)
     store = _Store(db)
     try:
         results: dict[tuple[str, int], dict[str, Any]] = {}
@@ -272,7 +333,9 @@ def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str]
             bar.update(trial)
 
         try:
-            if workers == 1 or len(pending) <= 1:
+            if client is not None and pending:
+                _run_dask(client, scenario, pending, options, finish)
+            elif workers == 1 or len(pending) <= 1:
                 for name, seed in pending:
                     finish(_run_trial(scenario, name, options[name], seed))
             else:

@@ -146,11 +146,16 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     from .bench import campaign_stats, check_db_path, format_table, run_campaign, stats_document
     from .scenario import load_scenario
 
+    if args.dask is not None and args.workers is not None:
+        raise InputError("cannot be used with --workers (they are mutually exclusive)",
+                         field="--dask")
     check_db_path(args.db)  # bad input before any search, nothing written
     scenario = load_scenario(args.scenario)
     trials = run_campaign(scenario, args.planner or ["birrt"], args.trials, db_path=args.db,
-                          workers=args.workers, max_nodes=args.max_nodes, seed0=args.seed0,
-                          progress=not args.quiet, time_budget=args.time_budget)
+                          workers=1 if args.workers is None else args.workers,
+                          max_nodes=args.max_nodes, seed0=args.seed0,
+                          progress=not args.quiet, time_budget=args.time_budget,
+                          dask=args.dask)
     stats = campaign_stats(trials)
     if args.json:
         print(json.dumps(stats_document(scenario.name, stats, trials), indent=2))
@@ -221,7 +226,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--planner", nargs="+", action="extend", metavar="NAME",
                    help="birrt (default), birrt-paper, rrt, rrt-paper, ompl-RRT, ompl-KPIECE1, "
                    "ompl-EST (repeatable)")
-    b.add_argument("--workers", type=int, default=1, help="worker processes")
+    b.add_argument("--workers", type=int, default=None, help="worker processes (default: 1)")
+    b.add_argument("--dask", metavar="ADDRESS",
+                   help="run the trials on the Dask cluster of this scheduler address, e.g. "
+                   "tcp://host:8786 (not with --workers)")
     b.add_argument("--db", help="SQLite results file (resumable; finished trials are skipped)")
     b.add_argument("--json", action="store_true", help="print a JSON document of the stats")
     b.add_argument("--max-nodes", dest="max_nodes", type=int, default=25000,
