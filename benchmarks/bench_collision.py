@@ -35,11 +35,13 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _report import write_section  # noqa: E402
+
 log = logging.getLogger("bench_collision")
 
 BEGIN = "<!-- bench:collision -->"
 END = "<!-- /bench:collision -->"
-FILE_HEADER = "# Benchmarks\n\nEvery section names the command that made it.\n"
 TARGET_SAT_1_OBSTACLE = 200_000  # checks/s, one obstacle, one core, SAT
 
 
@@ -201,19 +203,6 @@ def run(args: argparse.Namespace) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_section(path: Path, section: str) -> None:
-    """Replace (or append) the collision section of ``path``; create the file if absent."""
-    text = path.read_text(encoding="utf-8") if path.exists() else FILE_HEADER
-    i, j = text.find(BEGIN), text.find(END)
-    if i >= 0 and j > i:
-        text = text[:i] + section.rstrip("\n") + text[j + len(END):]
-    else:
-        text = text.rstrip("\n") + "\n\n" + section
-    if not text.endswith("\n"):
-        text += "\n"
-    path.write_text(text, encoding="utf-8")
-
-
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--write", type=Path, help="update this Markdown file's collision section")
@@ -230,7 +219,7 @@ def main(argv: list[str] | None = None) -> int:
     section = run(args)
     print(section, end="")
     if args.write is not None:
-        write_section(args.write, section)
+        write_section(args.write, BEGIN, END, section)
         log.info("wrote %s", args.write)
     return 0
 

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _report import write_section  # noqa: E402
 from bench_propagation import machine_line  # noqa: E402
 
 log = logging.getLogger("bench_planner_seeds")
@@ -89,17 +90,7 @@ def main(argv: list[str] | None = None) -> int:
     BEGIN, END = markers(args.tag)
     print(text)
     if args.write:
-        old = args.write.read_text() if args.write.exists() else None
-        import re
-
-        pattern = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END), re.DOTALL)
-        if old and pattern.search(old):
-            new = pattern.sub(lambda _m: text, old, count=1)
-        elif old is None:
-            new = "# Benchmarks\n\n" + text
-        else:
-            new = old.rstrip("\n") + "\n\n" + text
-        args.write.write_text(new.rstrip("\n") + "\n")
+        write_section(args.write, BEGIN, END, text)
     return 0
 
 

@@ -32,17 +32,18 @@ import datetime as _dt
 import logging
 import os
 import platform
-import re
 import shlex
 import statistics
 import sys
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _report import write_section  # noqa: E402
 
 log = logging.getLogger("bench_propagation")
 
@@ -321,36 +322,6 @@ def section(rows: list[Row], command: str, repeats: int, min_time: float) -> str
     ])
 
 
-def replace_section(text: str | None, new_section: str) -> str:
-    """``text`` with our marked section replaced (or appended); other sections untouched."""
-    if text is None or not text.strip():
-        return "# Benchmarks\n\n" + new_section + "\n"
-    pattern = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END), re.DOTALL)
-    if pattern.search(text):
-        return pattern.sub(lambda _m: new_section, text, count=1)
-    return text.rstrip("\n") + "\n\n" + new_section + "\n"
-
-
-def write_section(path: Path, new_section: str) -> None:
-    """Re-read ``path`` right now, replace only our section, write atomically."""
-    path = Path(path)
-    text = path.read_text() if path.exists() else None
-    updated = replace_section(text, new_section)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(updated)
-        if path.exists():
-            os.chmod(tmp, path.stat().st_mode & 0o777)
-        else:
-            os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    log.info("wrote section %r of %s", SECTION, path)
-
-
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--repeats", type=int, default=7, help="timed repeats (median; >= 5)")
@@ -370,7 +341,8 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print(target_line(rows))
     if args.write:
-        write_section(Path(args.write), text)
+        write_section(Path(args.write), BEGIN, END, text)
+        log.info("wrote section %r of %s", SECTION, args.write)
     return 0
 
 

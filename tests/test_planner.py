@@ -569,7 +569,9 @@ def test_bridge_closes_a_reachable_actuated_joint_gap(paper):
 # ----------------------------------------------------------------------------- Reset
 
 
-def test_reset_restarts_and_counts_nodes_across_restarts(paper, monkeypatch):
+@pytest.fixture
+def recorded_trees(monkeypatch) -> list[Tree]:
+    """Every tree the planner creates during the test, in creation order."""
     trees: list[Tree] = []
     new_tree = KinodynamicRRT.new_tree
 
@@ -579,6 +581,11 @@ def test_reset_restarts_and_counts_nodes_across_restarts(paper, monkeypatch):
         return t
 
     monkeypatch.setattr(KinodynamicRRT, "new_tree", recording_new_tree)
+    return trees
+
+
+def test_reset_restarts_and_counts_nodes_across_restarts(paper, recorded_trees):
+    trees = recorded_trees
     r = plan(paper, seed=0, options={"reset_iterations": 5, "reset_distance": 1e-6,
                                      "max_nodes": 400})
     st = r.stats
@@ -599,18 +606,10 @@ def test_reset_restarts_and_counts_nodes_across_restarts(paper, monkeypatch):
     assert r.stats["nodes"] == sum(t.size for t in trees)
 
 
-def test_restarts_counts_only_restarts_that_happened(paper, monkeypatch):
+def test_restarts_counts_only_restarts_that_happened(paper, recorded_trees):
     """When the node budget runs out in the iteration that fires the Reset block, no new
     attempt follows: stats["restarts"] must still be the number of fresh tree pairs - 1."""
-    trees: list[Tree] = []
-    new_tree = KinodynamicRRT.new_tree
-
-    def recording_new_tree(self, direction):
-        t = new_tree(self, direction)
-        trees.append(t)
-        return t
-
-    monkeypatch.setattr(KinodynamicRRT, "new_tree", recording_new_tree)
+    trees = recorded_trees
     wrong = []
     for budget in range(100, 250, 3):
         trees.clear()

@@ -1,0 +1,37 @@
+"""Shared by the benchmark scripts: replace one marked section of BENCHMARKS.md."""
+
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+from pathlib import Path
+
+HEADER = "# Benchmarks\n\nEvery section names the command that made it.\n"
+
+
+def replace_section(text: str | None, begin: str, end: str, section: str) -> str:
+    """``text`` with the section between ``begin`` and ``end`` replaced (or appended)."""
+    section = section.strip("\n")
+    if text is None or not text.strip():
+        return HEADER + "\n" + section + "\n"
+    pattern = re.compile(re.escape(begin) + r".*?" + re.escape(end), re.DOTALL)
+    if pattern.search(text):
+        return pattern.sub(lambda _m: section, text, count=1)
+    return text.rstrip("\n") + "\n\n" + section + "\n"
+
+
+def write_section(path: Path, begin: str, end: str, section: str) -> None:
+    """Re-read ``path`` now, replace only the marked section, write atomically."""
+    path = Path(path)
+    text = path.read_text(encoding="utf-8") if path.exists() else None
+    updated = replace_section(text, begin, end, section)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(updated)
+        os.chmod(tmp, path.stat().st_mode & 0o777 if path.exists() else 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
