@@ -47,7 +47,13 @@ PLANNERS: dict[str, dict[str, Any]] = {
     "ompl-RRT": {"ompl": "RRT"},
     "ompl-KPIECE1": {"ompl": "KPIECE1"},
     "ompl-EST": {"ompl": "EST"},
+    # the fixed-base baseline (issue 5): OMPL geometric RRTConnect with the base attitude
+    # held fixed, executed on the free-floating arm (statuses collided / missed too)
+    "fixed-base": {"fixed_base": "RRTConnect"},
 }
+
+#: option keys of the baselines (not planner options of ours)
+_BASELINE_KEYS = ("ompl", "fixed_base", "time_budget")
 
 #: the paper's own figures (Section 5): 100 runs, 25,000-node budget, time not reported
 PAPER: dict[str, Any] = {
@@ -83,13 +89,13 @@ CREATE TABLE IF NOT EXISTS trials (
 def planner_options(name: str, max_nodes: int, time_budget: float = 10.0) -> dict[str, Any]:
     """The options of a registered planner with the node budget ``max_nodes``.
 
-    OMPL planners (``ompl-*``) get the time budget ``time_budget`` [s] instead; ours
-    ignore it.
+    OMPL planners (``ompl-*`` and ``fixed-base``) get the time budget ``time_budget`` [s]
+    instead; ours ignore it.
     """
     if name not in PLANNERS:
         raise InputError(f"unknown planner {name!r} (known: {', '.join(PLANNERS)})",
                          field="--planner")
-    if "ompl" in PLANNERS[name]:
+    if "ompl" in PLANNERS[name] or "fixed_base" in PLANNERS[name]:
         return {**PLANNERS[name], "time_budget": time_budget}
     return {**PLANNERS[name], "max_nodes": max_nodes}
 
@@ -102,6 +108,14 @@ def _run_ompl_trial(scenario: Scenario, options: dict[str, Any], seed: int):
     return solve_ompl(scenario, options["ompl"], seed=seed, time_budget=options["time_budget"],
                       dt=opts.dt, steps=opts.steps, max_speed=opts.max_speed,
                       integrator=opts.integrator)
+
+
+def _run_fixed_base_trial(scenario: Scenario, options: dict[str, Any], seed: int):
+    """A fixed-base trial: RRTConnect with the base held, executed on the free base."""
+    from .baselines.fixed_base import solve_fixed_base
+
+    return solve_fixed_base(scenario, seed=seed, time_budget=options["time_budget"],
+                            planner=options["fixed_base"])
 
 
 def check_db_path(path: str | Path | None) -> Path | None:
@@ -130,9 +144,15 @@ def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: 
     """One trial (runs in a worker process when ``workers > 1``, on a Dask worker with ``dask``)."""
     if "ompl" in options:
         result = _run_ompl_trial(scenario, options, seed)
+    elif "fixed_base" in options:
+        result = _run_fixed_base_trial(scenario, options, seed)
     else:
         result = plan(scenario, seed=seed, options=options)
     solved = result.solved
+    # a fixed-base motion that misses the goal has a goal error too (how far it misses);
+    # a geometric path has no controls, hence no motion time
+    with_error = solved or result.status == "missed"
+    timed = solved and "fixed_base" not in options
     return {
         "scenario": scenario.name,
         "planner": planner,
@@ -143,9 +163,10 @@ def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: 
         "restarts": int(result.stats.get("restarts", 0)),
         "time_s": float(result.stats.get("time_s", 0.0)),
         "controls": len(result.controls),
-        "motion_s": float(result.duration) if solved else None,
+        "motion_s": float(result.duration) if timed else None,
         "goal_error_m": (float(result.checks["goal_error_m"])
-                         if solved and result.checks.get("goal_error_m") is not None else None),
+                         if with_error and result.checks.get("goal_error_m") is not None
+                         else None),
         "options": json.dumps(options, sort_keys=True),
     }
 
@@ -263,9 +284,9 @@ def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str]
                  dask: str | None = None) -> list[dict[str, Any]]:
     """Run (or resume) a campaign; return every trial of it, stored ones included.
 
-    ``time_budget`` [s] is the budget of each OMPL trial (``ompl-*`` planners); ours use
-    ``max_nodes``.  Trials are ordered by planner (in the order given) then seed.  ``dask`` is
-    the address of a running Dask scheduler to run the trials on (exclusive with
+    ``time_budget`` [s] is the budget of each OMPL trial (``ompl-*`` and ``fixed-base``);
+    ours use ``max_nodes``.  Trials are ordered by planner (in the order given) then seed.
+    ``dask`` is the address of a running Dask scheduler to run the trials on (exclusive with
     ``workers > 1``); the results are the same as a local run's.  Bad input, an unreachable
     scheduler included, raises :class:`InputError` before anything is written.
     """
@@ -283,15 +304,19 @@ def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str]
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     for name, opts in options.items():  # validate every planner before any search
-        ours = {k: v for k, v in opts.items() if k not in ("ompl", "time_budget")}
+        ours = {k: v for k, v in opts.items() if k not in _BASELINE_KEYS}
         PlannerOptions.from_dict({**scenario.planner, **ours},
                                  source=f"{scenario.source}: planner {name}")
-        if "ompl" in opts:
+        if "ompl" in opts or "fixed_base" in opts:
             try:
                 import ompl  # noqa: F401
             except ImportError:
                 raise InputError("needs the ompl package (pip install ompl)",
                                  field="--planner") from None
+        if "fixed_base" in opts:  # start and goal usable with the base held fixed
+            from .baselines.fixed_base import FixedBaseProblem
+
+            FixedBaseProblem(scenario, opts["fixed_base"])
     if dask is not None and workers != 1:
         raise InputError("cannot be used with --workers (they are mutually exclusive)",
                          field="--dask")
@@ -374,6 +399,9 @@ def campaign_stats(trials: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]
     """Statistics per planner (in first-seen order).
 
     Node and path figures are over solved trials; planning times over all trials.
+    ``collided`` and ``missed`` count the fixed-base trials whose executed motion hits
+    something or ends outside the goal (0 for the other planners); ``path_nodes_*`` and
+    ``motion_s_*`` leave out the fixed-base trials (geometric paths, no controls).
     """
     by_planner: dict[str, list[dict[str, Any]]] = {}
     for t in trials:
@@ -382,7 +410,8 @@ def campaign_stats(trials: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]
     for name, rows in by_planner.items():
         solved = [r for r in rows if r["status"] == "solved"]
         nodes = [r["nodes"] for r in solved]
-        path = [r["controls"] for r in solved]
+        path = [r["controls"] for r in solved
+                if "fixed_base" not in json.loads(r["options"] or "{}")]
         motion = [r["motion_s"] for r in solved if r["motion_s"] is not None]
         times = [r["time_s"] for r in rows if r["time_s"] is not None]
         budgets = {json.loads(r["options"] or "{}").get("max_nodes") for r in rows}
@@ -402,6 +431,8 @@ def campaign_stats(trials: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]
             "time_s_median": _median(times),
             "time_s_p90": _percentile(times, 90),
             "max_nodes": budgets.pop() if len(budgets) == 1 else None,
+            "collided": sum(r["status"] == "collided" for r in rows),
+            "missed": sum(r["status"] == "missed" for r in rows),
         }
     return out
 
@@ -418,9 +449,16 @@ def _range(lo: Any, hi: Any) -> str:
     return "—" if lo is None else f"{lo}–{hi}"
 
 
+def _outcomes(s: dict[str, Any]) -> str:
+    """``collided / missed`` of a stats row, ``—`` when it has none of either."""
+    collided, missed = s.get("collided") or 0, s.get("missed") or 0
+    return "—" if not (collided or missed) else f"{collided} / {missed}"
+
+
 def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -> str:
     """A Markdown table of :func:`campaign_stats`, the paper's own row first."""
-    head = ("| planner | budget | trials | solved | success | nodes mean | nodes median "
+    head = ("| planner | budget | trials | solved | success | collided / missed "
+            "| nodes mean | nodes median "
             "| nodes min–max | path nodes median | path nodes min–max | motion s median "
             "| time s median | time s p90 |")
     lines = [head, "|" + "---|" * head.count(" | ") + "---|"]
@@ -428,7 +466,7 @@ def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -
     for s in rows:
         lines.append("| " + " | ".join([
             str(s["planner"]), _fmt(s.get("max_nodes")), str(s["trials"]), str(s["solved"]),
-            f"{100 * s['success_rate']:.0f} %", _fmt(s["nodes_mean"]),
+            f"{100 * s['success_rate']:.0f} %", _outcomes(s), _fmt(s["nodes_mean"]),
             _fmt(s["nodes_median"]), _range(s["nodes_min"], s["nodes_max"]),
             _fmt(s["path_nodes_median"]), _range(s["path_nodes_min"], s["path_nodes_max"]),
             _fmt(s["motion_s_median"], 1), _fmt(s["time_s_median"], 2),

@@ -225,7 +225,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--trials", type=int, required=True, help="trials (seeds) per planner")
     b.add_argument("--planner", nargs="+", action="extend", metavar="NAME",
                    help="birrt (default), birrt-paper, rrt, rrt-paper, ompl-RRT, ompl-KPIECE1, "
-                   "ompl-EST (repeatable)")
+                   "ompl-EST, fixed-base (repeatable)")
     b.add_argument("--workers", type=int, default=None, help="worker processes (default: 1)")
     b.add_argument("--dask", metavar="ADDRESS",
                    help="run the trials on the Dask cluster of this scheduler address, e.g. "
@@ -235,7 +235,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--max-nodes", dest="max_nodes", type=int, default=25000,
                    help="node budget per trial (the paper's: 25000)")
     b.add_argument("--time-budget", dest="time_budget", type=float, default=10.0,
-                   help="seconds per trial of the ompl-* planners (ours ignore it)")
+                   help="seconds per trial of the ompl-* and fixed-base planners (ours "
+                   "ignore it)")
     b.add_argument("--seed0", type=int, default=0, help="first seed")
     b.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     b.set_defaults(func=_cmd_bench)

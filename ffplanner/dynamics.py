@@ -21,7 +21,8 @@ import numpy as np
 from .dem import DEMParameters
 from .model import ArmModel
 
-__all__ = ["DEMDynamics", "PinocchioDEM", "fd_kernel", "fd_work"]
+__all__ = ["DEMDynamics", "PinocchioDEM", "fd_kernel", "fd_work", "mass_matrix", "bias_forces",
+           "passive_inverse_dynamics"]
 
 
 #: rows of the ``work`` scratch of :func:`fd_kernel` beyond the n rows of the mass matrix
@@ -157,3 +158,70 @@ class PinocchioDEM:
         """Joint accelerations [rad/s^2] for actuated torques ``tau`` (length n) [N m]."""
         self._tau[1:] = tau
         return self._aba(self.pin_model, self.pin_data, q, dq, self._tau).copy()
+
+
+# ----------------------------------------------------------------------------- batched numpy
+def _com_jacobians(dem: DEMParameters, q: np.ndarray):
+    """CoM Jacobians of the DEM links, (..., n+1 links, 2, n+1 joints), and cos/sin of the
+    absolute angles (..., n+1)."""
+    q = np.asarray(q, dtype=float)
+    phi = np.cumsum(q, axis=-1)
+    c, s = np.cos(phi), np.sin(phi)
+    n = q.shape[-1]
+    W, lc = np.asarray(dem.W), np.asarray(dem.lc)
+    # e_perp(phi) = (-sin, cos); d c_i / d q_j = sum_{k=j}^{i-1} W_k e_perp_k + lc_i e_perp_i
+    J = np.zeros(q.shape[:-1] + (n, 2, n))
+    for i in range(n):
+        px = -lc[i] * s[..., i]
+        py = lc[i] * c[..., i]
+        for j in range(i, -1, -1):
+            if j < i:
+                px = px - W[j] * s[..., j]
+                py = py + W[j] * c[..., j]
+            J[..., i, 0, j] = px
+            J[..., i, 1, j] = py
+    return J, c, s
+
+
+def mass_matrix(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
+    """DEM joint-space inertia M(q) [kg m^2], shape (..., n+1, n+1); q relative angles."""
+    J, _, _ = _com_jacobians(dem, q)
+    n = J.shape[-1]
+    m = np.asarray(dem.mass)
+    M = np.einsum("i,...iaj,...iak->...jk", m, J, J)
+    # rotational part: link i turns with every joint j <= i
+    A = np.tril(np.ones((n, n)))  # A[i, j] = 1 if j <= i
+    M = M + np.einsum("i,ij,ik->jk", np.asarray(dem.inertia), A, A)
+    return M
+
+
+def bias_forces(dem: DEMParameters, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """Velocity-product terms h(q, dq) [N m] of ``M ddq + h = tau`` (zero gravity)."""
+    J, c, s = _com_jacobians(dem, q)
+    n = J.shape[-1]
+    W, lc, m = np.asarray(dem.W), np.asarray(dem.lc), np.asarray(dem.mass)
+    w2 = np.cumsum(np.asarray(dq, dtype=float), axis=-1) ** 2
+    # centripetal acceleration of CoM i: -sum_{k<i} W_k w_k^2 e_k - lc_i w_i^2 e_i
+    acc = np.zeros(J.shape[:-2] + (2,))
+    prev = np.zeros(J.shape[:-3] + (2,))
+    for i in range(n):
+        acc[..., i, 0] = prev[..., 0] - lc[i] * w2[..., i] * c[..., i]
+        acc[..., i, 1] = prev[..., 1] - lc[i] * w2[..., i] * s[..., i]
+        prev = prev - W[i] * w2[..., i, None] * np.stack([c[..., i], s[..., i]], axis=-1)
+    return np.einsum("i,...iaj,...ia->...j", m, J, acc)
+
+
+def passive_inverse_dynamics(dem: DEMParameters, q: np.ndarray, dq: np.ndarray,
+                             ddq_actuated: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Torques of the actuated joints [N m] giving the actuated accelerations
+    ``ddq_actuated`` [rad/s^2] with the passive first joint free (tau_1 = 0).
+
+    Returns ``(tau, ddq_passive)``: the first row of ``M ddq + h = tau`` fixes the passive
+    acceleration, the others give the torques.  Shapes (..., n) and (...).
+    """
+    M = mass_matrix(dem, q)
+    h = bias_forces(dem, q, dq)
+    dda = np.asarray(ddq_actuated, dtype=float)
+    dd0 = -(np.einsum("...j,...j->...", M[..., 0, 1:], dda) + h[..., 0]) / M[..., 0, 0]
+    tau = M[..., 1:, 0] * dd0[..., None] + np.einsum("...ij,...j->...i", M[..., 1:, 1:], dda)
+    return tau + h[..., 1:], dd0

@@ -197,7 +197,8 @@ def test_bad_input_subprocess(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.strip().splitlines() == [
         "ffplanner: error: --planner: unknown planner 'bogus' "
-        "(known: birrt, birrt-paper, rrt, rrt-paper, ompl-RRT, ompl-KPIECE1, ompl-EST)"]
+        "(known: birrt, birrt-paper, rrt, rrt-paper, ompl-RRT, ompl-KPIECE1, ompl-EST, "
+        "fixed-base)"]
     assert not db.exists()
 
 

@@ -87,3 +87,43 @@ def test_step_rejects_unknown_method(kernel):
         step(kernel, np.zeros(6), np.zeros(2), 0.001, "midpoint")
     with pytest.raises(ValueError, match="dt"):
         BatchPropagator(kernel.dem, dt=0.0)
+
+
+# ----------------------------------------------------------------------------- batched numpy
+@given(state)
+def test_mass_matrix_and_bias_equal_pinocchio(pin_dem, uarm_dem, s):
+    """M(q) = pin.crba, h(q, dq) = pin.nonLinearEffects on the DEM URDF (zero gravity)."""
+    import pinocchio as pin
+
+    from ffplanner.dynamics import bias_forces, mass_matrix
+
+    s = np.array(s)
+    q, dq = s[:3], s[3:6]
+    model, data = pin_dem.pin_model, pin_dem.pin_data
+    M_pin = pin.crba(model, data, q)
+    M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
+    np.testing.assert_allclose(mass_matrix(uarm_dem, q), M_pin, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(bias_forces(uarm_dem, q, dq),
+                               pin.nonLinearEffects(model, data, q, dq), rtol=0, atol=1e-12)
+
+
+@given(state)
+def test_passive_inverse_dynamics_inverts_forward_dynamics(kernel, uarm_dem, s):
+    from ffplanner.dynamics import passive_inverse_dynamics
+
+    s = np.array(s)
+    q, dq, tau = s[:3], s[3:6], s[6:]
+    ddq = kernel.forward_dynamics(q, dq, tau)
+    tau_back, dd_passive = passive_inverse_dynamics(uarm_dem, q, dq, ddq[1:])
+    np.testing.assert_allclose(tau_back, tau, rtol=0, atol=1e-12)
+    assert abs(dd_passive - ddq[0]) < 1e-12
+
+
+def test_mass_matrix_batches(uarm_dem):
+    from ffplanner.dynamics import mass_matrix
+
+    Q = np.random.default_rng(0).uniform(-2, 2, size=(4, 5, 3))
+    M = mass_matrix(uarm_dem, Q)
+    assert M.shape == (4, 5, 3, 3)
+    np.testing.assert_allclose(M[2, 3], mass_matrix(uarm_dem, Q[2, 3]), rtol=0, atol=0)
+    assert np.all(np.linalg.eigvalsh(M) > 0)
