@@ -118,18 +118,21 @@ def _run_fixed_base_trial(scenario: Scenario, options: dict[str, Any], seed: int
                             planner=options["fixed_base"])
 
 
-def check_db_path(path: str | Path | None) -> Path | None:
-    """The database path, checked before anything is written (its folder must be writable)."""
+def check_db_path(path: str | Path | None, field: str = "--db") -> Path | None:
+    """An output path, checked before anything is written (its folder must be writable).
+
+    ``field`` names the option in the :class:`InputError` (``--db``, ``--ompl-log``).
+    """
     if path is None:
         return None
     p = Path(path)
     folder = p.parent
     if not folder.is_dir():
-        raise InputError(f"folder {str(folder)!r} does not exist", source=str(p), field="--db")
+        raise InputError(f"folder {str(folder)!r} does not exist", source=str(p), field=field)
     if p.is_dir():
-        raise InputError("is a directory", source=str(p), field="--db")
+        raise InputError("is a directory", source=str(p), field=field)
     if not os.access(folder, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
-        raise InputError("is not writable", source=str(p), field="--db")
+        raise InputError("is not writable", source=str(p), field=field)
     return p
 
 

@@ -141,6 +141,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
+    import datetime
     import json
 
     from .bench import campaign_stats, check_db_path, format_table, run_campaign, stats_document
@@ -150,12 +151,31 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         raise InputError("cannot be used with --workers (they are mutually exclusive)",
                          field="--dask")
     check_db_path(args.db)  # bad input before any search, nothing written
+    if args.ompl_log is not None:
+        from .bench_log import check_log_path
+
+        check_log_path(args.ompl_log)
     scenario = load_scenario(args.scenario)
+    started = datetime.datetime.now()
     trials = run_campaign(scenario, args.planner or ["birrt"], args.trials, db_path=args.db,
                           workers=1 if args.workers is None else args.workers,
                           max_nodes=args.max_nodes, seed0=args.seed0,
                           progress=not args.quiet, time_budget=args.time_budget,
                           dask=args.dask)
+    if args.ompl_log is not None:
+        from .bench_log import write_ompl_log
+
+        planners = " ".join(dict.fromkeys(args.planner or ["birrt"]))
+        write_ompl_log(args.ompl_log, scenario.name, trials, seed0=args.seed0, date=started,
+                       setup_text=(
+                           f"ffplanner bench: scenario {scenario.name} ({scenario.source})\n"
+                           f"planners: {planners}\n"
+                           f"{args.trials} trials per planner, seeds {args.seed0}.."
+                           f"{args.seed0 + args.trials - 1}\n"
+                           f"max_nodes {args.max_nodes} (ours), time_budget "
+                           f"{args.time_budget:g} s (ompl-*, fixed-base)\n"
+                           f"scenario planner options: "
+                           f"{json.dumps(scenario.planner, sort_keys=True, default=str)}"))
     stats = campaign_stats(trials)
     if args.json:
         print(json.dumps(stats_document(scenario.name, stats, trials), indent=2))
@@ -232,6 +252,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "tcp://host:8786 (not with --workers)")
     b.add_argument("--db", help="SQLite results file (resumable; finished trials are skipped)")
     b.add_argument("--json", action="store_true", help="print a JSON document of the stats")
+    b.add_argument("--ompl-log", dest="ompl_log", metavar="FILE",
+                   help="also write the campaign as an OMPL benchmark log (for "
+                   "ompl_benchmark_statistics and Planner Arena)")
     b.add_argument("--max-nodes", dest="max_nodes", type=int, default=25000,
                    help="node budget per trial (the paper's: 25000)")
     b.add_argument("--time-budget", dest="time_budget", type=float, default=10.0,
