@@ -499,7 +499,7 @@ def test_backward_tree_children_resimulate_forward_onto_their_parents(paper):
 
 
 def test_build_path_controls_resimulate_through_the_tree_nodes(paper):
-    p = make_planner(paper, seed=6)
+    p = make_planner(paper, seed=6, steps=30)  # short edges: a 7-edge chain stays slow
     fwd = rooted_tree(p, paper.start_state, +1)
     bwd = rooted_tree(p, p.goal_states()[0], -1)
     fnodes = grow_chain(p, fwd, 7)
@@ -549,7 +549,7 @@ def test_steer_to_goal_from_a_few_millimetres(paper):
 
 
 def test_bridge_closes_a_reachable_actuated_joint_gap(paper):
-    p = make_planner(paper, seed=9)
+    p = make_planner(paper, seed=9, steps=30)
     rng = np.random.default_rng(0)
     x_from = paper.start_state.copy()
     x = x_from
@@ -601,9 +601,24 @@ def test_reset_restarts_and_counts_nodes_across_restarts(paper, recorded_trees):
     # without the Reset block firing, one pair of trees
     trees.clear()
     r = plan(paper, seed=0, options={"reset_iterations": 5, "reset_distance": 10.0,
-                                     "max_nodes": 400})
+                                     "reset_min_growth": 1, "max_nodes": 400})
     assert r.stats["restarts"] == 0 and len(trees) == 2
     assert r.stats["nodes"] == sum(t.size for t in trees)
+
+
+def test_reset_restarts_a_stalled_forward_tree(paper, recorded_trees):
+    """A forward tree that grows fewer than reset_min_growth nodes per reset_iterations is
+    restarted even when the trees look close (the end-effector gap criterion alone would
+    keep a tree whose every node is too fast to expand, as happened on seed 3)."""
+    trees = recorded_trees
+    opts = {"reset_iterations": 20, "reset_distance": 10.0, "max_nodes": 600}
+    r = plan(paper, seed=0, options={**opts, "reset_min_growth": 1000})
+    fwd = [t for t in trees if t.direction > 0]
+    assert r.stats["restarts"] > 0 and len(fwd) == r.stats["restarts"] + 1
+    assert r.stats["iterations"] <= 20 * (r.stats["restarts"] + 1)  # each judged after 20
+    trees.clear()
+    r = plan(paper, seed=0, options={**opts, "reset_min_growth": 1})
+    assert r.stats["restarts"] == 0
 
 
 def test_restarts_counts_only_restarts_that_happened(paper, recorded_trees):

@@ -30,7 +30,7 @@ class PlannerOptions:
     sampling: str = "workspace"  # "state" (random states) or "workspace" (end-effector points)
     integrator: str = "rk4"  # "rk4" or "euler" (the paper's)
     dt: float = 0.005  # s, integration step (also the collision-check resolution)
-    steps: int = 30  # integration steps per edge (edge duration = steps * dt)
+    steps: int = 80  # integration steps per edge (edge duration = steps * dt = 0.4 s)
     k: int = 5  # discrete torques per joint (Table 1 columns)
     m: int = 3  # torques sampled per joint per expansion (m < k)
     delta_torque: float = 0.3  # Delta_i as a fraction of each joint's torque limit
@@ -39,6 +39,8 @@ class PlannerOptions:
     max_nodes: int = 25000  # node budget, both trees and restarts included
     reset_iterations: int = 1000  # Reset block: iterations before judging an attempt
     reset_distance: float = 0.08  # m: restart if trees got no closer (end-effectors)
+    reset_min_growth: int = 50  # restart if the forward tree grew fewer nodes per
+    #                             reset_iterations (a stalled tree: every node too fast or dead)
     connect_delta: float = 0.1  # delta: try a connection when rho < delta
     connect_tries: int = 3  # connection attempts per node as the other tree's target
     goal_roots: int = 4  # IK goal states (at rest) rooting the backward tree
@@ -51,6 +53,11 @@ class PlannerOptions:
     bridge_iterations: int = 12  # Jacobian evaluations of the bridge's least squares
     goal_dive: int = 10  # greedy edges towards the goal after a goal-biased expansion
     goal_steer_radius: float = 0.05  # m (rad for joint goals): steer onto the goal from here
+    goal_steer: str = "none"  # local steering onto the goal from forward nodes within
+    #   goal_steer_radius: "none", "tail" (new controls from the node), "repair" (re-steer the
+    #   path's last controls) or "both" (the tail, then the repair); see BENCHMARKS.md
+    #   (bench:tuning) for why "none" is the default with 0.4 s edges
+    goal_tail_controls: int = 3  # controls appended by the "tail" goal steering
     goal_rate_weight: float = 0.002  # s: weight of final joint rates in goal steering
     steer_knots: int = 5  # goal steering / repair: torque offsets per joint over the tail
     repair_controls: int = 20  # final repair: how many of the last controls it may adjust
@@ -102,6 +109,8 @@ class PlannerOptions:
             bad("metric", f"unknown metric; one of {', '.join(METRICS)}")
         if self.sampling not in ("state", "workspace"):
             bad("sampling", "must be state or workspace")
+        if self.goal_steer not in ("none", "tail", "repair", "both"):
+            bad("goal_steer", "must be none, tail, repair or both")
         if self.integrator not in ("rk4", "euler"):
             bad("integrator", "must be rk4 or euler")
         for fld in ("dt", "delta_torque", "reset_distance", "connect_delta", "sample_speed",
@@ -115,6 +124,7 @@ class PlannerOptions:
         if not 1 <= self.m < self.k:
             bad("m", "must satisfy 1 <= m < k")
         for fld in ("steps", "max_nodes", "reset_iterations", "goal_roots", "goal_dive",
+                    "reset_min_growth", "goal_tail_controls",
                     "connect_tries",
                     "repair_controls", "steer_knots", "bridge_segments", "bridge_iterations",
                     "repair_iterations"):

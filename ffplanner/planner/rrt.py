@@ -101,6 +101,7 @@ class KinodynamicRRT:
         self.goal_tol = g.tolerance if g.end_effector is not None else g.q_tolerance
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
+                      "goal_steer_successes": 0,
                       "repairs": 0, "tree_nodes": [0, 0]}
 
     # ------------------------------------------------------------------ set-up checks
@@ -342,14 +343,34 @@ class KinodynamicRRT:
         return None if steered is None else controls[:first] + steered
 
     def try_goal(self, fwd: Tree, i: int):
-        """Goal steering for a forward node whose end-effector passes near the goal:
-        repair the last controls of its path so that the path ends in the goal."""
+        """Goal steering for a forward node whose end-effector passes near the goal.
+
+        ``goal_steer`` "tail": append ``goal_tail_controls`` new controls to node i whose
+        torques (free within the limits) put the end-effector on the goal; "repair":
+        re-steer the last controls of the path to node i instead; "both": the tail, then
+        the repair if the tail fails.  The joined sequence must pass the re-simulation."""
         self.stats["goal_steer_attempts"] += 1
-        steered = self.repair(self.forward_controls(fwd, i), 0)
+        opts = self.opts
+        controls = self.forward_controls(fwd, i)
+        if opts.goal_steer in ("tail", "both"):
+            K = opts.goal_tail_controls
+            tail = self.steer_to_goal(fwd.states[i], np.tile(fwd.taus[i], (K, 1)),
+                                      [opts.steps] * K)
+            if tail is not None:
+                sim = self.verify(controls + tail)
+                if sim is not None:
+                    self.stats["goal_steer_successes"] += 1
+                    return controls + tail, sim
+            if opts.goal_steer == "tail":
+                return None
+        steered = self.repair(controls, 0)
         if steered is None:
             return None
         sim = self.verify(steered)
-        return None if sim is None else (steered, sim)
+        if sim is None:
+            return None
+        self.stats["goal_steer_successes"] += 1
+        return steered, sim
 
     def forward_controls(self, tree: Tree, i: int) -> list[Control]:
         """Controls from the forward tree's root to node i."""
@@ -407,7 +428,8 @@ class KinodynamicRRT:
                 sim = self.verify(controls)
                 if sim is not None:
                     return controls, sim
-            if err < self.best_goal and err <= opts.goal_steer_radius:
+            if (opts.goal_steer != "none" and err < self.best_goal
+                    and err <= opts.goal_steer_radius):
                 found = self.try_goal(fwd, k)
                 if found is not None:
                     return found
@@ -466,6 +488,7 @@ class KinodynamicRRT:
             self.best_gap = math.inf
             self.best_goal = math.inf
             it = 0
+            fwd_size_then = 0
             while found is None and self.stats["nodes"] < opts.max_nodes:
                 it += 1
                 self.stats["iterations"] += 1
@@ -500,12 +523,20 @@ class KinodynamicRRT:
                     last_report = now
                     progress({**self.stats, "best_gap_m": self.best_gap,
                               "best_goal_m": self.best_goal, "elapsed_s": now - t0})
-                if (found is None and it == opts.reset_iterations
-                        and self.stats["nodes"] < opts.max_nodes
-                        and min(self.best_gap, self.best_goal) > opts.reset_distance):
-                    self.stats["restarts"] += 1
-                    log.debug("reset after %d iterations (gap %.3f m)", it, self.best_gap)
-                    break
+                if (found is None and it % opts.reset_iterations == 0
+                        and self.stats["nodes"] < opts.max_nodes):
+                    # Reset: no fair approximation after the first reset_iterations, or
+                    # a forward tree that stopped growing
+                    far = (it == opts.reset_iterations
+                           and min(self.best_gap, self.best_goal) > opts.reset_distance)
+                    stalled = fwd.size - fwd_size_then < opts.reset_min_growth
+                    fwd_size_then = fwd.size
+                    if far or stalled:
+                        self.stats["restarts"] += 1
+                        log.debug("reset after %d iterations (gap %.3f m, goal %.3f m, "
+                                  "forward tree %d nodes)", it, self.best_gap, self.best_goal,
+                                  fwd.size)
+                        break
         self.stats["tree_nodes"] = [int(fwd.size), int(bwd.size) if bwd is not None else 0]
         elapsed = time.perf_counter() - t0
         stats = {**self.stats, "time_s": elapsed}
