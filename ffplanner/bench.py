@@ -398,10 +398,16 @@ def _percentile(values: list[float], q: float) -> float | None:
     return float(v[lo] + (v[hi] - v[lo]) * (pos - lo))
 
 
-def campaign_stats(trials: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+def campaign_stats(trials: Iterable[dict[str, Any]], time_budget: float | None = None
+                   ) -> dict[str, dict[str, Any]]:
     """Statistics per planner (in first-seen order).
 
     Node and path figures are over solved trials; planning times over all trials.
+    With ``time_budget`` [s], ``solved_within`` counts the solved trials whose planning
+    time is at most the budget: the success at an equal wall-time budget.  For our
+    node-budgeted planners this is exact after the fact (the search is deterministic: with
+    a time limit it would have found the same plan iff it found it in time); the OMPL and
+    fixed-base trials ran with that budget.
     ``collided`` and ``missed`` count the fixed-base trials whose executed motion hits
     something or ends outside the goal (0 for the other planners); ``path_nodes_*`` and
     ``motion_s_*`` leave out the fixed-base trials (geometric paths, no controls).
@@ -418,6 +424,9 @@ def campaign_stats(trials: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]
         motion = [r["motion_s"] for r in solved if r["motion_s"] is not None]
         times = [r["time_s"] for r in rows if r["time_s"] is not None]
         budgets = {json.loads(r["options"] or "{}").get("max_nodes") for r in rows}
+        seconds = {json.loads(r["options"] or "{}").get("time_budget") for r in rows}
+        within = (None if time_budget is None else
+                  sum(r["time_s"] is not None and r["time_s"] <= time_budget for r in solved))
         out[name] = {
             "planner": name,
             "trials": len(rows),
@@ -434,6 +443,9 @@ def campaign_stats(trials: Iterable[dict[str, Any]]) -> dict[str, dict[str, Any]
             "time_s_median": _median(times),
             "time_s_p90": _percentile(times, 90),
             "max_nodes": budgets.pop() if len(budgets) == 1 else None,
+            "time_budget": seconds.pop() if len(seconds) == 1 else None,
+            "solved_within": within,
+            "within_budget_s": time_budget,
             "collided": sum(r["status"] == "collided" for r in rows),
             "missed": sum(r["status"] == "missed" for r in rows),
         }
@@ -458,18 +470,36 @@ def _outcomes(s: dict[str, Any]) -> str:
     return "—" if not (collided or missed) else f"{collided} / {missed}"
 
 
+def _budget(s: dict[str, Any]) -> str:
+    if s.get("max_nodes") is not None:
+        return f"{s['max_nodes']} nodes"
+    if s.get("time_budget") is not None:
+        return f"{s['time_budget']:g} s"
+    return "—"
+
+
 def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -> str:
-    """A Markdown table of :func:`campaign_stats`, the paper's own row first."""
-    head = ("| planner | budget | trials | solved | success | collided / missed "
-            "| nodes mean | nodes median "
-            "| nodes min–max | path nodes median | path nodes min–max | motion s median "
-            "| time s median | time s p90 |")
-    lines = [head, "|" + "---|" * head.count(" | ") + "---|"]
+    """A Markdown table of :func:`campaign_stats`, the paper's own row first.
+
+    When the stats were made with a time budget, a column gives the success within it."""
+    budget_s = next((s.get("within_budget_s") for s in stats.values()
+                     if s.get("within_budget_s") is not None), None)
+    within = [] if budget_s is None else [f"solved ≤ {budget_s:g} s"]
+    cols = (["planner", "budget", "trials", "solved", "success"] + within
+            + ["collided / missed", "nodes mean", "nodes median", "nodes min–max",
+               "path nodes median", "path nodes min–max", "motion s median", "time s median",
+               "time s p90"])
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     rows = ([PAPER] if include_paper else []) + list(stats.values())
     for s in rows:
+        extra = []
+        if within:
+            n = s.get("solved_within")
+            extra = ["—" if n is None else f"{n} ({100 * n / s['trials']:.0f} %)"]
         lines.append("| " + " | ".join([
-            str(s["planner"]), _fmt(s.get("max_nodes")), str(s["trials"]), str(s["solved"]),
-            f"{100 * s['success_rate']:.0f} %", _outcomes(s), _fmt(s["nodes_mean"]),
+            str(s["planner"]), _budget(s), str(s["trials"]), str(s["solved"]),
+            f"{100 * s['success_rate']:.0f} %"] + extra + [
+            _outcomes(s), _fmt(s["nodes_mean"]),
             _fmt(s["nodes_median"]), _range(s["nodes_min"], s["nodes_max"]),
             _fmt(s["path_nodes_median"]), _range(s["path_nodes_min"], s["path_nodes_max"]),
             _fmt(s["motion_s_median"], 1), _fmt(s["time_s_median"], 2),

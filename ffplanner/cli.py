@@ -155,35 +155,59 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         from .bench_log import check_log_path
 
         check_log_path(args.ompl_log)
-    scenario = load_scenario(args.scenario)
-    started = datetime.datetime.now()
-    trials = run_campaign(scenario, args.planner or ["birrt"], args.trials, db_path=args.db,
-                          workers=1 if args.workers is None else args.workers,
-                          max_nodes=args.max_nodes, seed0=args.seed0,
-                          progress=not args.quiet, time_budget=args.time_budget,
-                          dask=args.dask)
-    if args.ompl_log is not None:
-        from .bench_log import write_ompl_log
-
-        planners = " ".join(dict.fromkeys(args.planner or ["birrt"]))
-        write_ompl_log(args.ompl_log, scenario.name, trials, seed0=args.seed0, date=started,
-                       setup_text=(
-                           f"ffplanner bench: scenario {scenario.name} ({scenario.source})\n"
-                           f"planners: {planners}\n"
-                           f"{args.trials} trials per planner, seeds {args.seed0}.."
-                           f"{args.seed0 + args.trials - 1}\n"
-                           f"max_nodes {args.max_nodes} (ours), time_budget "
-                           f"{args.time_budget:g} s (ompl-*, fixed-base)\n"
-                           f"scenario planner options: "
-                           f"{json.dumps(scenario.planner, sort_keys=True, default=str)}"))
-    stats = campaign_stats(trials)
+    scenarios = [load_scenario(name) for name in (args.scenario or [None])]
+    names = [sc.name for sc in scenarios]
+    if len(set(names)) != len(names):
+        raise InputError(f"a scenario is given twice ({', '.join(names)})", field="SCENARIO")
+    planners = args.planner or ["birrt"]
+    documents = []
+    for scenario in scenarios:
+        started = datetime.datetime.now()
+        trials = run_campaign(scenario, planners, args.trials, db_path=args.db,
+                              workers=1 if args.workers is None else args.workers,
+                              max_nodes=args.max_nodes, seed0=args.seed0,
+                              progress=not args.quiet, time_budget=args.time_budget,
+                              dask=args.dask)
+        if args.ompl_log is not None:
+            _write_bench_log(args, scenario, trials, started, several=len(scenarios) > 1)
+        stats = campaign_stats(trials, time_budget=args.time_budget)
+        if args.json:
+            documents.append(stats_document(scenario.name, stats, trials))
+        else:
+            print(f"{scenario.name}: {args.trials} trials per planner, seeds {args.seed0}.."
+                  f"{args.seed0 + args.trials - 1}, budget {args.max_nodes} nodes (ours), "
+                  f"{args.time_budget:g} s (ompl-*, fixed-base)")
+            print(format_table(stats))
+            if len(scenarios) > 1:
+                print()
     if args.json:
-        print(json.dumps(stats_document(scenario.name, stats, trials), indent=2))
-    else:
-        print(f"{scenario.name}: {args.trials} trials per planner, seeds {args.seed0}.."
-              f"{args.seed0 + args.trials - 1}, budget {args.max_nodes} nodes")
-        print(format_table(stats))
+        print(json.dumps(documents[0] if len(documents) == 1 else documents, indent=2))
     return 0
+
+
+def _write_bench_log(args: argparse.Namespace, scenario, trials, started, several: bool
+                     ) -> None:
+    """The campaign of one scenario as an OMPL benchmark log (``FILE`` or, with several
+    scenarios, ``FILE`` with the scenario name before its suffix)."""
+    import json
+    from pathlib import Path
+
+    from .bench_log import write_ompl_log
+
+    path = Path(args.ompl_log)
+    if several:
+        path = path.with_name(f"{path.stem}.{scenario.name}{path.suffix or '.log'}")
+    planners = " ".join(dict.fromkeys(args.planner or ["birrt"]))
+    write_ompl_log(path, scenario.name, trials, seed0=args.seed0, date=started,
+                   setup_text=(
+                       f"ffplanner bench: scenario {scenario.name} ({scenario.source})\n"
+                       f"planners: {planners}\n"
+                       f"{args.trials} trials per planner, seeds {args.seed0}.."
+                       f"{args.seed0 + args.trials - 1}\n"
+                       f"max_nodes {args.max_nodes} (ours), time_budget "
+                       f"{args.time_budget:g} s (ompl-*, fixed-base)\n"
+                       f"scenario planner options: "
+                       f"{json.dumps(scenario.planner, sort_keys=True, default=str)}"))
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
@@ -240,8 +264,10 @@ def build_parser() -> argparse.ArgumentParser:
     pl.set_defaults(func=_cmd_plan)
 
     b = sub.add_parser("bench", help="a benchmark campaign of seeded trials, stored in SQLite")
-    b.add_argument("scenario", nargs="?", default=None,
-                   help="scenario YAML or built-in name (default: the paper task)")
+    b.add_argument("scenario", nargs="*", default=None,
+                   help="scenario YAMLs or built-in names, one campaign each (default: the "
+                   "paper task); with several, --json prints a list of documents and "
+                   "--ompl-log FILE writes FILE.<scenario>.log per scenario")
     b.add_argument("--trials", type=int, required=True, help="trials (seeds) per planner")
     b.add_argument("--planner", nargs="+", action="extend", metavar="NAME",
                    help="birrt (default), birrt-paper, rrt, rrt-paper, ompl-RRT, ompl-KPIECE1, "

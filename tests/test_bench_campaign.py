@@ -1,0 +1,89 @@
+"""The benchmark campaign of issue 5, small: every planner on the paper task, sane statistics.
+
+``ffplanner bench`` with all registered planners (ours, the paper's metric, OMPL's control
+planners and the fixed-base baseline), run the way BENCHMARKS.md's campaign is run, only
+with fewer trials and a shorter time budget.  The full campaign is the ``slow`` test below
+(``pytest -m slow``) and BENCHMARKS.md (bench:campaign).
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+
+import pytest
+
+from ffplanner import cli
+from ffplanner.bench import PLANNERS
+
+ALL = list(PLANNERS)
+OMPL = [p for p in ALL if p.startswith("ompl-")]
+OURS = ["birrt", "rrt", "birrt-paper", "rrt-paper"]
+
+
+def run_bench(capsys, tmp_path, trials: int, budget: float, scenarios=()) -> list[dict]:
+    db = tmp_path / "campaign.sqlite"
+    argv = ["bench", *scenarios, "--trials", str(trials), "--planner", *ALL, "--workers", "2",
+            "--time-budget", str(budget), "--db", str(db), "--json", "-q"]
+    assert cli.main(argv) == 0
+    doc = json.loads(capsys.readouterr().out)
+    return doc if isinstance(doc, list) else [doc]
+
+
+def check_sane(doc: dict, trials: int, budget: float) -> dict[str, dict]:
+    """Statistics that must hold for any campaign, whatever the machine."""
+    stats = doc["stats"]
+    assert list(stats) == ALL
+    by = {name: [t for t in doc["trials"] if t["planner"] == name] for name in ALL}
+    tol = 0.01
+    for name, rows in by.items():
+        st = stats[name]
+        assert st["trials"] == trials == len(rows)
+        assert sorted(t["seed"] for t in rows) == list(range(trials))
+        solved = [t for t in rows if t["status"] == "solved"]
+        assert st["solved"] == len(solved) and st["success_rate"] == len(solved) / trials
+        assert st["solved_within"] <= st["solved"]
+        for t in solved:
+            assert t["goal_error_m"] < tol  # the paper task's goal region (1 cm)
+            if name != "fixed-base":
+                assert t["controls"] >= 1 and t["motion_s"] > 0
+        if solved and name != "fixed-base":
+            nodes = [t["nodes"] for t in solved]
+            assert st["nodes_min"] <= st["nodes_median"] <= st["nodes_max"]
+            assert st["nodes_median"] == statistics.median(nodes)
+        assert st["time_s_median"] <= st["time_s_p90"]
+        if name in OURS:
+            assert all(0 < t["nodes"] <= 25000 for t in rows)
+        else:  # time-budgeted: setup and the verification of a solution on top
+            assert all(t["time_s"] <= budget + 5.0 for t in rows)
+    return stats
+
+
+def test_small_campaign_all_planners(capsys, tmp_path):
+    trials, budget = 5, 2.0
+    (doc,) = run_bench(capsys, tmp_path, trials, budget)
+    assert doc["scenario"] == "paper_task"
+    stats = check_sane(doc, trials, budget)
+    # ours: 40/40 seeds solved in the tuning runs (BENCHMARKS.md); allow one miss here
+    assert stats["birrt"]["solved"] >= trials - 1
+    assert stats["rrt"]["solved"] >= trials - 1
+    # the fixed-base plan never survives the base's reaction on this task
+    fb = stats["fixed-base"]
+    assert fb["solved"] == 0 and fb["collided"] + fb["missed"] == trials
+    # the time-budgeted planners cannot be counted as solved beyond their budget
+    for name in OMPL:
+        assert 0 <= stats[name]["solved"] <= trials
+
+
+@pytest.mark.slow
+def test_campaign_on_three_maps(capsys, tmp_path):
+    """The full-size check (``pytest -m slow``): 20 trials per planner on three maps."""
+    trials, budget = 20, 5.0
+    docs = run_bench(capsys, tmp_path, trials, budget,
+                     scenarios=("paper_task", "two_obstacles", "narrow_passage"))
+    assert [d["scenario"] for d in docs] == ["paper_task", "two_obstacles", "narrow_passage"]
+    for doc in docs:
+        stats = check_sane(doc, trials, budget)
+        assert stats["birrt"]["solved"] >= trials - 1
+        best_ompl = max(stats[name]["solved_within"] for name in OMPL)
+        assert stats["birrt"]["solved_within"] >= best_ompl
