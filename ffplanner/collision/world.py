@@ -26,7 +26,7 @@ from ..kinematics import sm_body_frames
 from ..model import ArmModel
 from .sat import _sat_pair_nb, pack_polygons
 
-__all__ = ["SATWorld", "body_polygons", "polygon_distance"]
+__all__ = ["SATWorld", "body_polygons", "inflate_polygon", "polygon_distance"]
 
 
 def body_polygons(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> list[np.ndarray]:
@@ -36,6 +36,32 @@ def body_polygons(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> list[np
     for body, o, a in zip(model.bodies, origins, phi):
         c, s = math.cos(a), math.sin(a)
         out.append(body.shape @ np.array([[c, s], [-s, c]]) + o)
+    return out
+
+
+def inflate_polygon(poly: np.ndarray, margin: float) -> np.ndarray:
+    """A convex counter-clockwise polygon grown by ``margin`` [m]: every edge moved
+    outward by ``margin``, the vertices where the moved edges meet (mitred corners).
+
+    The result contains every point within ``margin`` of ``poly`` (it contains the
+    Minkowski sum with a disc of that radius), so a configuration valid against it keeps at
+    least ``margin`` of clearance from ``poly``.  Collinear vertices are moved along
+    their edge's normal.
+    """
+    poly = np.asarray(poly, dtype=float)
+    if margin == 0:
+        return poly.copy()
+    d = np.roll(poly, -1, axis=0) - poly
+    n = np.stack([d[:, 1], -d[:, 0]], axis=1) / np.hypot(d[:, 0], d[:, 1])[:, None]  # outward
+    c = np.einsum("ij,ij->i", n, poly) + margin
+    n_prev, c_prev = np.roll(n, 1, axis=0), np.roll(c, 1)
+    det = n_prev[:, 0] * n[:, 1] - n_prev[:, 1] * n[:, 0]
+    safe = np.where(np.abs(det) > 1e-12, det, 1.0)
+    x = (c_prev * n[:, 1] - c * n_prev[:, 1]) / safe
+    y = (n_prev[:, 0] * c - n[:, 0] * c_prev) / safe
+    out = np.stack([x, y], axis=1)
+    straight = np.abs(det) <= 1e-12
+    out[straight] = poly[straight] + margin * n[straight]
     return out
 
 

@@ -41,6 +41,6 @@ def plan(scenario: Scenario | str | Path | None = None, seed: int = 0,
     if verify_continuous and result.solved:
         from .checks import continuous_check
 
-        result.checks["continuous"] = continuous_check(scenario, planner.world,
+        result.checks["continuous"] = continuous_check(scenario, planner.true_world,
                                                        result.controls, opts.dt)
     return result

@@ -49,6 +49,8 @@ class PlannerOptions:
     velocity_weight: float = 0.25  # default metric: weight of joint-rate differences [s]
     attitude_weight: float = 1.0  # default metric: weight of the base attitude (chord)
     max_speed: float = 2.0  # rad/s: joint-rate bound (a state constraint)
+    clearance: float = 0.0  # m: plan with the obstacles grown by this margin (0: touching
+    #                         is the only collision); checks report the true clearance
     bridge_segments: int = 3  # tight connection: constant-torque segments of `steps` each
     bridge_iterations: int = 12  # Jacobian evaluations of the bridge's least squares
     goal_dive: int = 10  # greedy edges towards the goal after a goal-biased expansion
@@ -119,6 +121,8 @@ class PlannerOptions:
             v = getattr(self, fld)
             if not math.isfinite(v) or v <= 0:
                 bad(fld, "must be finite and > 0")
+        if not math.isfinite(self.clearance) or self.clearance < 0:
+            bad("clearance", "must be finite and >= 0")
         if self.k < 2:
             bad("k", "must be >= 2")
         if not 1 <= self.m < self.k:

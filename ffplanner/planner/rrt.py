@@ -31,7 +31,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..collision.world import SATWorld
+from ..collision.world import SATWorld, inflate_polygon
 from ..errors import InputError
 from ..integrators import BatchPropagator
 from ..kinematics import end_effector, solve_ik
@@ -88,7 +88,13 @@ class KinodynamicRRT:
         self.dem = scenario.dem
         self.n1 = self.model.n_bodies
         self.n = self.model.n_actuated
-        self.world = SATWorld(self.model, self.dem, scenario.obstacle_polygons)
+        #: the world plans are checked in (obstacles grown by ``clearance``) ...
+        self.world = SATWorld(self.model, self.dem,
+                              [inflate_polygon(o, options.clearance)
+                               for o in scenario.obstacle_polygons])
+        #: ... and the true one, for the reported checks
+        self.true_world = (self.world if options.clearance == 0 else
+                           SATWorld(self.model, self.dem, scenario.obstacle_polygons))
         self.prop = BatchPropagator(self.dem, dt=options.dt, method=options.integrator)
         self.metric = make_metric(options.metric, self.dem, options.velocity_weight,
                                   options.attitude_weight)
@@ -105,10 +111,16 @@ class KinodynamicRRT:
                       "repairs": 0, "tree_nodes": [0, 0]}
 
     # ------------------------------------------------------------------ set-up checks
+    def _why(self, q: np.ndarray) -> str:
+        why = collision_report(self.world, q)
+        if self.opts.clearance > 0 and "obstacle" in why:
+            why += f" grown by clearance = {self.opts.clearance:g} m"
+        return why
+
     def check_start(self) -> None:
         q0 = self.scenario.start_q
         if not self.world.is_valid(q0):
-            raise InputError(f"start configuration is invalid: {collision_report(self.world, q0)}",
+            raise InputError(f"start configuration is invalid: {self._why(q0)}",
                              source=self.scenario.source, field="start.q")
 
     def goal_states(self) -> np.ndarray:
@@ -118,7 +130,7 @@ class KinodynamicRRT:
         if g.q is not None:
             if not self.world.is_valid(g.q):
                 raise InputError(
-                    f"goal configuration is invalid: {collision_report(self.world, g.q)}",
+                    f"goal configuration is invalid: {self._why(g.q)}",
                     source=self.scenario.source, field="goal.q")
             return np.concatenate([g.q, zeros])[None]
         try:
@@ -550,7 +562,7 @@ class KinodynamicRRT:
             return PlanResult(status="failed", message=f"no path within {opts.max_nodes} nodes",
                               **common)
         controls, sim = found
-        checks = sim.checks(self.world)
+        checks = sim.checks(self.true_world)
         return PlanResult(status="solved", controls=controls, states=sim.states, checks=checks,
                           message="solved", **common)
 
