@@ -35,3 +35,11 @@ def write_section(path: Path, begin: str, end: str, section: str) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def emit(text: str, path: Path | None, begin: str, end: str) -> int:
+    """Print a finished section and, with ``path``, write it into that file; exit status 0."""
+    print(text)
+    if path:
+        write_section(path, begin, end, text)
+    return 0

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import write_section  # noqa: E402
+from _report import emit  # noqa: E402
 from bench_propagation import machine_line  # noqa: E402
 
 log = logging.getLogger("bench_planner_seeds")
@@ -88,10 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     cmd = "python benchmarks/bench_planner_seeds.py " + " ".join(argv or sys.argv[1:])
     text = section(rows, cmd, args.scenario or "paper_task", options, args.tag)
     BEGIN, END = markers(args.tag)
-    print(text)
-    if args.write:
-        write_section(args.write, BEGIN, END, text)
-    return 0
+    return emit(text, args.write, BEGIN, END)
 
 
 if __name__ == "__main__":

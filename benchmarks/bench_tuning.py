@@ -20,7 +20,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import write_section  # noqa: E402
+from _report import emit  # noqa: E402
 from bench_propagation import machine_line  # noqa: E402
 
 BEGIN, END = "<!-- bench:tuning -->", "<!-- /bench:tuning -->"
@@ -91,10 +91,7 @@ def main(argv: list[str] | None = None) -> int:
             logging.info("%s", lines[-1])
     lines += ["", f"Run time {time.time() - t0:.0f} s.", END]
     text = "\n".join(lines)
-    print(text)
-    if args.write:
-        write_section(args.write, BEGIN, END, text)
-    return 0
+    return emit(text, args.write, BEGIN, END)
 
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import write_section  # noqa: E402
+from _report import emit  # noqa: E402
 from bench_propagation import machine_line  # noqa: E402
 
 from ffplanner.bench import PLANNERS, campaign_stats, format_table, run_campaign  # noqa: E402
@@ -29,11 +29,9 @@ BEGIN, END = "<!-- bench:campaign -->", "<!-- /bench:campaign -->"
 SCENARIOS = ("paper_task", "two_obstacles", "narrow_passage")
 
 
-def targets(stats: dict, trials: int, budget: float) -> list[str]:
+def targets(stats: dict, trials: int, budgets: list[float]) -> list[str]:
     """Issue 5's targets for our ``birrt`` on the paper task, measured."""
     b = stats["birrt"]
-    ompl = {k: v for k, v in stats.items() if k.startswith("ompl-")}
-    best_name, best = max(ompl.items(), key=lambda kv: kv[1]["solved_within"])
     need = round(0.99 * trials)
 
     def verdict(ok: bool) -> str:
@@ -46,11 +44,15 @@ def targets(stats: dict, trials: int, budget: float) -> list[str]:
          verdict(b["nodes_median"] <= 1500)),
         ("median planning time (one search per core)", "<= 1 s",
          f"{b['time_s_median']:.2f} s", verdict(b["time_s_median"] <= 1.0)),
-        (f"success within {budget:g} s vs every OMPL planner",
-         f"> best OMPL ({best_name}: {best['solved_within']} of {trials})",
-         f"{b['solved_within']} of {trials}",
-         verdict(b["solved_within"] > best["solved_within"])),
     ]
+    ompl = {k: v for k, v in stats.items() if k.startswith("ompl-")}
+    for budget in budgets:
+        key = f"{budget:g}"
+        best_name, best = max(ompl.items(), key=lambda kv: kv[1]["solved_within"][key])
+        rows.append((f"success within {key} s, against every OMPL planner",
+                     f"> best OMPL ({best_name}: {best['solved_within'][key]} of {trials})",
+                     f"{b['solved_within'][key]} of {trials}",
+                     verdict(b["solved_within"][key] > best["solved_within"][key])))
     out = ["| target (paper task, `birrt`) | wanted | measured | |", "|---|---|---|---|"]
     out += [f"| {a} | {w} | {m} | {v} |" for a, w, m, v in rows]
     return out
@@ -71,6 +73,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--trials", type=int, default=100)
     p.add_argument("--time-budget", type=float, default=5.0)
     p.add_argument("--max-nodes", type=int, default=25000)
+    p.add_argument("--within", type=float, nargs="+", default=[1.0, 2.0])
     p.add_argument("--workers", type=int, default=2, help="as given to the campaign")
     p.add_argument("--scenario", nargs="+", default=list(SCENARIOS))
     p.add_argument("--planner", nargs="+", default=list(PLANNERS))
@@ -100,19 +103,17 @@ def main(argv: list[str] | None = None) -> int:
         trials = run_campaign(name, args.planner, args.trials, db_path=args.db,
                               max_nodes=args.max_nodes, time_budget=args.time_budget,
                               progress=False)
-        stats = campaign_stats(trials, time_budget=args.time_budget)
+        stats = campaign_stats(trials, within=sorted({*args.within, args.time_budget}))
         all_stats[name] = stats
         lines += [f"### {name}", "", format_table(stats, include_paper=name == "paper_task"),
                   ""]
     if "paper_task" in all_stats and "birrt" in all_stats["paper_task"]:
         lines += ["### Issue 5's targets", "",
-                  *targets(all_stats["paper_task"], args.trials, args.time_budget), ""]
+                  *targets(all_stats["paper_task"], args.trials,
+                           sorted({*args.within, args.time_budget})), ""]
     lines.append(END)
     text = "\n".join(lines)
-    print(text)
-    if args.write:
-        write_section(args.write, BEGIN, END, text)
-    return 0
+    return emit(text, args.write, BEGIN, END)
 
 
 if __name__ == "__main__":

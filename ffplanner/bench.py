@@ -398,16 +398,18 @@ def _percentile(values: list[float], q: float) -> float | None:
     return float(v[lo] + (v[hi] - v[lo]) * (pos - lo))
 
 
-def campaign_stats(trials: Iterable[dict[str, Any]], time_budget: float | None = None
+def campaign_stats(trials: Iterable[dict[str, Any]], within: Sequence[float] = ()
                    ) -> dict[str, dict[str, Any]]:
     """Statistics per planner (in first-seen order).
 
     Node and path figures are over solved trials; planning times over all trials.
-    With ``time_budget`` [s], ``solved_within`` counts the solved trials whose planning
-    time is at most the budget: the success at an equal wall-time budget.  For our
-    node-budgeted planners this is exact after the fact (the search is deterministic: with
-    a time limit it would have found the same plan iff it found it in time); the OMPL and
-    fixed-base trials ran with that budget.
+    ``solved_within`` maps each budget ``B`` of ``within`` [s] (as the string ``f"{B:g}"``)
+    to the number of solved trials whose planning time is at most ``B``: the success at an
+    equal wall-time budget.  This is exact after the fact for every planner whose search
+    stops at its first solution and does not depend on the clock (ours, and OMPL's with a
+    seeded RNG): with a time limit ``B`` it would have found the same plan iff it found it
+    within ``B``.  Budgets above a time-budgeted planner's own budget count only what it
+    found within its own.
     ``collided`` and ``missed`` count the fixed-base trials whose executed motion hits
     something or ends outside the goal (0 for the other planners); ``path_nodes_*`` and
     ``motion_s_*`` leave out the fixed-base trials (geometric paths, no controls).
@@ -425,8 +427,8 @@ def campaign_stats(trials: Iterable[dict[str, Any]], time_budget: float | None =
         times = [r["time_s"] for r in rows if r["time_s"] is not None]
         budgets = {json.loads(r["options"] or "{}").get("max_nodes") for r in rows}
         seconds = {json.loads(r["options"] or "{}").get("time_budget") for r in rows}
-        within = (None if time_budget is None else
-                  sum(r["time_s"] is not None and r["time_s"] <= time_budget for r in solved))
+        counts = {f"{b:g}": sum(r["time_s"] is not None and r["time_s"] <= b for r in solved)
+                  for b in within}
         out[name] = {
             "planner": name,
             "trials": len(rows),
@@ -444,8 +446,7 @@ def campaign_stats(trials: Iterable[dict[str, Any]], time_budget: float | None =
             "time_s_p90": _percentile(times, 90),
             "max_nodes": budgets.pop() if len(budgets) == 1 else None,
             "time_budget": seconds.pop() if len(seconds) == 1 else None,
-            "solved_within": within,
-            "within_budget_s": time_budget,
+            "solved_within": counts,
             "collided": sum(r["status"] == "collided" for r in rows),
             "missed": sum(r["status"] == "missed" for r in rows),
         }
@@ -481,10 +482,9 @@ def _budget(s: dict[str, Any]) -> str:
 def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -> str:
     """A Markdown table of :func:`campaign_stats`, the paper's own row first.
 
-    When the stats were made with a time budget, a column gives the success within it."""
-    budget_s = next((s.get("within_budget_s") for s in stats.values()
-                     if s.get("within_budget_s") is not None), None)
-    within = [] if budget_s is None else [f"solved ≤ {budget_s:g} s"]
+    When the stats count successes within time budgets, a column gives each."""
+    budgets = list(next(iter(stats.values()), {}).get("solved_within") or {})
+    within = [f"solved ≤ {b} s" for b in budgets]
     cols = (["planner", "budget", "trials", "solved", "success"] + within
             + ["collided / missed", "nodes mean", "nodes median", "nodes min–max",
                "path nodes median", "path nodes min–max", "motion s median", "time s median",
@@ -493,9 +493,9 @@ def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -
     rows = ([PAPER] if include_paper else []) + list(stats.values())
     for s in rows:
         extra = []
-        if within:
-            n = s.get("solved_within")
-            extra = ["—" if n is None else f"{n} ({100 * n / s['trials']:.0f} %)"]
+        for b in budgets:
+            n = (s.get("solved_within") or {}).get(b)
+            extra.append("—" if n is None else f"{n} ({100 * n / s['trials']:.0f} %)")
         lines.append("| " + " | ".join([
             str(s["planner"]), _budget(s), str(s["trials"]), str(s["solved"]),
             f"{100 * s['success_rate']:.0f} %"] + extra + [

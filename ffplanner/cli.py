@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import math
 import sys
 from pathlib import Path
 
@@ -150,6 +151,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     if args.dask is not None and args.workers is not None:
         raise InputError("cannot be used with --workers (they are mutually exclusive)",
                          field="--dask")
+    for seconds in args.within or []:
+        if not math.isfinite(seconds) or seconds <= 0:
+            raise InputError(f"must be finite and > 0 (got {seconds!r})", field="--within")
     check_db_path(args.db)  # bad input before any search, nothing written
     if args.ompl_log is not None:
         from .bench_log import check_log_path
@@ -170,7 +174,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                               dask=args.dask)
         if args.ompl_log is not None:
             _write_bench_log(args, scenario, trials, started, several=len(scenarios) > 1)
-        stats = campaign_stats(trials, time_budget=args.time_budget)
+        stats = campaign_stats(trials, within=sorted({*(args.within or []),
+                                                      args.time_budget}))
         if args.json:
             documents.append(stats_document(scenario.name, stats, trials))
         else:
@@ -286,6 +291,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--time-budget", dest="time_budget", type=float, default=10.0,
                    help="seconds per trial of the ompl-* and fixed-base planners (ours "
                    "ignore it)")
+    b.add_argument("--within", type=float, nargs="+", metavar="S",
+                   help="also count the trials solved within these seconds (the table "
+                   "always has the --time-budget column)")
     b.add_argument("--seed0", type=int, default=0, help="first seed")
     b.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     b.set_defaults(func=_cmd_bench)

@@ -24,7 +24,7 @@ OURS = ["birrt", "rrt", "birrt-paper", "rrt-paper"]
 def run_bench(capsys, tmp_path, trials: int, budget: float, scenarios=()) -> list[dict]:
     db = tmp_path / "campaign.sqlite"
     argv = ["bench", *scenarios, "--trials", str(trials), "--planner", *ALL, "--workers", "2",
-            "--time-budget", str(budget), "--db", str(db), "--json", "-q"]
+            "--time-budget", str(budget), "--within", "1", "--db", str(db), "--json", "-q"]
     assert cli.main(argv) == 0
     doc = json.loads(capsys.readouterr().out)
     return doc if isinstance(doc, list) else [doc]
@@ -42,7 +42,10 @@ def check_sane(doc: dict, trials: int, budget: float) -> dict[str, dict]:
         assert sorted(t["seed"] for t in rows) == list(range(trials))
         solved = [t for t in rows if t["status"] == "solved"]
         assert st["solved"] == len(solved) and st["success_rate"] == len(solved) / trials
-        assert st["solved_within"] <= st["solved"]
+        within = st["solved_within"]
+        assert list(within) == ["1", f"{budget:g}"]
+        assert within["1"] <= within[f"{budget:g}"] <= st["solved"]
+        assert within["1"] == sum(t["time_s"] <= 1 for t in solved)
         for t in solved:
             assert t["goal_error_m"] < tol  # the paper task's goal region (1 cm)
             if name != "fixed-base":
@@ -85,5 +88,6 @@ def test_campaign_on_three_maps(capsys, tmp_path):
     for doc in docs:
         stats = check_sane(doc, trials, budget)
         assert stats["birrt"]["solved"] >= trials - 1
-        best_ompl = max(stats[name]["solved_within"] for name in OMPL)
-        assert stats["birrt"]["solved_within"] >= best_ompl
+        key = f"{budget:g}"
+        best_ompl = max(stats[name]["solved_within"][key] for name in OMPL)
+        assert stats["birrt"]["solved_within"][key] >= best_ompl

@@ -837,3 +837,18 @@ def test_direct_motion_hits_the_box(paper):
             miss = np.hypot(*(end_effector(paper.dem, Q[-1]) - paper.goal.end_effector))
             assert miss > 10 * paper.goal.tolerance
     assert hits >= len(goals) // 2
+
+
+def test_reset_patience_restarts_a_stagnating_attempt(paper, recorded_trees):
+    """An attempt whose best goal distance has not improved for reset_patience iterations is
+    restarted; 0 switches the rule off."""
+    trees = recorded_trees
+    opts = {"reset_iterations": 10**6, "reset_min_growth": 1, "max_nodes": 800}
+    r = plan(paper, seed=0, options={**opts, "reset_patience": 3})
+    fwd = [t for t in trees if t.direction > 0]
+    assert r.stats["restarts"] > 0 and len(fwd) == r.stats["restarts"] + 1
+    trees.clear()
+    r = plan(paper, seed=0, options={**opts, "reset_patience": 0})
+    assert r.stats["restarts"] == 0 and sum(t.direction > 0 for t in trees) == 1
+    with pytest.raises(InputError, match="reset_patience"):
+        PlannerOptions.from_dict({"reset_patience": -1})

@@ -53,6 +53,7 @@ from ..momentum import attitude_along
 from ..planner.checks import goal_error, in_goal
 from ..planner.result import PlanResult
 from ..scenario import Scenario, load_scenario
+from .ompl_control import planner_vertex_count
 
 __all__ = ["FIXED_BASE_PLANNERS", "FixedBaseMotion", "FixedBaseProblem", "fixed_base_ik",
            "fixed_base_motion", "interpolate_path", "solve_fixed_base"]
@@ -289,14 +290,7 @@ class FixedBaseProblem:
 
     def planner_nodes(self) -> int:
         """States in both RRTConnect trees (-1 if PlannerData is unavailable)."""
-        ob, _, _ = _import_ompl()
-        try:
-            pd = ob.PlannerData(self.si)
-            self.planner.getPlannerData(pd)
-            return int(pd.numVertices())
-        except Exception as exc:  # noqa: BLE001 - binding differences between versions
-            log.debug("PlannerData unavailable: %s", exc)
-            return -1
+        return planner_vertex_count(self.si, self.planner)
 
     def collision_kind(self, q: np.ndarray) -> str:
         """What an invalid configuration violates: joint limit, self-collision or obstacle."""

@@ -199,14 +199,19 @@ class OmplProblem:
 
     def planner_nodes(self) -> int:
         """States in the planner's data structure (-1 if PlannerData is unavailable)."""
-        ob, _, _ = _import_ompl()
-        try:
-            pd = ob.PlannerData(self.si)
-            self.planner.getPlannerData(pd)
-            return int(pd.numVertices())
-        except Exception as exc:  # noqa: BLE001 - binding differences between versions
-            log.debug("PlannerData unavailable: %s", exc)
-            return -1
+        return planner_vertex_count(self.si, self.planner)
+
+
+def planner_vertex_count(si, planner) -> int:
+    """Vertices of an OMPL planner's PlannerData (-1 if the bindings cannot give it)."""
+    ob, _, _ = _import_ompl()
+    try:
+        pd = ob.PlannerData(si)
+        planner.getPlannerData(pd)
+        return int(pd.numVertices())
+    except Exception as exc:  # noqa: BLE001 - binding differences between versions
+        log.debug("PlannerData unavailable: %s", exc)
+        return -1
 
 
 def _goal_class(ob):

@@ -39,6 +39,8 @@ class PlannerOptions:
     max_nodes: int = 25000  # node budget, both trees and restarts included
     reset_iterations: int = 1000  # Reset block: iterations before judging an attempt
     reset_distance: float = 0.08  # m: restart if trees got no closer (end-effectors)
+    reset_patience: int = 500  # restart when the forward tree's best goal distance has not
+    #                            improved for this many iterations (0: never)
     reset_min_growth: int = 50  # restart if the forward tree grew fewer nodes per
     #                             reset_iterations (a stalled tree: every node too fast or dead)
     connect_delta: float = 0.1  # delta: try a connection when rho < delta
@@ -62,7 +64,7 @@ class PlannerOptions:
     goal_tail_controls: int = 3  # controls appended by the "tail" goal steering
     goal_rate_weight: float = 0.002  # s: weight of final joint rates in goal steering
     steer_knots: int = 5  # goal steering / repair: torque offsets per joint over the tail
-    repair_controls: int = 20  # final repair: how many of the last controls it may adjust
+    repair_controls: int = 8  # final repair: how many of the last controls it may adjust
     repair_iterations: int = 20  # Jacobian evaluations of the repair's least squares
     progress_interval: float = 1.0  # s between progress callbacks
 
@@ -123,6 +125,8 @@ class PlannerOptions:
                 bad(fld, "must be finite and > 0")
         if not math.isfinite(self.clearance) or self.clearance < 0:
             bad("clearance", "must be finite and >= 0")
+        if self.reset_patience < 0:
+            bad("reset_patience", "must be >= 0 (0: never)")
         if self.k < 2:
             bad("k", "must be >= 2")
         if not 1 <= self.m < self.k:

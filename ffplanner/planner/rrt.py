@@ -501,6 +501,7 @@ class KinodynamicRRT:
             self.best_goal = math.inf
             it = 0
             fwd_size_then = 0
+            goal_then, improved_at = math.inf, 0
             while found is None and self.stats["nodes"] < opts.max_nodes:
                 it += 1
                 self.stats["iterations"] += 1
@@ -535,6 +536,15 @@ class KinodynamicRRT:
                     last_report = now
                     progress({**self.stats, "best_gap_m": self.best_gap,
                               "best_goal_m": self.best_goal, "elapsed_s": now - t0})
+                if found is None and self.best_goal < goal_then:
+                    goal_then, improved_at = self.best_goal, it
+                if (found is None and opts.reset_patience and self.stats["nodes"] < opts.max_nodes
+                        and it - improved_at >= opts.reset_patience):
+                    # a stagnating attempt: its best approach to the goal has not improved
+                    self.stats["restarts"] += 1
+                    log.debug("reset after %d iterations: goal %.4f m not improved since %d",
+                              it, self.best_goal, improved_at)
+                    break
                 if (found is None and it % opts.reset_iterations == 0
                         and self.stats["nodes"] < opts.max_nodes):
                     # Reset: no fair approximation after the first reset_iterations, or
