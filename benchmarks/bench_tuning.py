@@ -6,7 +6,7 @@ Every variant is the default planner (``birrt``, default metric) with the option
 changed, on the same seeds of the paper task, in one run (``--workers`` searches at a
 time).  Nodes are over the solved seeds; times over all seeds.  This is the evidence for
 the defaults in :class:`ffplanner.planner.PlannerOptions` (steps = 80, goal_steer = none,
-reset_min_growth = 50).
+reset_min_growth = 50, reset_patience = 500).
 """
 
 from __future__ import annotations
@@ -27,8 +27,9 @@ BEGIN, END = "<!-- bench:tuning -->", "<!-- /bench:tuning -->"
 
 #: (label, option changes); the first is the session-1 default for reference
 VARIANTS: list[tuple[str, dict]] = [
-    ("session-1 defaults (0.15 s edges, repair steering, no stall reset)",
-     {"steps": 30, "goal_steer": "repair", "reset_min_growth": 1}),
+    ("session-1 defaults (0.15 s edges, repair steering, paper's Reset only)",
+     {"steps": 30, "goal_steer": "repair", "repair_controls": 20, "reset_min_growth": 1,
+      "reset_patience": 0}),
     ("0.15 s edges", {"steps": 30}),
     ("0.25 s edges", {"steps": 50}),
     ("0.4 s edges (default)", {}),
@@ -37,6 +38,8 @@ VARIANTS: list[tuple[str, dict]] = [
     ("goal steering: tail", {"goal_steer": "tail"}),
     ("goal steering: repair", {"goal_steer": "repair"}),
     ("no stalled-tree reset", {"reset_min_growth": 1}),
+    ("no stagnation reset", {"reset_patience": 0}),
+    ("paper's Reset only", {"reset_min_growth": 1, "reset_patience": 0}),
     ("forward tree only (rrt)", {"algorithm": "rrt"}),
 ]
 
