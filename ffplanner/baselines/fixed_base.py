@@ -53,7 +53,7 @@ from ..momentum import attitude_along
 from ..planner.checks import goal_error, in_goal
 from ..planner.result import PlanResult
 from ..scenario import Scenario, load_scenario
-from .ompl_control import planner_vertex_count
+from .ompl_control import ompl_session, planner_vertex_count
 
 __all__ = ["FIXED_BASE_PLANNERS", "FixedBaseMotion", "FixedBaseProblem", "fixed_base_ik",
            "fixed_base_motion", "interpolate_path", "solve_fixed_base"]
@@ -326,18 +326,11 @@ def fixed_base_motion(scenario: Scenario | str | None = None, seed: int = 0,
             or not math.isfinite(time_budget) or time_budget <= 0):
         raise InputError(f"must be finite and > 0 (got {time_budget!r})", field="--time-budget")
     integrator, dt = _options(scenario)
-    _, _, ou = _import_ompl()
-    level = ou.getLogLevel()
-    if not ompl_log:
-        ou.setLogLevel(ou.LOG_NONE)
-    try:
-        ou.RNG.setSeed(int(seed) + 1)
+    with ompl_session(seed, ompl_log):
         problem = FixedBaseProblem(scenario, planner, seed=seed, resolution=resolution,
                                    goal_count=goal_count)
         waypoints, ompl_status, elapsed = problem.plan(time_budget)
         nodes = problem.planner_nodes()
-    finally:
-        ou.setLogLevel(level)
     n = problem.n
     stats: dict[str, Any] = {
         "nodes": nodes, "iterations": problem.checks, "restarts": 0, "time_s": elapsed,

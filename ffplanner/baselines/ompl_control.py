@@ -28,6 +28,7 @@ from __future__ import annotations
 import logging
 import math
 import time
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -202,6 +203,21 @@ class OmplProblem:
         return planner_vertex_count(self.si, self.planner)
 
 
+@contextmanager
+def ompl_session(seed: int, ompl_log: bool = False):
+    """OMPL's global RNG seeded (``seed + 1``: OMPL reads 0 as "unseeded") and its log
+    silenced unless ``ompl_log``, for the duration of a ``with`` block."""
+    _, _, ou = _import_ompl()
+    level = ou.getLogLevel()
+    if not ompl_log:
+        ou.setLogLevel(ou.LOG_NONE)
+    try:
+        ou.RNG.setSeed(int(seed) + 1)
+        yield
+    finally:
+        ou.setLogLevel(level)
+
+
 def planner_vertex_count(si, planner) -> int:
     """Vertices of an OMPL planner's PlannerData (-1 if the bindings cannot give it)."""
     ob, _, _ = _import_ompl()
@@ -281,12 +297,7 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
         scenario = load_scenario(scenario)
     if not math.isfinite(time_budget) or time_budget <= 0:
         raise InputError(f"must be finite and > 0 (got {time_budget!r})", field="--time-budget")
-    _, _, ou = _import_ompl()
-    level = ou.getLogLevel()
-    if not ompl_log:
-        ou.setLogLevel(ou.LOG_NONE)
-    try:
-        ou.RNG.setSeed(int(seed) + 1)
+    with ompl_session(seed, ompl_log):
         problem = OmplProblem(scenario, planner, dt=dt, steps=steps, max_speed=max_speed,
                               integrator=integrator, quantize=quantize)
         base = {"status": "failed", "scenario": scenario.to_dict(), "integrator": integrator,
@@ -328,5 +339,3 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
             result.message = f"OMPL {planner} solution fails re-simulation ({why})"
             log.warning("%s", result.message)
         return result
-    finally:
-        ou.setLogLevel(level)
