@@ -38,33 +38,13 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _report import write_section  # noqa: E402
 
+from ffplanner.collision.random_maps import cluttered_map  # noqa: E402
+
 log = logging.getLogger("bench_collision")
 
 BEGIN = "<!-- bench:collision -->"
 END = "<!-- /bench:collision -->"
 TARGET_SAT_1_OBSTACLE = 200_000  # checks/s, one obstacle, one core, SAT
-
-
-def cluttered_map(seed: int = 2024, n: int = 20) -> list[np.ndarray]:
-    """``n`` seeded convex obstacles [m, inertial frame]: rotated boxes and 3..7-gons."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for i in range(n):
-        r, a = rng.uniform(0.28, 0.60), rng.uniform(-math.pi, math.pi)
-        c = r * np.array([math.cos(a), math.sin(a)])
-        th = rng.uniform(0, math.pi)
-        rot = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
-        if i % 2 == 0:
-            sx, sy = rng.uniform(0.02, 0.07, 2) / 2
-            p = np.array([[-sx, -sy], [sx, -sy], [sx, sy], [-sx, sy]])
-        else:
-            k = int(rng.integers(3, 8))
-            ang = np.cumsum(rng.uniform(0.5, 1.0, k))
-            ang *= 2 * math.pi / ang[-1]
-            rad = rng.uniform(0.012, 0.04, 2)
-            p = np.stack([rad[0] * np.cos(ang), rad[1] * np.sin(ang)], axis=1)
-        out.append(p @ rot.T + c)
-    return out
 
 
 def machine() -> str:

@@ -419,14 +419,15 @@ def campaign_stats(trials: Iterable[dict[str, Any]], within: Sequence[float] = (
         by_planner.setdefault(t["planner"], []).append(t)
     out: dict[str, dict[str, Any]] = {}
     for name, rows in by_planner.items():
+        options = [json.loads(r["options"] or "{}") for r in rows]
         solved = [r for r in rows if r["status"] == "solved"]
         nodes = [r["nodes"] for r in solved]
-        path = [r["controls"] for r in solved
-                if "fixed_base" not in json.loads(r["options"] or "{}")]
+        path = [r["controls"] for r, o in zip(rows, options)
+                if r["status"] == "solved" and "fixed_base" not in o]
         motion = [r["motion_s"] for r in solved if r["motion_s"] is not None]
         times = [r["time_s"] for r in rows if r["time_s"] is not None]
-        budgets = {json.loads(r["options"] or "{}").get("max_nodes") for r in rows}
-        seconds = {json.loads(r["options"] or "{}").get("time_budget") for r in rows}
+        budgets = {o.get("max_nodes") for o in options}
+        seconds = {o.get("time_budget") for o in options}
         counts = {f"{b:g}": sum(r["time_s"] is not None and r["time_s"] <= b for r in solved)
                   for b in within}
         out[name] = {

@@ -28,3 +28,19 @@ def uarm_dem(uarm):
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture(scope="module")
+def plan_file(tmp_path_factory):
+    """A hand-built plan file of the paper task (test_viewer.hand_plan), one per module."""
+    from test_viewer import write_hand_plan
+
+    return write_hand_plan(tmp_path_factory.mktemp("plan") / "plan.json")
+
+
+@pytest.fixture(scope="module")
+def view(plan_file):
+    """The viewer's reading of ``plan_file``."""
+    from ffplanner import viewer
+
+    return viewer.plan_view(plan_file)

@@ -31,7 +31,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-from test_viewer import write_hand_plan
 from tornado.websocket import websocket_connect
 
 from ffplanner import viewer
@@ -236,16 +235,6 @@ class Browser:
 
 
 # ----------------------------------------------------------------------------- fixtures
-
-
-@pytest.fixture(scope="module")
-def plan_file(tmp_path_factory) -> Path:
-    return write_hand_plan(tmp_path_factory.mktemp("plan") / "plan.json")
-
-
-@pytest.fixture(scope="module")
-def view(plan_file):
-    return viewer.plan_view(plan_file)
 
 
 @pytest.fixture(scope="module")

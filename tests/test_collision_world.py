@@ -30,6 +30,7 @@ from ffplanner.collision import (
     sm_configurations,
     validate_convex_polygon,
 )
+from ffplanner.collision.random_maps import cluttered_map as random_cluttered_map
 from ffplanner.errors import InputError
 from ffplanner.kinematics import sm_body_frames
 from ffplanner.pinocchio_models import sm_geometry_models, sm_pin_model, sm_state_from_dem
@@ -45,30 +46,9 @@ BAND = COAL_TOUCH_BAND
 # --------------------------------------------------------------------------------------------
 
 
-def _rot(theta: float) -> np.ndarray:
-    c, s = math.cos(theta), math.sin(theta)
-    return np.array([[c, -s], [s, c]])
-
-
 def cluttered_map(seed: int = 2024, n: int = 18) -> list[np.ndarray]:
-    """``n`` seeded obstacles around the arm (centres 0.28..0.60 m from the CoM): every
-    other one a rotated box (0.02..0.07 m sides), the rest random convex 3..7-gons."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for i in range(n):
-        r, a = rng.uniform(0.28, 0.60), rng.uniform(-math.pi, math.pi)
-        c = r * np.array([math.cos(a), math.sin(a)])
-        if i % 2 == 0:
-            sx, sy = rng.uniform(0.02, 0.07, 2) / 2
-            p = np.array([[-sx, -sy], [sx, -sy], [sx, sy], [-sx, sy]])
-            out.append(p @ _rot(rng.uniform(0, math.pi)).T + c)
-        else:
-            k = int(rng.integers(3, 8))
-            ang = np.cumsum(rng.uniform(0.5, 1.0, k))
-            ang *= 2 * math.pi / ang[-1]
-            rad = rng.uniform(0.012, 0.04, 2)
-            p = np.stack([rad[0] * np.cos(ang), rad[1] * np.sin(ang)], axis=1)
-            out.append(p @ _rot(rng.uniform(0, math.pi)).T + c)
+    """The package's seeded cluttered map, each obstacle checked convex."""
+    out = random_cluttered_map(seed, n)
     for p in out:
         validate_convex_polygon(p)
     return out

@@ -92,16 +92,6 @@ def _strip_uuids(x):
     return x
 
 
-@pytest.fixture(scope="module")
-def plan_file(tmp_path_factory) -> Path:
-    return write_hand_plan(tmp_path_factory.mktemp("plan") / "plan.json")
-
-
-@pytest.fixture(scope="module")
-def view(plan_file):
-    return viewer.plan_view(plan_file)
-
-
 # ----------------------------------------------------------------------------- plan
 
 
