@@ -29,7 +29,7 @@ from .model import (
 __all__ = ["Goal", "Obstacle", "Scenario", "load_scenario", "scenario_from_dict",
            "builtin_scenario_path", "BUILTIN_SCENARIOS"]
 
-BUILTIN_SCENARIOS = ("paper_task", "two_obstacles", "narrow_passage")
+BUILTIN_SCENARIOS = ("paper_task", "paper_task_attitude", "two_obstacles", "narrow_passage")
 
 
 def builtin_scenario_path(name: str = "paper_task") -> Path:
@@ -45,12 +45,35 @@ class Goal:
     tolerance: float = 0.01  # m, radius around end_effector
     q: np.ndarray | None = None  # (n+1,) rad, relative angles
     q_tolerance: float = 0.05  # rad, per joint (max norm)
+    #: rad/s: at the final state every DEM rate (base attitude rate included) is at most
+    #: this (arrive at rest); None: any speed (the end-effector may fly through the goal)
+    max_rate: float | None = None
+    #: rad: the final base attitude theta_1 (compared wrapped to +-pi), or None
+    base_attitude: float | None = None
+    attitude_tolerance: float | None = None  # rad, required with base_attitude
+
+    @property
+    def at_rest(self) -> bool:
+        """True when the goal asks to arrive at rest (``max_rate`` set)."""
+        return self.max_rate is not None
+
+    @property
+    def position_tolerance(self) -> float:
+        """The tolerance of the position part: m (end-effector goals) or rad (q goals)."""
+        return self.tolerance if self.end_effector is not None else self.q_tolerance
 
     def to_dict(self) -> dict[str, Any]:
         if self.end_effector is not None:
-            return {"end_effector": [float(v) for v in self.end_effector],
-                    "tolerance": self.tolerance}
-        return {"q": [float(v) for v in self.q], "q_tolerance": self.q_tolerance}
+            d: dict[str, Any] = {"end_effector": [float(v) for v in self.end_effector],
+                                 "tolerance": self.tolerance}
+        else:
+            d = {"q": [float(v) for v in self.q], "q_tolerance": self.q_tolerance}
+        if self.max_rate is not None:
+            d["max_rate"] = self.max_rate
+        if self.base_attitude is not None:
+            d["base_attitude"] = self.base_attitude
+            d["attitude_tolerance"] = self.attitude_tolerance
+        return d
 
 
 @dataclass(frozen=True)
@@ -159,6 +182,51 @@ def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
                      field=where)
 
 
+_GOAL_EXTRAS = ("max_rate", "base_attitude", "attitude_tolerance")
+
+
+def _positive(value: Any, src: str, fld: str) -> float:
+    """A finite number > 0 (NaN, inf, zero and negatives are errors naming ``fld``)."""
+    v = _num(value, src, fld)
+    if v <= 0:
+        raise InputError(f"must be > 0 (got {v})", source=src, field=fld)
+    return v
+
+
+def _goal(g: Any, n1: int, src: str) -> Goal:
+    """The ``goal:`` block: an end-effector disc or a joint box, plus the rest and base
+    attitude conditions (``max_rate``, ``base_attitude`` with ``attitude_tolerance``)."""
+    if not isinstance(g, dict):
+        raise InputError("must be a mapping", source=src, field="goal")
+    if "end_effector" in g:
+        kind = ("end_effector", "tolerance")
+    elif "q" in g:
+        kind = ("q", "q_tolerance")
+    else:
+        raise InputError("needs end_effector (with tolerance) or q (with q_tolerance)",
+                         source=src, field="goal")
+    extra = sorted(set(g) - {*kind, *_GOAL_EXTRAS})
+    if extra:
+        raise InputError("unknown key", source=src, field=f"goal.{extra[0]}")
+    extras: dict[str, float | None] = {}
+    for key in _GOAL_EXTRAS:
+        value = g.get(key)
+        # an attitude is any finite angle; a rate bound or a tolerance must be > 0
+        check = _num if key == "base_attitude" else _positive
+        extras[key] = None if value is None else check(value, src, f"goal.{key}")
+    if (extras["base_attitude"] is None) != (extras["attitude_tolerance"] is None):
+        missing = "attitude_tolerance" if extras["attitude_tolerance"] is None else "base_attitude"
+        raise InputError("missing: base_attitude and attitude_tolerance go together",
+                         source=src, field=f"goal.{missing}")
+    if kind[0] == "end_effector":
+        ee = _vec(g["end_effector"], 2, src, "goal.end_effector")
+        tol = _positive(g.get("tolerance", 0.01), src, "goal.tolerance")
+        return Goal(end_effector=ee, tolerance=tol, **extras)
+    qg = _vec(g["q"], n1, src, "goal.q")
+    qtol = _positive(g.get("q_tolerance", 0.05), src, "goal.q_tolerance")
+    return Goal(q=qg, q_tolerance=qtol, **extras)
+
+
 _KEYS = {"name", "description", "model", "start", "goal", "obstacles", "planner", "source"}
 
 
@@ -203,30 +271,7 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
         raise InputError(f"joint {j + 2} angle {q0[j + 1]} is outside its limits "
                          f"[{lo[j]}, {hi[j]}]", source=src, field="start.q")
 
-    g = data["goal"]
-    if not isinstance(g, dict):
-        raise InputError("must be a mapping", source=src, field="goal")
-    if "end_effector" in g:
-        extra = sorted(set(g) - {"end_effector", "tolerance"})
-        if extra:
-            raise InputError("unknown key", source=src, field=f"goal.{extra[0]}")
-        ee = _vec(g["end_effector"], 2, src, "goal.end_effector")
-        tol = _num(g.get("tolerance", 0.01), src, "goal.tolerance")
-        if tol <= 0:
-            raise InputError(f"must be > 0 (got {tol})", source=src, field="goal.tolerance")
-        goal = Goal(end_effector=ee, tolerance=tol)
-    elif "q" in g:
-        extra = sorted(set(g) - {"q", "q_tolerance"})
-        if extra:
-            raise InputError("unknown key", source=src, field=f"goal.{extra[0]}")
-        qg = _vec(g["q"], n1, src, "goal.q")
-        qtol = _num(g.get("q_tolerance", 0.05), src, "goal.q_tolerance")
-        if qtol <= 0:
-            raise InputError(f"must be > 0 (got {qtol})", source=src, field="goal.q_tolerance")
-        goal = Goal(q=qg, q_tolerance=qtol)
-    else:
-        raise InputError("needs end_effector (with tolerance) or q (with q_tolerance)",
-                         source=src, field="goal")
+    goal = _goal(data["goal"], n1, src)
 
     obs_spec = data.get("obstacles", []) or []
     if not isinstance(obs_spec, list):

@@ -21,7 +21,13 @@ from ..kinematics import end_effector
 from ..scenario import Goal, Scenario
 from .result import Control
 
-__all__ = ["Resimulation", "goal_error", "in_goal", "resimulate", "continuous_check"]
+__all__ = ["Resimulation", "GoalReport", "goal_report", "goal_error", "in_goal", "resimulate",
+           "continuous_check", "wrap_angle"]
+
+
+def wrap_angle(a):
+    """Angles wrapped to [-pi, pi) [rad] (scalars or arrays)."""
+    return (np.asarray(a) + math.pi) % (2 * math.pi) - math.pi
 
 
 def goal_error(scenario: Scenario, state: np.ndarray) -> float:
@@ -31,14 +37,78 @@ def goal_error(scenario: Scenario, state: np.ndarray) -> float:
     if g.end_effector is not None:
         return float(np.hypot(*(end_effector(scenario.dem, state[:n1]) - g.end_effector)))
     d = np.asarray(state[:n1]) - g.q
-    d[0] = (d[0] + math.pi) % (2 * math.pi) - math.pi
+    d[0] = wrap_angle(d[0])
     return float(np.abs(d).max())
 
 
-def in_goal(scenario: Scenario, state: np.ndarray) -> bool:
+@dataclass(frozen=True)
+class GoalReport:
+    """Every goal condition at one state, and by how much each is met or missed."""
+
+    goal_error: float  # m (end-effector goals) or rad (q goals): the position part
+    position_tolerance: float
+    final_max_rate: float  # rad/s: the largest DEM rate, base attitude rate included
+    max_rate: float | None  # rad/s: the bound, None for fly-through goals
+    attitude_error: float | None  # rad, wrapped; None when no base attitude is asked
+    attitude_tolerance: float | None
+    position_unit: str = "m"  # "m" (end-effector goals) or "rad" (q goals)
+
+    @property
+    def position_ok(self) -> bool:
+        return self.goal_error <= self.position_tolerance
+
+    @property
+    def rate_ok(self) -> bool:
+        return self.max_rate is None or self.final_max_rate <= self.max_rate
+
+    @property
+    def attitude_ok(self) -> bool:
+        return self.attitude_error is None or self.attitude_error <= self.attitude_tolerance
+
+    @property
+    def met(self) -> bool:
+        return self.position_ok and self.rate_ok and self.attitude_ok
+
+    def missed(self) -> list[str]:
+        """The conditions that fail, each with its value and bound (empty when met)."""
+        out = []
+        if not self.position_ok:
+            out.append(f"goal error {self.goal_error:.4g} {self.position_unit} > tolerance "
+                       f"{self.position_tolerance:g}")
+        if not self.rate_ok:
+            out.append(f"final rate {self.final_max_rate:.4g} rad/s > max_rate "
+                       f"{self.max_rate:g}")
+        if not self.attitude_ok:
+            out.append(f"base attitude error {self.attitude_error:.4g} rad > "
+                       f"attitude_tolerance {self.attitude_tolerance:g}")
+        return out
+
+    def checks(self) -> dict:
+        """The plan-file ``checks`` fields of the final state."""
+        d = {"goal_error_m": self.goal_error, "final_max_rate": self.final_max_rate}
+        if self.attitude_error is not None:
+            d["base_attitude_error_rad"] = self.attitude_error
+        return d
+
+
+def goal_report(scenario: Scenario, state: np.ndarray) -> GoalReport:
+    """Evaluate every goal condition of ``scenario`` at ``state`` = [q, dq]."""
     g = scenario.goal
-    tol = g.tolerance if g.end_effector is not None else g.q_tolerance
-    return goal_error(scenario, state) <= tol
+    n1 = scenario.model.n_bodies
+    state = np.asarray(state, dtype=float)
+    att = (None if g.base_attitude is None
+           else float(abs(wrap_angle(state[0] - g.base_attitude))))
+    return GoalReport(goal_error=goal_error(scenario, state),
+                      position_tolerance=g.position_tolerance,
+                      final_max_rate=float(np.abs(state[n1:2 * n1]).max()),
+                      max_rate=g.max_rate, attitude_error=att,
+                      attitude_tolerance=g.attitude_tolerance,
+                      position_unit="m" if g.end_effector is not None else "rad")
+
+
+def in_goal(scenario: Scenario, state: np.ndarray) -> bool:
+    """Every goal condition holds at ``state`` (position, and rest / attitude if asked)."""
+    return goal_report(scenario, state).met
 
 
 @dataclass

@@ -1,7 +1,9 @@
-# The paper's Section 5 task (DESIGN.md fixes it): UARM-E with two active joints,
-# one rectangular obstacle, goal region of 0.01 m around the end-effector goal.
-model: ../uarm_e.yaml
+# The paper's Section 5 task: UARM-E with two active joints, one rectangular obstacle,
+# goal region of 0.01 m around the end-effector goal, arriving at rest (every joint and
+# base rate at most 0.01 rad/s at the end: the paper's goal tree is rooted at rest).
+# Drop max_rate for the fly-through criterion (any speed inside the goal disc).
+model: uarm-e
 start: {q: [0.0, 1.2, 0.6]}
-goal: {end_effector: [0.3766, 0.1142], tolerance: 0.01}
+goal: {end_effector: [0.3766, 0.1142], tolerance: 0.01, max_rate: 0.01}
 obstacles:
   - box: {center: [0.235, 0.367], size: [0.087, 0.052], angle: 0.0}
