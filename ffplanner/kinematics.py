@@ -134,6 +134,29 @@ def _wrap(a: np.ndarray) -> np.ndarray:
     return (a + np.pi) % (2 * np.pi) - np.pi
 
 
+def ik_last_two(dem: DEMParameters, q_free: np.ndarray, goal: np.ndarray, elbow: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Closed-form IK of the last two DEM links: the last two relative angles that put
+    the end-effector on ``goal`` [m], the first ``n-1`` angles ``q_free`` (K, n-1) given
+    (base attitude first), ``elbow`` (K,) the sign of the last angle.
+
+    Returns ``(q (K, n+1), reachable (K,))``; unreachable rows hold clipped angles.
+    An arm of one link (``q_free`` of zero columns) solves its base attitude.
+    """
+    q_free = np.atleast_2d(np.asarray(q_free, dtype=float))
+    k, nf = q_free.shape
+    a, b = dem.W[-2], dem.W[-1]
+    phi_free = np.cumsum(q_free, axis=1)
+    px = (dem.W[:nf] * np.cos(phi_free)).sum(axis=1)
+    py = (dem.W[:nf] * np.sin(phi_free)).sum(axis=1)
+    dx, dy = goal[0] - px, goal[1] - py
+    c = (dx * dx + dy * dy - a * a - b * b) / (2 * a * b)
+    t_last = np.asarray(elbow, dtype=float) * np.arccos(np.clip(c, -1.0, 1.0))
+    phi_a = np.arctan2(dy, dx) - np.arctan2(b * np.sin(t_last), a + b * np.cos(t_last))
+    prev = phi_free[:, -1] if nf else np.zeros(k)
+    return np.column_stack([q_free, _wrap(phi_a - prev), t_last]), np.abs(c) <= 1.0
+
+
 def solve_ik(
     model: ArmModel,
     dem: DEMParameters,
@@ -143,13 +166,17 @@ def solve_ik(
     max_tries: int = 20000,
     accept: Callable[[np.ndarray], bool] | None = None,
     batch: int = 256,
+    base_attitude: tuple[float, float] | None = None,
 ) -> np.ndarray:
     """Joint solutions for an end-effector goal [m, inertial frame], within joint limits.
 
     The redundant degrees of freedom (the base attitude and, for arms of more than two
     links, the first relative angles) are sampled at random from ``rng``; the last two
     DEM links are then solved in closed form (both elbow branches).  ``accept`` may reject
-    a solution (e.g. one in collision).  Returns ``(count, n+1)`` relative angles [rad].
+    a solution (e.g. one in collision).  ``base_attitude = (theta, half_width)`` draws the
+    base attitude from ``[theta - half_width, theta + half_width]`` instead of the whole
+    circle (a goal that asks for a final attitude).  Returns ``(count, n+1)`` relative
+    angles [rad].
 
     Raises :class:`InputError` if the goal is outside the workspace or no solution within
     the limits (and accepted) is found in ``max_tries`` samples.
@@ -167,34 +194,21 @@ def solve_ik(
     n1 = model.n_bodies
     lo = np.concatenate(([-np.pi], model.joint_lower))
     hi = np.concatenate(([np.pi], model.joint_upper))
-    a, b = dem.W[-2], dem.W[-1]
     found: list[np.ndarray] = []
     tries = 0
     while tries < max_tries and len(found) < count:
         k = min(batch, max_tries - tries)
         tries += k
         free = rng.uniform(lo[: n1 - 2], hi[: n1 - 2], size=(k, n1 - 2))
-        phi_free = np.cumsum(free, axis=1)
-        P = (dem.W[: n1 - 2] * np.cos(phi_free)).sum(axis=1), (
-            dem.W[: n1 - 2] * np.sin(phi_free)
-        ).sum(axis=1)
-        dx, dy = goal[0] - P[0], goal[1] - P[1]
-        d2 = dx * dx + dy * dy
-        c = (d2 - a * a - b * b) / (2 * a * b)
-        ok = np.abs(c) <= 1.0
+        if base_attitude is not None and n1 > 2:
+            th, half = base_attitude
+            free[:, 0] = th + rng.uniform(-half, half, size=k)
         elbow_sign = rng.choice([-1.0, 1.0], size=k)
         for sign_flip in (1.0, -1.0):
-            s = elbow_sign * sign_flip
-            t_last = s * np.arccos(np.clip(c, -1.0, 1.0))
-            phi_a = np.arctan2(dy, dx) - np.arctan2(b * np.sin(t_last), a + b * np.cos(t_last))
-            prev = phi_free[:, -1] if n1 > 2 else np.zeros(k)
-            t_a = phi_a - prev
-            if n1 > 2:
-                t_a = _wrap(t_a)
-            else:
-                t_a = _wrap(t_a)  # the base attitude itself, free in [-pi, pi)
-            qs = np.column_stack([free, t_a, t_last])
+            qs, ok = ik_last_two(dem, free, goal, elbow_sign * sign_flip)
             within = ok & np.all((qs >= lo) & (qs <= hi), axis=1)
+            if base_attitude is not None:  # (an arm of one link has no free attitude)
+                within &= np.abs(_wrap(qs[:, 0] - base_attitude[0])) <= base_attitude[1]
             for qi in qs[within]:
                 if accept is None or accept(qi):
                     found.append(qi)

@@ -122,16 +122,21 @@ class Resimulation:
     goal_error: float
     reached: bool
 
+    report: GoalReport | None = None  # every goal condition at the final state
+
     def checks(self, world: SATWorld, clearance_stride: int = 1) -> dict:
         n1 = world.model.n_bodies
         Q = self.trajectory[::clearance_stride, :n1]
-        return {
+        out = {
             "goal_error_m": self.goal_error,
             "min_clearance_m": min_clearance(world, Q) if self.valid else 0.0,
             "collision_free": self.valid,
             "reached_goal": self.reached,
             "resimulated": True,
         }
+        if self.report is not None:
+            out.update(self.report.checks())
+        return out
 
 
 def _step_ok(world: SATWorld, traj: np.ndarray, max_speed: float) -> np.ndarray:
@@ -156,10 +161,10 @@ def resimulate(scenario: Scenario, world: SATWorld, controls: list[Control], dt:
     trajectory = np.concatenate(pieces, axis=0)
     ok = _step_ok(world, trajectory, max_speed)
     bad = np.flatnonzero(~ok)
-    err = goal_error(scenario, trajectory[-1])
+    report = goal_report(scenario, trajectory[-1])
     return Resimulation(states=states, trajectory=trajectory, valid=bad.size == 0,
-                        first_invalid_step=int(bad[0]) if bad.size else -1, goal_error=err,
-                        reached=in_goal(scenario, trajectory[-1]))
+                        first_invalid_step=int(bad[0]) if bad.size else -1,
+                        goal_error=report.goal_error, reached=report.met, report=report)
 
 
 def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
@@ -189,14 +194,20 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         x = sol.y[:, -1]
     traj = np.concatenate(samples, axis=0)
     valid = bool(np.all(world.valid(traj[:, :n1])))
-    err = goal_error(scenario, traj[-1])
-    return {
+    report = goal_report(scenario, traj[-1])
+    out = {
         "method": "DOP853",
         "rtol": rtol,
         "atol": atol,
-        "goal_error_m": err,
-        "reached_goal": in_goal(scenario, traj[-1]),
+        "goal_error_m": report.goal_error,
+        "final_max_rate": report.final_max_rate,
+        "reached_goal": report.met,
         "collision_free": valid,
         "min_clearance_m": min_clearance(world, traj[:, :n1]) if valid else 0.0,
-        "ok": bool(valid and in_goal(scenario, traj[-1])),
+        "ok": bool(valid and report.met),
     }
+    if report.attitude_error is not None:
+        out["base_attitude_error_rad"] = report.attitude_error
+    if not out["ok"]:
+        out["missed"] = ([] if valid else ["collision"]) + report.missed()
+    return out

@@ -55,6 +55,24 @@ class PlannerOptions:
     #                         is the only collision); checks report the true clearance
     bridge_segments: int = 3  # tight connection: constant-torque segments of `steps` each
     bridge_iterations: int = 12  # Jacobian evaluations of the bridge's least squares
+    bridge_attitude: bool = True  # the bridge matches the base attitude too (the joined
+    #                               path then retraces the backward tree onto its root)
+    time_limit: float = 0.0  # s: wall-clock limit of the search (0: none)
+    # arrival at rest (goals with max_rate): the steering function of planner/arrive.py
+    arrive_radius: float = 0.15  # m (rad for q goals): steer to rest from forward nodes
+    #                              whose end-effector is this close to the goal
+    arrive_every: int = 20  # forward nodes between two arrival attempts (closer nodes
+    #                         than every one tried before are always tried)
+    arrive_tries: int = 2  # path shapes per attempt (the first with the smallest bend)
+    arrive_period: float = 0.05  # s: control period of the arrival (torque held this long)
+    arrive_gain: float = 4.0  # rad/s: natural frequency of the computed-torque tracking
+    arrive_torque_share: float = 0.7  # the arrival's feed-forward uses at most this share
+    #                                   of each torque limit (the rest is for feedback)
+    arrive_min_time: float = 1.0  # s: shortest arrival motion tried
+    arrive_settle: float = 2.0  # s: longest hold at the goal until the rates settle
+    arrive_bump: float = 1.0  # rad: largest random path bend of the later tries
+    arrive_bump_weight: float = 0.05  # weight of the bend in the shape's least squares
+    arrive_iterations: int = 12  # Jacobian evaluations of the shape's least squares
     goal_dive: int = 10  # greedy edges towards the goal after a goal-biased expansion
     goal_steer_radius: float = 0.05  # m (rad for joint goals): steer onto the goal from here
     goal_steer: str = "none"  # local steering onto the goal from forward nodes within
@@ -85,7 +103,11 @@ class PlannerOptions:
                 if not isinstance(value, str):
                     raise InputError(f"must be a string (got {value!r})", source=source,
                                      field=key)
-            elif isinstance(default, bool) or isinstance(value, bool):
+            elif isinstance(default, bool):
+                if not isinstance(value, bool):
+                    raise InputError(f"must be true or false (got {value!r})", source=source,
+                                     field=key)
+            elif isinstance(value, bool):
                 raise InputError(f"must be a number (got {value!r})", source=source, field=key)
             elif isinstance(default, int):
                 if not isinstance(value, int):
@@ -117,6 +139,13 @@ class PlannerOptions:
             bad("goal_steer", "must be none, tail, repair or both")
         if self.integrator not in ("rk4", "euler"):
             bad("integrator", "must be rk4 or euler")
+        for fld in ("arrive_radius", "arrive_period", "arrive_gain", "arrive_min_time",
+                    "arrive_settle", "arrive_bump", "arrive_bump_weight"):
+            v = getattr(self, fld)
+            if not math.isfinite(v) or v <= 0:
+                bad(fld, "must be finite and > 0")
+        if not 0 < self.arrive_torque_share <= 1:
+            bad("arrive_torque_share", "must be in (0, 1]")
         for fld in ("dt", "delta_torque", "reset_distance", "connect_delta", "sample_speed",
                     "velocity_weight", "attitude_weight", "max_speed", "goal_steer_radius",
                     "goal_rate_weight", "progress_interval"):
@@ -125,13 +154,16 @@ class PlannerOptions:
                 bad(fld, "must be finite and > 0")
         if not math.isfinite(self.clearance) or self.clearance < 0:
             bad("clearance", "must be finite and >= 0")
+        if not math.isfinite(self.time_limit) or self.time_limit < 0:
+            bad("time_limit", "must be finite and >= 0 (0: no limit)")
         if self.reset_patience < 0:
             bad("reset_patience", "must be >= 0 (0: never)")
         if self.k < 2:
             bad("k", "must be >= 2")
         if not 1 <= self.m < self.k:
             bad("m", "must satisfy 1 <= m < k")
-        for fld in ("steps", "max_nodes", "reset_iterations", "goal_roots", "goal_dive",
+        for fld in ("arrive_every", "arrive_tries", "arrive_iterations",
+                    "steps", "max_nodes", "reset_iterations", "goal_roots", "goal_dive",
                     "reset_min_growth", "goal_tail_controls",
                     "connect_tries",
                     "repair_controls", "steer_knots", "bridge_segments", "bridge_iterations",

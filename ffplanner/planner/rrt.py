@@ -36,8 +36,10 @@ from ..errors import InputError
 from ..integrators import BatchPropagator
 from ..kinematics import end_effector, solve_ik
 from ..scenario import Scenario
-from .checks import goal_error, resimulate
+from .arrive import ArrivalSteer
+from .checks import goal_report, resimulate, wrap_angle
 from .inputs import input_indices, input_table, sample_input_sets
+from .lsq import least_squares_batched as _least_squares
 from .metric import make_metric
 from .options import PlannerOptions
 from .result import Control, PlanResult
@@ -104,11 +106,16 @@ class KinodynamicRRT:
         self.lo = np.concatenate(([-math.pi], self.model.joint_lower))
         self.hi = np.concatenate(([math.pi], self.model.joint_upper))
         g = scenario.goal
-        self.goal_tol = g.tolerance if g.end_effector is not None else g.q_tolerance
+        self.goal_tol = g.position_tolerance
+        #: the goal asks to arrive at rest: plans end by a connection to the backward
+        #: tree (rooted at rest) or by the rest-steering repair, never in passing
+        self.rest = g.at_rest
+        self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed)
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
-                      "repairs": 0, "tree_nodes": [0, 0]}
+                      "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0,
+                      "tree_nodes": [0, 0]}
 
     # ------------------------------------------------------------------ set-up checks
     def _why(self, q: np.ndarray) -> str:
@@ -124,21 +131,33 @@ class KinodynamicRRT:
                              source=self.scenario.source, field="start.q")
 
     def goal_states(self) -> np.ndarray:
-        """Goal roots at rest: IK solutions (collision-free) or the goal configuration."""
+        """Goal roots at rest: IK solutions (collision-free) or the goal configuration.
+
+        With a ``base_attitude`` goal the IK draws the attitude within 0.8 of its
+        tolerance (a q goal takes the asked attitude as its theta_1)."""
         g = self.scenario.goal
         zeros = np.zeros(self.n1)
         if g.q is not None:
-            if not self.world.is_valid(g.q):
+            q = g.q.copy()
+            if g.base_attitude is not None:
+                q[0] = g.base_attitude
+            if not self.world.is_valid(q):
                 raise InputError(
-                    f"goal configuration is invalid: {self._why(g.q)}",
+                    f"goal configuration is invalid: {self._why(q)}",
                     source=self.scenario.source, field="goal.q")
-            return np.concatenate([g.q, zeros])[None]
+            return np.concatenate([q, zeros])[None]
+        att = (None if g.base_attitude is None
+               else (g.base_attitude, 0.8 * g.attitude_tolerance))
         try:
             qs = solve_ik(self.model, self.dem, g.end_effector, self.rng,
-                          count=self.opts.goal_roots, accept=self.world.is_valid)
+                          count=self.opts.goal_roots, accept=self.world.is_valid,
+                          base_attitude=att)
         except InputError as exc:
-            raise InputError(str(exc), source=self.scenario.source,
-                             field="goal.end_effector") from None
+            fld = "goal.end_effector" if att is None else "goal.base_attitude"
+            raise InputError(str(exc) + ("" if att is None else
+                                         f" with the base attitude {g.base_attitude:g} +- "
+                                         f"{att[1]:g} rad"),
+                             source=self.scenario.source, field=fld) from None
         return np.hstack([qs, np.zeros_like(qs)])
 
     # ------------------------------------------------------------------ blocks
@@ -230,8 +249,9 @@ class KinodynamicRRT:
             tree.alive[i] = False
         if not ok.any():
             return -1
-        if tree.direction > 0:
-            # a forward edge that passes through the goal region ends there
+        if tree.direction > 0 and not self.rest:
+            # a forward edge that passes through the goal region ends there (fly-through
+            # goals only: a goal at rest is never reached in passing)
             hit = self._goal_hits(traj[ok])
             if hit is not None:
                 b, step = hit
@@ -269,9 +289,11 @@ class KinodynamicRRT:
         """Tight connection: constant-torque segments taking the actuated joints of
         ``x_from`` exactly onto those of ``x_to`` (angles and rates), or None.
 
-        The base attitude is left free: the DEM dynamics do not depend on it (a rotation
-        of the whole arm about the CoM is a symmetry), so an attitude offset only rotates
-        the rest of the motion, which the final repair corrects.  The passive rate follows
+        With ``bridge_attitude`` the base attitude is matched too (5 conditions for two
+        joints), so that the joined path retraces the backward tree onto its root exactly;
+        otherwise it is left free: the DEM dynamics do not depend on it (a rotation of
+        the whole arm about the CoM is a symmetry), so an attitude offset only rotates the
+        rest of the motion, which the final repair corrects.  The passive rate follows
         from the conserved angular momentum.  Bounded least squares on the segment torques,
         the Jacobian by forward differences in one batched integration per segment.
         """
@@ -279,43 +301,77 @@ class KinodynamicRRT:
         S, n, n1 = opts.bridge_segments, self.n, self.n1
         lim = np.tile(self.limits, S)
         u = np.clip(np.tile(tau0, S), -lim, lim)
-        idx = np.r_[1:n1, n1 + 1:2 * n1]
+        idx = np.r_[0 if opts.bridge_attitude else 1:n1, n1 + 1:2 * n1]
 
         def shoot(U: np.ndarray) -> np.ndarray:
             X = np.broadcast_to(x_from, (U.shape[0], 2 * n1)).copy()
             for k in range(S):
                 X = self.prop.propagate(X, U[:, k * n:(k + 1) * n], opts.steps)[:, -1]
-            return X[:, idx] - x_to[idx]
+            r = X[:, idx] - x_to[idx]
+            if opts.bridge_attitude:
+                r[:, 0] = wrap_angle(r[:, 0])
+            return r
 
         u, r = _least_squares(shoot, u, lim, opts.bridge_iterations)
         if np.abs(r).max() > 1e-7:
             return None
         return [Control(tau=u[k * n:(k + 1) * n].copy(), steps=opts.steps) for k in range(S)]
 
+    def goal_residual(self, X: np.ndarray) -> np.ndarray:
+        """Goal conditions of states X (B, 2(n+1)) as residuals scaled by their bounds.
+
+        Columns: the position error over its tolerance (end-effector x, y [m / m] or the
+        joint errors [rad / rad]); the rates over ``max_rate`` (goals at rest) or, for
+        fly-through goals, weighted by ``goal_rate_weight`` [s] over the tolerance (of the
+        torques that reach the goal, slower arrivals win); the wrapped base attitude error
+        over its tolerance when one is asked.  A condition holds when its part is <= 1."""
+        g = self.scenario.goal
+        n1 = self.n1
+        if g.end_effector is not None:
+            err = (end_effector(self.dem, X[:, :n1]) - g.end_effector) / g.tolerance
+        else:
+            err = X[:, :n1] - g.q
+            err[:, 0] = wrap_angle(err[:, 0])
+            err = err / g.q_tolerance
+        rates = (X[:, n1:] / g.max_rate if g.max_rate is not None
+                 else self.opts.goal_rate_weight * X[:, n1:] / g.position_tolerance)
+        parts = [err, rates]
+        if g.base_attitude is not None:
+            parts.append(wrap_angle(X[:, :1] - g.base_attitude) / g.attitude_tolerance)
+        return np.hstack(parts)
+
+    def _steered_ok(self, r: np.ndarray, margin: float = 0.5) -> bool:
+        """Every goal condition of a scaled residual row holds within ``margin``."""
+        g = self.scenario.goal
+        n1 = self.n1
+        m = 2 if g.end_effector is not None else n1
+        pos = float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
+        ok = pos <= margin
+        if g.max_rate is not None:
+            ok &= float(np.abs(r[m:m + n1]).max()) <= margin
+        if g.base_attitude is not None:
+            ok &= abs(float(r[-1])) <= margin
+        return bool(ok)
+
     def steer_to_goal(self, x0: np.ndarray, taus: np.ndarray, steps: list[int]
                       ) -> list[Control] | None:
-        """Local steering onto the goal region from state ``x0``.
+        """Local steering onto the goal from state ``x0``: every goal condition.
 
         Adjusts the torques ``taus`` (R, n) of R constant-torque segments (``steps`` each),
         by ``steer_knots`` piecewise-constant offsets per joint, with bounded least squares
         (scipy's trust-region reflective; the forward-difference Jacobian integrated in one
-        batched call) so that the end-effector lands on the goal
-        point (joint goals: on the goal angles), with a small weight ``goal_rate_weight`` [s]
-        on the final rates so that, of the torques that reach the goal, slower arrivals win.
-        Torques stay within limits.  Returns the controls, or None
-        if the goal residual does not drop below half the goal tolerance.  Collisions
-        are checked by the caller's forward re-simulation.
+        batched call) on :meth:`goal_residual`: the end-effector onto the goal point (joint
+        goals: the goal angles), at rest for goals at rest, at the asked base attitude.
+        Torques stay within limits.  Returns the controls, or None unless every condition
+        holds with half its tolerance.  Collisions are checked by the caller's forward
+        re-simulation.
         """
         n, n1 = self.n, self.n1
-        g = self.scenario.goal
         base = np.asarray(taus, dtype=float)
         R = len(steps)
         K = min(self.opts.steer_knots, R)
         group = (np.arange(R) * K) // R  # control k moves with knot group[k]
         lim = self.limits
-        w_rate = self.opts.goal_rate_weight
-        tol = (g.tolerance if g.end_effector is not None else g.q_tolerance) * 0.5
-        m = 2 if g.end_effector is not None else n1
 
         def torques(C: np.ndarray) -> np.ndarray:  # (B, K n) -> (B, R, n)
             return np.clip(base[None] + C.reshape(-1, K, n)[:, group], -lim, lim)
@@ -325,17 +381,11 @@ class KinodynamicRRT:
             X = np.broadcast_to(x0, (C.shape[0], 2 * n1)).copy()
             for k in range(R):
                 X = self.prop.propagate(X, U[:, k], steps[k])[:, -1]
-            if g.end_effector is not None:
-                err = end_effector(self.dem, X[:, :n1]) - g.end_effector
-            else:
-                err = X[:, :n1] - g.q
-                err[:, 0] = (err[:, 0] + math.pi) % (2 * math.pi) - math.pi
-            return np.hstack([err, w_rate * X[:, n1:]])
+            return self.goal_residual(X)
 
         c, r = _least_squares(shoot, np.zeros(K * n), np.tile(2 * lim, K),
                               self.opts.repair_iterations)
-        err = float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
-        if err > tol:
+        if not self._steered_ok(r):
             return None
         U = torques(c[None])[0]
         return [Control(tau=U[k].copy(), steps=steps[k]) for k in range(R)]
@@ -383,6 +433,27 @@ class KinodynamicRRT:
             return None
         self.stats["goal_steer_successes"] += 1
         return steered, sim
+
+    def try_arrive(self, fwd: Tree, k: int, err: float):
+        """Steer forward node ``k`` to rest on the goal (:mod:`.arrive`) when it is the
+        closest node tried so far or ``arrive_every`` nodes have passed since the last
+        attempt; the joined plan must pass the verification."""
+        opts = self.opts
+        if not (err < 0.9 * self.arrive_best or
+                self.stats["nodes"] - self.arrive_last >= opts.arrive_every):
+            return None
+        self.arrive_best = min(self.arrive_best, err)
+        self.arrive_last = self.stats["nodes"]
+        self.stats["arrive_attempts"] += 1
+        arrival = self.arrival.steer(fwd.states[k], self.rng, tries=opts.arrive_tries)
+        if arrival is None:
+            return None
+        controls = self.forward_controls(fwd, k) + arrival.controls
+        sim = self.verify(controls)
+        if sim is None:
+            return None
+        self.stats["arrive_successes"] += 1
+        return controls, sim
 
     def forward_controls(self, tree: Tree, i: int) -> list[Control]:
         """Controls from the forward tree's root to node i."""
@@ -434,8 +505,9 @@ class KinodynamicRRT:
         """Goal check, goal steering and Check Connection for a new node; a plan or None."""
         opts = self.opts
         if tree is fwd:
-            err = goal_error(self.scenario, fwd.states[k])
-            if err <= self.goal_tol:
+            report = goal_report(self.scenario, fwd.states[k])
+            err = report.goal_error
+            if report.met:
                 controls = self.forward_controls(fwd, k)
                 sim = self.verify(controls)
                 if sim is not None:
@@ -445,7 +517,14 @@ class KinodynamicRRT:
                 found = self.try_goal(fwd, k)
                 if found is not None:
                     return found
-            self.best_goal = min(self.best_goal, err)
+            if err < self.best_goal:
+                self.best_goal = err
+                if err < self.closest.goal_error:
+                    self.closest = report
+            if self.rest and err <= opts.arrive_radius:
+                found = self.try_arrive(fwd, k, err)
+                if found is not None:
+                    return found
         if bwd is None:
             return None
         other = bwd if tree is fwd else fwd
@@ -459,21 +538,28 @@ class KinodynamicRRT:
             return self.try_connect(fwd, a, bwd, b)
         return None
 
-    def dive(self, fwd: Tree, k: int, bwd: Tree | None):
-        """Greedy descent to the goal: keep expanding the newest node while its
-        end-effector gets closer to the goal (up to ``goal_dive`` edges)."""
+    def dive(self, fwd: Tree, k: int, bwd: Tree | None, target):
+        """Greedy descent to the goal: keep expanding the newest node while it gets
+        closer to ``target`` (the goal point, or a goal root's features for goals at
+        rest; up to ``goal_dive`` edges)."""
         for _ in range(self.opts.goal_dive):
-            before = goal_error(self.scenario, fwd.states[k])
-            k2 = self.expand_node(fwd, k, self.goal_target)
+            before = float(self._rho_rows(fwd, k, target))
+            k2 = self.expand_node(fwd, k, target)
             if k2 < 0:
                 return None
             found = self.on_new_node(fwd, k2, fwd, bwd)
             if found is not None:
                 return found
-            if goal_error(self.scenario, fwd.states[k2]) >= before:
+            if float(self._rho_rows(fwd, k2, target)) >= before:
                 return None
             k = k2
         return None
+
+    def _rho_rows(self, tree: Tree, i: int, target) -> float:
+        """rho from node ``i`` to ``target`` (features, or a :class:`PointTarget`)."""
+        if isinstance(target, PointTarget):
+            return float(np.hypot(*(tree.ee[i] - target.point)))
+        return float(self.metric.distance(tree.feats[i:i + 1], target)[0])
 
     def solve(self, progress: Callable[[dict], None] | None = None) -> PlanResult:
         """Run the search until a verified plan is found or the node budget is spent."""
@@ -486,10 +572,16 @@ class KinodynamicRRT:
         bi = opts.algorithm == "birrt"
         ee_goal = self.scenario.goal.end_effector is not None
         self.goal_target = PointTarget(self.scenario.goal.end_effector) if ee_goal else None
+        # fly-through end-effector goals aim at the goal point; goals at rest (and the
+        # paper's metric) at a goal root's state, rates zero
+        aim_point = ee_goal and opts.metric == "default" and not self.rest
+        self.closest = goal_report(self.scenario, start)
+        deadline = t0 + opts.time_limit if opts.time_limit > 0 else math.inf
+        out_of_time = False
         last_report = t0
         fwd = bwd = None
         found = None
-        while found is None and self.stats["nodes"] < opts.max_nodes:
+        while found is None and self.stats["nodes"] < opts.max_nodes and not out_of_time:
             fwd = self.new_tree(+1)
             self.add_node(fwd, start, zeros, -1)
             bwd = None
@@ -499,6 +591,7 @@ class KinodynamicRRT:
                     self.add_node(bwd, gs, zeros, -1)
             self.best_gap = math.inf
             self.best_goal = math.inf
+            self.arrive_best, self.arrive_last = math.inf, -opts.arrive_every
             it = 0
             fwd_size_then = 0
             goal_then, improved_at = math.inf, 0
@@ -509,8 +602,7 @@ class KinodynamicRRT:
                 goal_aim = u < opts.goal_bias
                 if goal_aim:
                     g = goals[self.rng.integers(len(goals))]
-                    aim = (self.goal_target if ee_goal and opts.metric == "default"
-                           else self.target_features(g, zeros))
+                    aim = self.goal_target if aim_point else self.target_features(g, zeros)
                     targets = (aim, self.target_features(start, zeros))
                 elif bi and u < opts.goal_bias + opts.connect_bias:
                     targets = (bwd.feats[bwd.size - 1], fwd.feats[fwd.size - 1])
@@ -527,11 +619,14 @@ class KinodynamicRRT:
                     if k < 0:
                         continue
                     found = self.on_new_node(tree, k, fwd, bwd)
-                    if found is None and tree is fwd and target is self.goal_target:
-                        found = self.dive(fwd, k, bwd)
+                    if found is None and tree is fwd and goal_aim:
+                        found = self.dive(fwd, k, bwd, target)
                     if found is not None:
                         break
                 now = time.perf_counter()
+                if found is None and now > deadline:
+                    out_of_time = True
+                    break
                 if progress is not None and now - last_report >= opts.progress_interval:
                     last_report = now
                     progress({**self.stats, "best_gap_m": self.best_gap,
@@ -569,36 +664,13 @@ class KinodynamicRRT:
                       start_state=start.copy(), stats=stats, options=opts.to_dict(),
                       trees=trees)
         if found is None:
-            return PlanResult(status="failed", message=f"no path within {opts.max_nodes} nodes",
-                              **common)
+            budget = (f"the time limit of {opts.time_limit:g} s" if out_of_time
+                      else f"{opts.max_nodes} nodes")
+            missed = "; ".join(self.closest.missed()) or "all goal conditions met"
+            return PlanResult(status="failed",
+                              message=f"no path within {budget}; closest forward node: "
+                                      f"{missed}", **common)
         controls, sim = found
         checks = sim.checks(self.true_world)
         return PlanResult(status="solved", controls=controls, states=sim.states, checks=checks,
                           message="solved", **common)
-
-
-def _least_squares(residual: Callable[[np.ndarray], np.ndarray], u0: np.ndarray,
-                   lim: np.ndarray, max_jac: int, h: float = 1e-7
-                   ) -> tuple[np.ndarray, np.ndarray]:
-    """Bounded least squares, |u| <= lim, with scipy's trust-region reflective method.
-
-    ``residual`` maps rows of U (B, P) to rows of r (B, M); the forward-difference
-    Jacobian is one batched call with the rows u + h e_i.
-    """
-    from scipy.optimize import least_squares
-
-    P = len(u0)
-    eye = h * np.eye(P)
-
-    def fun(u: np.ndarray) -> np.ndarray:
-        return residual(u[None])[0]
-
-    def jac(u: np.ndarray) -> np.ndarray:
-        step = np.where(u + h > lim, -eye, eye)  # stay inside the bounds
-        R = residual(np.vstack([u, u + step]))
-        return (R[1:] - R[0]).T / np.diag(step)
-
-    u0 = np.clip(u0, -lim * (1 - 1e-9), lim * (1 - 1e-9))
-    sol = least_squares(fun, u0, jac=jac, bounds=(-lim, lim), method="trf", x_scale="jac",
-                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=max_jac * 2)
-    return sol.x, sol.fun
