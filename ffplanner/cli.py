@@ -110,8 +110,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             f"closest to goal {st['best_goal_m']:.3f} m\n")
 
     result = plan(scenario, seed=args.seed, options=overrides,
-                  progress=None if args.quiet else progress,
-                  verify_continuous=not args.no_continuous_check)
+                  progress=None if args.quiet else progress)
     st = result.stats
     line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
             f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
@@ -263,8 +262,6 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--max-nodes", dest="max_nodes", type=int, help="node budget")
     pl.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="any planner option, e.g. --set k=7 (repeatable)")
-    pl.add_argument("--no-continuous-check", action="store_true",
-                    help="skip the DOP853 re-simulation of the solved plan")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     pl.set_defaults(func=_cmd_plan)
 

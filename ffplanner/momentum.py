@@ -14,12 +14,57 @@ Angles: ``theta_1`` absolute (the base attitude), ``q_a`` relative joint angles 
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from .dem import DEMParameters
 from .dynamics import mass_matrix
 
-__all__ = ["attitude_along", "base_rate"]
+__all__ = ["attitude_along", "attitude_gradient", "base_rate"]
+
+
+@numba.njit(cache=True)
+def _gradient_kernel(Qa, W, lc, m, I, out):  # pragma: no cover - compiled
+    """-M_1a / M_11 per row of Qa (K, n): the first row of the DEM mass matrix from the
+    CoM Jacobians, dc_i/dq_j = sum_{k=j}^{i-1} W_k e_k^perp + lc_i e_i^perp (j <= i)."""
+    K, n = Qa.shape
+    n1 = n + 1
+    ex = np.empty(n1)
+    ey = np.empty(n1)
+    px = np.empty(n1 + 1)
+    py = np.empty(n1 + 1)
+    row = np.empty(n1)
+    for r in range(K):
+        phi = 0.0  # theta_1 = 0: M does not depend on the base attitude
+        px[0] = 0.0
+        py[0] = 0.0
+        for k in range(n1):
+            if k > 0:
+                phi += Qa[r, k - 1]
+            ex[k] = -np.sin(phi)
+            ey[k] = np.cos(phi)
+            px[k + 1] = px[k] + W[k] * ex[k]  # sum_{k' <= k} W e^perp
+            py[k + 1] = py[k] + W[k] * ey[k]
+        for j in range(n1):
+            row[j] = 0.0
+        for i in range(n1):
+            jx = px[i] + lc[i] * ex[i]  # dc_i / dq_0
+            jy = py[i] + lc[i] * ey[i]
+            for j in range(i + 1):
+                row[j] += m[i] * (jx * (jx - px[j]) + jy * (jy - py[j])) + I[i]
+        for j in range(n):
+            out[r, j] = -row[j + 1] / row[0]
+
+
+def attitude_gradient(dem: DEMParameters, Qa: np.ndarray) -> np.ndarray:
+    """d theta_1 / d q_a = -M_1a / M_11 at joint angles ``Qa`` (..., n) -> (..., n)
+    (compiled; equal to the first row of :func:`ffplanner.dynamics.mass_matrix`)."""
+    Qa = np.asarray(Qa, dtype=float)
+    flat = np.ascontiguousarray(Qa.reshape(-1, Qa.shape[-1]))
+    out = np.empty_like(flat)
+    _gradient_kernel(flat, np.asarray(dem.W, float), np.asarray(dem.lc, float),
+                     np.asarray(dem.mass, float), np.asarray(dem.inertia, float), out)
+    return out.reshape(Qa.shape)
 
 
 def attitude_along(dem: DEMParameters, theta1_0: float | np.ndarray, Qa: np.ndarray
@@ -31,9 +76,7 @@ def attitude_along(dem: DEMParameters, theta1_0: float | np.ndarray, Qa: np.ndar
     starting at ``theta1_0``.
     """
     Qa = np.asarray(Qa, dtype=float)
-    q = np.concatenate([np.zeros(Qa.shape[:-1] + (1,)), Qa], axis=-1)
-    M = mass_matrix(dem, q)
-    g = -M[..., 0, 1:] / M[..., 0, :1]  # (..., N, n): d theta_1 / d q_a
+    g = attitude_gradient(dem, Qa)  # (..., N, n)
     dQ = np.diff(Qa, axis=-2)
     inc = 0.5 * np.einsum("...j,...j->...", g[..., 1:, :] + g[..., :-1, :], dQ)
     th = np.concatenate([np.zeros(inc.shape[:-1] + (1,)), np.cumsum(inc, axis=-1)], axis=-1)

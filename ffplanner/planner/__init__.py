@@ -18,29 +18,25 @@ __all__ = ["plan", "PlannerOptions", "PlanResult", "Control", "KinodynamicRRT"]
 
 def plan(scenario: Scenario | str | Path | None = None, seed: int = 0,
          options: PlannerOptions | dict[str, Any] | None = None,
-         progress: Callable[[dict], None] | None = None,
-         verify_continuous: bool = False) -> PlanResult:
+         progress: Callable[[dict], None] | None = None) -> PlanResult:
     """Plan a torque sequence for ``scenario`` (a Scenario, a file, a built-in name or None
-    for the paper task).  Options: the scenario's ``planner:`` block, then ``options``.
+    for the paper task).
 
-    The same scenario, options and seed give the same plan.  With ``verify_continuous``
-    the solved plan is also re-simulated with DOP853 (``checks["continuous"]``).
+    Options: a :class:`PlannerOptions` is used as it is (the scenario's ``planner:`` block
+    is ignored); a mapping overrides the scenario's ``planner:`` block key by key.
+    The same scenario, options and seed give the same plan.  A ``solved`` plan has passed
+    the forward re-simulation (every goal condition, limits, collisions at every step), the
+    independent DOP853 re-simulation (``checks["continuous"]``) and the continuous-time
+    clearance certificate (``checks["certified_clearance_m"] > 0``).
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    merged = dict(scenario.planner)
     if isinstance(options, PlannerOptions):
-        opts = PlannerOptions.from_dict({**merged, **{k: v for k, v in options.to_dict().items()
-                                                      if v != getattr(PlannerOptions, k)}},
-                                        source=scenario.source)
+        opts = options
     else:
-        opts = PlannerOptions.from_dict({**merged, **(options or {})}, source=scenario.source)
+        opts = PlannerOptions.from_dict({**scenario.planner, **(options or {})},
+                                        source=scenario.source)
     planner = KinodynamicRRT(scenario, opts, np.random.default_rng(seed))
     result = planner.solve(progress)
     result.seed = seed
-    if verify_continuous and result.solved:
-        from .checks import continuous_check
-
-        result.checks["continuous"] = continuous_check(scenario, planner.true_world,
-                                                       result.controls, opts.dt)
     return result

@@ -31,6 +31,7 @@ certifies it like any other.
 from __future__ import annotations
 
 import math
+from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,7 +40,7 @@ from ..collision.world import SATWorld
 from ..dynamics import passive_inverse_dynamics
 from ..integrators import BatchPropagator
 from ..kinematics import end_effector, ik_last_two
-from ..momentum import attitude_along
+from ..momentum import attitude_along, attitude_gradient
 from ..scenario import Scenario
 from .checks import goal_report, wrap_angle
 from .lsq import least_squares_batched
@@ -60,6 +61,10 @@ def _bump(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 _B = _bump(_S)
+#: Gauss-Legendre nodes and weights on [0, 1] for the attitude integral of the shape solve
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+_GS, _GW = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
+_GB = _bump(_GS)
 #: inverse of the quintic's end conditions a(1), a'(1), a''(1) in c3, c4, c5
 _QUINTIC_INV = np.linalg.inv(np.array([[1.0, 1.0, 1.0], [3.0, 4.0, 5.0], [6.0, 12.0, 20.0]]))
 
@@ -91,6 +96,8 @@ class ArrivalSteer:
         self.steps = max(1, int(round(opts.arrive_period / opts.dt)))
         self.h = self.steps * opts.dt
         self.prop = BatchPropagator(self.dem, dt=opts.dt, method=opts.integrator)
+        #: why tries failed: shape, collision, joint limits, torque, tracking
+        self.failures: Counter[str] = Counter()
 
     # ------------------------------------------------------------------ the path
     @staticmethod
@@ -121,8 +128,9 @@ class ArrivalSteer:
         [a1, w] (B, 2n) -> (B, M)."""
         n = self.n
         a1, w = Z[:, :n], Z[:, n:]
-        a, _, _ = self.path(a0, v0, a1, w, bump=_B)
-        th1 = attitude_along(self.dem, th0, a)[:, -1]
+        a, da, _ = self.path(a0, v0, a1, w, s=_GS, bump=_GB)
+        # the zero-momentum attitude change, integral of (d theta_1 / d q_a) . a'(s) ds
+        th1 = th0 + np.einsum("k,bkj,bkj->b", _GW, attitude_gradient(self.dem, a), da)
         g = self.sc.goal
         q1 = np.column_stack([th1, a1])
         if g.end_effector is not None:
@@ -181,7 +189,7 @@ class ArrivalSteer:
 
     # ------------------------------------------------------------------ execution
     def _track(self, x0: np.ndarray, T: float, a1: np.ndarray, w: np.ndarray
-               ) -> tuple[list[Control], np.ndarray, np.ndarray] | None:
+               ) -> tuple[list[Control], np.ndarray, np.ndarray]:
         """Computed-torque tracking of the timed path, then the hold; controls, the
         trajectory (every step, start included) and the final state."""
         n1, opts = self.n1, self.opts
@@ -229,36 +237,44 @@ class ArrivalSteer:
         return None
 
     def _try(self, x0: np.ndarray, w0: np.ndarray, a1_guess: np.ndarray) -> Arrival | None:
+        """One path shape: solve it, check its poses, time it, execute it."""
         opts = self.opts
         n1 = self.n1
         T = opts.arrive_min_time
-        for _ in range(6):
+        for attempt in range(6):
             shaped = self.shape(x0, T, w0, a1_guess)
             if shaped is None:
-                return None
+                return self._fail("shape")
             a1, w = shaped
+            if attempt == 0 and not self._poses_valid(x0, T, a1, w):
+                return self._fail("collision")  # (the cheap check before any timing)
             ratio, speed = self._torque_ratio(x0, T, a1, w)
             if not math.isfinite(ratio):
-                return None  # the path leaves the joint limits
+                return self._fail("joint limits")
             scale = max(ratio / opts.arrive_torque_share, speed / (0.9 * self.max_speed))
             if scale <= 1.0:
                 break
             T *= 1.1 * math.sqrt(scale)
             a1_guess = a1
         else:
-            return None
-        # the geometric path first (cheap): joint limits and collisions of the poses
-        a, _, _ = self.path(x0[1:n1], x0[n1 + 1:] * T, a1, w, bump=_B)
-        Q = np.column_stack([attitude_along(self.dem, x0[0], a), a])
-        if not np.all(self.world.valid(Q)):
-            return None
-        tracked = self._track(x0, T, a1, w)
-        if tracked is None:
-            return None
-        controls, traj, x = tracked
+            return self._fail("torque")
+        if not self._poses_valid(x0, T, a1, w):
+            return self._fail("collision")
+        controls, traj, x = self._track(x0, T, a1, w)
         if not goal_report(self.sc, x).met:
-            return None
+            return self._fail("tracking")
         if not np.all(self.world.valid(traj[:, :n1])) or np.abs(traj[:, n1:]).max() > \
                 self.max_speed:
-            return None
+            return self._fail("collision")
         return Arrival(controls=controls, duration=T, bump=w, final_state=x)
+
+    def _poses_valid(self, x0: np.ndarray, T: float, a1: np.ndarray, w: np.ndarray) -> bool:
+        """The geometric path's poses (zero-momentum base) are valid: limits, collisions."""
+        n1 = self.n1
+        a, _, _ = self.path(x0[1:n1], x0[n1 + 1:] * T, a1, w, bump=_B)
+        Q = np.column_stack([attitude_along(self.dem, x0[0], a), a])
+        return bool(np.all(self.world.valid(Q)))
+
+    def _fail(self, why: str) -> None:
+        self.failures[why] += 1
+        return None

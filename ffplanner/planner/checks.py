@@ -123,6 +123,7 @@ class Resimulation:
     reached: bool
 
     report: GoalReport | None = None  # every goal condition at the final state
+    continuous: dict | None = None  # the DOP853 re-simulation's checks, when run
 
     def checks(self, world: SATWorld, clearance_stride: int = 1) -> dict:
         n1 = world.model.n_bodies
@@ -136,6 +137,8 @@ class Resimulation:
         }
         if self.report is not None:
             out.update(self.report.checks())
+        if self.continuous is not None:
+            out["continuous"] = self.continuous
         return out
 
 

@@ -61,6 +61,8 @@ class PlannerOptions:
     # arrival at rest (goals with max_rate): the steering function of planner/arrive.py
     arrive_radius: float = 0.15  # m (rad for q goals): steer to rest from forward nodes
     #                              whose end-effector is this close to the goal
+    arrive_stop: float = 0.03  # m (rad for q goals): a forward edge that passes this
+    #                            close to a goal at rest ends there (an arrival starts)
     arrive_every: int = 20  # forward nodes between two arrival attempts (closer nodes
     #                         than every one tried before are always tried)
     arrive_tries: int = 2  # path shapes per attempt (the first with the smallest bend)
@@ -139,8 +141,8 @@ class PlannerOptions:
             bad("goal_steer", "must be none, tail, repair or both")
         if self.integrator not in ("rk4", "euler"):
             bad("integrator", "must be rk4 or euler")
-        for fld in ("arrive_radius", "arrive_period", "arrive_gain", "arrive_min_time",
-                    "arrive_settle", "arrive_bump", "arrive_bump_weight"):
+        for fld in ("arrive_radius", "arrive_stop", "arrive_period", "arrive_gain",
+                    "arrive_min_time", "arrive_settle", "arrive_bump", "arrive_bump_weight"):
             v = getattr(self, fld)
             if not math.isfinite(v) or v <= 0:
                 bad(fld, "must be finite and > 0")

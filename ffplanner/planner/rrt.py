@@ -37,7 +37,7 @@ from ..integrators import BatchPropagator
 from ..kinematics import end_effector, solve_ik
 from ..scenario import Scenario
 from .arrive import ArrivalSteer
-from .checks import goal_report, resimulate, wrap_angle
+from .checks import continuous_check, goal_report, resimulate, wrap_angle
 from .inputs import input_indices, input_table, sample_input_sets
 from .lsq import least_squares_batched as _least_squares
 from .metric import make_metric
@@ -114,7 +114,7 @@ class KinodynamicRRT:
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
-                      "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0,
+                      "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0, "demoted": 0,
                       "tree_nodes": [0, 0]}
 
     # ------------------------------------------------------------------ set-up checks
@@ -249,10 +249,12 @@ class KinodynamicRRT:
             tree.alive[i] = False
         if not ok.any():
             return -1
-        if tree.direction > 0 and not self.rest:
-            # a forward edge that passes through the goal region ends there (fly-through
-            # goals only: a goal at rest is never reached in passing)
-            hit = self._goal_hits(traj[ok])
+        if tree.direction > 0:
+            # a forward edge that passes through the goal region ends there; for goals at
+            # rest (never reached in passing), one that passes within ``arrive_stop`` of
+            # the goal ends there, to start an arrival
+            hit = self._goal_hits(traj[ok], opts.arrive_stop if self.rest else
+                                  0.9 * self.goal_tol)
             if hit is not None:
                 b, step = hit
                 return self.add_node(tree, traj[ok][b, step], taus[ok][b], i, steps=step + 1)
@@ -266,17 +268,18 @@ class KinodynamicRRT:
             b = int(np.argmin(self.metric.distance(feats, target)))
         return self.add_node(tree, ends[b], taus[ok][b], i)
 
-    def _goal_hits(self, traj: np.ndarray) -> tuple[int, int] | None:
-        """First (candidate, step) of forward trajectories (B, S, 2(n+1)) inside the goal."""
+    def _goal_hits(self, traj: np.ndarray, radius: float) -> tuple[int, int] | None:
+        """First (candidate, step) of forward trajectories (B, S, 2(n+1)) within
+        ``radius`` of the goal position (m, or rad for joint goals)."""
         g = self.scenario.goal
         n1 = self.n1
         if g.end_effector is not None:
             ee = end_effector(self.dem, traj[..., :n1])
-            inside = np.hypot(*np.moveaxis(ee - g.end_effector, -1, 0)) <= 0.9 * g.tolerance
+            inside = np.hypot(*np.moveaxis(ee - g.end_effector, -1, 0)) <= radius
         else:
             d = traj[..., :n1] - g.q
-            d[..., 0] = (d[..., 0] + math.pi) % (2 * math.pi) - math.pi
-            inside = np.abs(d).max(axis=-1) <= 0.9 * g.q_tolerance
+            d[..., 0] = wrap_angle(d[..., 0])
+            inside = np.abs(d).max(axis=-1) <= radius
         if not inside.any():
             return None
         first = np.where(inside.any(axis=1), inside.argmax(axis=1), inside.shape[1])
@@ -495,10 +498,22 @@ class KinodynamicRRT:
         return None
 
     def verify(self, controls: list[Control]):
-        """The plan passes only if its forward re-simulation is valid and ends in the goal."""
-        sim = resimulate(self.scenario, self.world, controls, self.opts.dt, self.opts.integrator,
-                         self.opts.max_speed)
-        return sim if (sim.valid and sim.reached) else None
+        """The plan passes only if its forward re-simulation is valid (every step, in the
+        world grown by ``clearance``) and meets every goal condition, and then its
+        independent DOP853 re-simulation does too in the true world (a plan that fails
+        the second is demoted: the search goes on)."""
+        opts = self.opts
+        sim = resimulate(self.scenario, self.world, controls, opts.dt, opts.integrator,
+                         opts.max_speed)
+        if not (sim.valid and sim.reached):
+            return None
+        cont = continuous_check(self.scenario, self.true_world, controls, opts.dt)
+        if not cont["ok"]:
+            self.stats["demoted"] += 1
+            log.debug("candidate demoted by the DOP853 check: %s", cont.get("missed"))
+            return None
+        sim.continuous = cont
+        return sim
 
     # ------------------------------------------------------------------ search
     def on_new_node(self, tree: Tree, k: int, fwd: Tree, bwd: Tree | None):
@@ -572,9 +587,9 @@ class KinodynamicRRT:
         bi = opts.algorithm == "birrt"
         ee_goal = self.scenario.goal.end_effector is not None
         self.goal_target = PointTarget(self.scenario.goal.end_effector) if ee_goal else None
-        # fly-through end-effector goals aim at the goal point; goals at rest (and the
-        # paper's metric) at a goal root's state, rates zero
-        aim_point = ee_goal and opts.metric == "default" and not self.rest
+        # end-effector goals aim at the goal point (at rest too: the arrival steering
+        # stops the arm); joint goals and the paper's metric at a goal root's state
+        aim_point = ee_goal and opts.metric == "default"
         self.closest = goal_report(self.scenario, start)
         deadline = t0 + opts.time_limit if opts.time_limit > 0 else math.inf
         out_of_time = False
@@ -655,6 +670,8 @@ class KinodynamicRRT:
                                   fwd.size)
                         break
         self.stats["tree_nodes"] = [int(fwd.size), int(bwd.size) if bwd is not None else 0]
+        if self.rest:
+            self.stats["arrive_failures"] = dict(sorted(self.arrival.failures.items()))
         elapsed = time.perf_counter() - t0
         stats = {**self.stats, "time_s": elapsed}
         trees = {"forward": fwd.ee[: fwd.size].copy()}
