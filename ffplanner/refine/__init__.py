@@ -1,0 +1,1 @@
+"""Trajectory optimisation of plans with Crocoddyl (in progress)."""
