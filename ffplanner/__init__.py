@@ -6,7 +6,8 @@ Model / data separation as in Pinocchio, swappable planning parts as in OMPL:
 * :mod:`ffplanner.kinematics` — DEM forward kinematics, Build SM, inverse kinematics;
 * :mod:`ffplanner.dynamics`, :mod:`ffplanner.integrators` — DEM dynamics and propagation;
 * :mod:`ffplanner.urdf`, :mod:`ffplanner.pinocchio_models` — URDFs and Pinocchio models;
-* :mod:`ffplanner.collision` — the paper's SAT and Coal, cross-checked.
+* :mod:`ffplanner.collision` — the paper's SAT and Coal, cross-checked;
+* :mod:`ffplanner.refine` — trajectory optimisation of plans (Crocoddyl).
 """
 
 from .dem import DEMParameters, compute_dem
@@ -16,3 +17,12 @@ from .model import ArmModel, Body, load_model
 __version__ = "0.1.0"
 
 __all__ = ["ArmModel", "Body", "DEMParameters", "InputError", "compute_dem", "load_model"]
+
+
+def __getattr__(name: str):
+    """``ffplanner.refine`` (callable: ``ffplanner.refine(plan, ...)``) loads on first use."""
+    if name == "refine":
+        import importlib
+
+        return importlib.import_module(".refine", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -111,6 +111,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
     result = plan(scenario, seed=args.seed, options=overrides,
                   progress=None if args.quiet else progress)
+    status = 0 if result.solved else 1
+    if args.refine and result.solved:
+        from .refine.cli import refine_planned
+
+        result, status = refine_planned(result, scenario, args)
     st = result.stats
     line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
             f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
@@ -137,7 +142,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         write_html(result, html)
         log.info("wrote %s", html)
     log.debug("total %.2f s", time.perf_counter() - t0)
-    return 0 if result.solved else 1
+    return status
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
@@ -263,6 +268,9 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="any planner option, e.g. --set k=7 (repeatable)")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    from .refine.cli import add_plan_refine_options, add_refine_command
+
+    add_plan_refine_options(pl)
     pl.set_defaults(func=_cmd_plan)
 
     b = sub.add_parser("bench", help="a benchmark campaign of seeded trials, stored in SQLite")
@@ -299,6 +307,8 @@ def build_parser() -> argparse.ArgumentParser:
     pt.add_argument("plan")
     pt.add_argument("--out", default=".", help="folder for trees.png, path.png, timeseries.png")
     pt.set_defaults(func=_cmd_plot)
+
+    add_refine_command(sub)
 
     v = sub.add_parser("view", help="meshcat playback of a plan file in the browser")
     v.add_argument("plan")

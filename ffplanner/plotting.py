@@ -370,7 +370,8 @@ def _save(fig: Figure, path: Path) -> Path:
 
 
 def save_figures(plan: PlanDict, out_dir: str | Path) -> list[Path]:
-    """Write ``trees.png``, ``path.png`` and ``timeseries.png`` into ``out_dir``."""
+    """Write ``trees.png``, ``path.png`` and ``timeseries.png`` into ``out_dir`` (and
+    ``refine.png``, torques and joint paths before and after, for a refined plan)."""
     out = Path(out_dir)
     files = []
     ax = plot_trees(plan)
@@ -380,6 +381,10 @@ def save_figures(plan: PlanDict, out_dir: str | Path) -> list[Path]:
     ax.figure.tight_layout()
     files.append(_save(ax.figure, out / "path.png"))
     files.append(_save(plot_time_series(plan), out / "timeseries.png"))
+    if (plan.get("stats") or {}).get("refine") and plan.get("refined_from"):
+        from .refine.figure import refinement_figure  # before / after: refine.png
+
+        files.append(_save(refinement_figure(plan), out / "refine.png"))
     return files
 
 

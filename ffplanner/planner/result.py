@@ -50,6 +50,8 @@ class PlanResult:
     seed: int | None = None
     message: str = ""
     trees: dict[str, np.ndarray] = field(default_factory=dict)  # end-effector points
+    #: a refined plan: the plan it was refined from (dt, integrator, controls, checks)
+    refined_from: dict[str, Any] | None = None
 
     @property
     def solved(self) -> bool:
@@ -77,6 +79,8 @@ class PlanResult:
             "checks": self.checks,
             "options": self.options,
         }
+        if self.refined_from is not None:
+            d["refined_from"] = self.refined_from
         if include_trees:
             d["trees"] = {k: [[float(x), float(y)] for x, y in v] for k, v in self.trees.items()}
         return d

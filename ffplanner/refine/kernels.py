@@ -5,8 +5,8 @@ integration steps of the plan's integrator at the plan's ``dt`` -- the very arit
 :class:`ffplanner.integrators.BatchPropagator` (its compiled ``_propagate`` is called), so
 the optimiser's motion *is* the re-simulation the certificate checks, bit for bit.
 
-Derivatives of the step (``Fx``, ``Fu``) are forward differences: the nominal and the
-``nx + nu`` perturbed starts are integrated in one batched call, which also gives the
+Derivatives of the step (``Fx``, ``Fu``) are central differences: the nominal and the
+``2 (nx + nu)`` perturbed starts are integrated in one batched call, which also gives the
 sensitivity of every intermediate state, used for the clearance at the sub-steps.
 
 The running cost of a step, integrated over its ``h`` seconds (Gauss-Newton Hessians):
@@ -28,9 +28,9 @@ from .clearance import _clearance_kernel
 
 __all__ = ["step_calc", "step_calc_diff", "FD_EPS"]
 
-#: forward-difference step, relative to each variable's scale (1 for states, the torque
+#: central-difference step, relative to each variable's scale (1 for states, the torque
 #: limit for torques)
-FD_EPS = 1e-7
+FD_EPS = 1e-5
 
 
 @numba.njit(cache=True, nogil=True)
@@ -107,7 +107,7 @@ def step_calc_diff(x, u, dyn, cost, ct, Fx, Fu, Lx, Lu, Lxx, Luu, Lxu):  # pragm
     nx = 2 * n1
     nu = u.shape[0]
     nz = nx + nu
-    B = 1 + nz
+    B = 1 + 2 * nz  # nominal, then +eps and -eps along each variable (central differences)
     X0 = np.empty((B, nx))
     TAU = np.zeros((B, n1))
     eps = np.empty(nz)
@@ -116,15 +116,18 @@ def step_calc_diff(x, u, dyn, cost, ct, Fx, Fu, Lx, Lu, Lxx, Luu, Lxu):  # pragm
         TAU[b, 1:] = u
     for i in range(nz):
         eps[i] = FD_EPS if i < nx else FD_EPS * lim[i - nx]
-        if i < nx:
-            X0[1 + i, i] += eps[i]
-        else:
-            TAU[1 + i, 1 + i - nx] += eps[i]
+        for sign in range(2):
+            b = 1 + i + sign * nz
+            e = eps[i] if sign == 0 else -eps[i]
+            if i < nx:
+                X0[b, i] += e
+            else:
+                TAU[b, 1 + i - nx] += e
     out = np.empty((B, steps, nx))
     _propagate(X0, TAU, W, lc, m, I, dt, steps, method, out)
     for r in range(nx):
         for i in range(nz):
-            g = (out[1 + i, steps - 1, r] - out[0, steps - 1, r]) / eps[i]
+            g = (out[1 + i, steps - 1, r] - out[1 + nz + i, steps - 1, r]) / (2.0 * eps[i])
             if i < nx:
                 Fx[r, i] = g
             else:
@@ -174,7 +177,7 @@ def step_calc_diff(x, u, dyn, cost, ct, Fx, Fu, Lx, Lu, Lxx, Luu, Lxu):  # pragm
                     if s == 0:
                         dqa = 1.0 if i == a else 0.0
                     else:
-                        dqa = (out[1 + i, s - 1, a] - out[0, s - 1, a]) / eps[i]
+                        dqa = (out[1 + i, s - 1, a] - out[1 + nz + i, s - 1, a]) / (2 * eps[i])
                     acc += J[p, a] * dqa
                 g[i] = acc
             # cost 0.5 wk viol^2, viol = lb - d: gradient -wk viol g, GN Hessian wk g g^T

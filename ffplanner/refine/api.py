@@ -1,0 +1,158 @@
+"""``ffplanner.refine``: a solved plan in, a smooth certified plan out (or a reason why not).
+
+Objectives:
+
+* ``"effort"`` -- the least integral of squared torques at a fixed duration (the plan's,
+  or ``duration``);
+* ``"time"`` -- the shortest duration found with a certified plan within the torque
+  limits: first the effort refinement at the plan's duration (or ``duration``), then
+  shorter durations, each a feasibility solve (the effort problem at that duration,
+  certified or not).  A next duration is the current best *time-scaled* until its largest
+  torque reaches its limit (``T sqrt(max |u_j| / limit_j)``: exact for the same path in
+  zero gravity); once that no longer shortens it (or a duration fails), bisection between
+  the longest failed and the shortest certified duration, to one optimiser step or 2 %.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..planner.result import PlanResult
+from ..scenario import Scenario
+from .inputs import PlanLike, RefineInput, read_plan
+from .solver import SOLVER_NAME, Attempts, RefineOptions, Solution, solve_duration
+from .stats import comparison, torque_profile
+
+__all__ = ["refine", "RefinementFailed", "original_plan"]
+
+log = logging.getLogger(__name__)
+
+
+class RefinementFailed(RuntimeError):
+    """No valid (certified) refined plan was found; ``reason`` says why (one line)."""
+
+    def __init__(self, reason: str, stats: dict[str, Any] | None = None):
+        super().__init__(reason)
+        self.reason = reason
+        self.stats = stats or {}
+
+
+def refine(plan: PlanLike, scenario: Scenario | str | Path | None = None,
+           objective: str = "effort", duration: float | None = None,
+           **options: Any) -> PlanResult:
+    """Refine a solved plan into a smooth, minimum-effort (or shortest) motion.
+
+    ``plan``: a :class:`PlanResult`, a plan dict or a plan file; ``scenario``: what the
+    refined plan must satisfy (default: the plan's own; it must be for the same model and
+    start).  ``options``: fields of :class:`RefineOptions` (``step``, ``margin``, ...).
+    The refined plan keeps the plan's dt, integrator and planner options; its controls
+    change every optimiser step.  It is certified exactly like a planned one.
+
+    Raises :class:`ffplanner.errors.InputError` on bad input and :class:`RefinementFailed`
+    when no certified plan was found.
+    """
+    opts = RefineOptions(objective=objective, duration=duration, **options)
+    opts.validate()
+    inp = read_plan(plan, scenario)
+    t0 = time.perf_counter()
+    k = max(1, round(opts.step / inp.dt))
+    h = k * inp.dt
+    T = opts.duration if opts.duration is not None else inp.duration
+    nodes = max(2, round(T / h))
+    attempts = Attempts()
+    sol = solve_duration(inp, opts, nodes, k, torque_profile(inp.controls), inp.dt, attempts)
+    _note(attempts, sol)
+    if not sol.certificate.ok:
+        raise RefinementFailed(
+            f"no certified refinement at {sol.duration:.2f} s: "
+            + "; ".join(sol.certificate.reasons),
+            {"solves": attempts.solves, "iterations": attempts.iterations,
+             "time_s": time.perf_counter() - t0})
+    if opts.objective == "time":
+        sol = _shortest(inp, opts, sol, k, attempts)
+    elapsed = time.perf_counter() - t0
+    return _result(inp, opts, sol, attempts, elapsed)
+
+
+def _note(attempts: Attempts, sol: Solution) -> None:
+    attempts.log.append({"duration_s": sol.duration, "certified": sol.certificate.ok})
+
+
+def _shortest(inp: RefineInput, opts: RefineOptions, best: Solution, k: int,
+              attempts: Attempts) -> Solution:
+    """The shortest certified duration (see the module); ``best`` is certified."""
+    lim = inp.scenario.model.torque_limits
+    failed = 0  # the most nodes known to fail (0: none yet)
+    for _ in range(opts.time_solves):
+        n_best = len(best.profile)
+        rho = float((np.abs(best.profile) / lim).max())
+        scaled = math.ceil(n_best * math.sqrt(rho) - 1e-9)
+        if failed == 0 and scaled < n_best - 1:
+            trial = scaled
+        else:
+            lo = failed if failed else n_best // 2
+            if n_best - lo <= max(1, round(0.02 * n_best)):
+                break
+            trial = (lo + n_best) // 2
+        if trial < 2 or trial <= failed:
+            break
+        sol = solve_duration(inp, opts, trial, k, best.profile, best.step, attempts,
+                             max_solves=2)
+        _note(attempts, sol)
+        log.debug("time: %d nodes (%.2f s) %s", trial, sol.duration,
+                  "certified" if sol.certificate.ok else "failed")
+        if sol.certificate.ok:
+            best = sol
+        else:
+            failed = max(failed, trial)
+    return best
+
+
+def _result(inp: RefineInput, opts: RefineOptions, sol: Solution, attempts: Attempts,
+            elapsed: float) -> PlanResult:
+    data = inp.data
+    stats = dict(data.get("stats") or {})
+    stats["refine"] = {
+        "objective": opts.objective,
+        "solver": SOLVER_NAME,
+        "iterations": attempts.iterations,
+        "solves": attempts.solves,
+        "time_s": elapsed,
+        "step_s": sol.step,
+        "margin_m": opts.margin,
+        **comparison(inp.controls, inp.dt, sol.controls, inp.dt),
+        "durations_tried": attempts.log,
+    }
+    trees = {str(name): np.asarray(pts, dtype=float).reshape(-1, 2)
+             for name, pts in (data.get("trees") or {}).items()}
+    refined_from = {
+        "dt": inp.dt,
+        "integrator": inp.integrator,
+        "controls": [c.to_dict() for c in inp.controls],
+        "checks": data.get("checks", {}),
+        "stats": data.get("stats", {}),
+    }
+    return PlanResult(status="solved", scenario=inp.scenario.to_dict(),
+                      integrator=inp.integrator, dt=inp.dt, start_state=inp.start_state.copy(),
+                      controls=sol.controls, states=sol.certificate.states, stats=stats,
+                      checks=sol.certificate.checks, options=dict(data.get("options") or {}),
+                      seed=data.get("seed"), message=f"refined ({opts.objective})",
+                      trees=trees, refined_from=refined_from)
+
+
+def original_plan(refined: dict[str, Any]) -> dict[str, Any]:
+    """The plan a refined plan was made from, as a plan dict (for the viewer or plots)."""
+    src = refined.get("refined_from")
+    if not isinstance(src, dict):
+        raise ValueError("not a refined plan (no 'refined_from')")
+    out = {k: v for k, v in refined.items() if k not in ("refined_from", "states")}
+    out.update(dt=src["dt"], integrator=src["integrator"], controls=src["controls"],
+               checks=src.get("checks", {}), stats=src.get("stats", {}),
+               message="the plan before refinement", states=[])
+    return out
