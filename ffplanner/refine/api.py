@@ -8,13 +8,15 @@ Objectives:
   limits: first the effort refinement at the plan's duration (or ``duration``), then
   shorter durations, each a feasibility solve (the effort problem at that duration,
   certified or not).  A next duration is the current best *time-scaled* until its largest
-  torque reaches its limit (``T sqrt(max |u_j| / limit_j)``: exact for the same path in
-  zero gravity); once that no longer shortens it (or a duration fails), bisection between
-  the longest failed and the shortest certified duration, to one optimiser step or 2 %.
+  torque reaches 90 % of its limit (``T sqrt(max |u_j| / (0.9 limit_j))``; time scaling is
+  exact for the same path in zero gravity); once that no longer shortens it (or a
+  duration fails), bisection between the longest failed and the shortest certified
+  duration, to one optimiser step or 2 %.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -28,10 +30,15 @@ from ..scenario import Scenario
 from .inputs import PlanLike, RefineInput, read_plan
 from .solver import SOLVER_NAME, Attempts, RefineOptions, Solution, solve_duration
 from .stats import comparison, torque_profile
+from .warmstart import Guess
 
 __all__ = ["refine", "RefinementFailed", "original_plan"]
 
 log = logging.getLogger(__name__)
+
+#: objective "time": a time-scaled duration is aimed at this share of the torque limits
+#: (the rest is slack for the path to change at the new duration)
+TORQUE_SHARE = 0.9
 
 
 class RefinementFailed(RuntimeError):
@@ -66,7 +73,8 @@ def refine(plan: PlanLike, scenario: Scenario | str | Path | None = None,
     T = opts.duration if opts.duration is not None else inp.duration
     nodes = max(2, round(T / h))
     attempts = Attempts()
-    sol = solve_duration(inp, opts, nodes, k, torque_profile(inp.controls), inp.dt, attempts)
+    plan_motion = Guess(torque_profile(inp.controls), inp.trajectory, inp.dt)
+    sol = solve_duration(inp, opts, nodes, k, plan_motion, attempts)
     _note(attempts, sol)
     if not sol.certificate.ok:
         raise RefinementFailed(
@@ -88,11 +96,14 @@ def _shortest(inp: RefineInput, opts: RefineOptions, best: Solution, k: int,
               attempts: Attempts) -> Solution:
     """The shortest certified duration (see the module); ``best`` is certified."""
     lim = inp.scenario.model.torque_limits
+    # a trial duration gets half the iterations: one that fails early is not worth more
+    trial_opts = dataclasses.replace(opts, max_iterations=max(opts.chunk,
+                                                              opts.max_iterations // 2))
     failed = 0  # the most nodes known to fail (0: none yet)
     for _ in range(opts.time_solves):
         n_best = len(best.profile)
         rho = float((np.abs(best.profile) / lim).max())
-        scaled = math.ceil(n_best * math.sqrt(rho) - 1e-9)
+        scaled = math.ceil(n_best * math.sqrt(rho / TORQUE_SHARE) - 1e-9)
         if failed == 0 and scaled < n_best - 1:
             trial = scaled
         else:
@@ -102,8 +113,8 @@ def _shortest(inp: RefineInput, opts: RefineOptions, best: Solution, k: int,
             trial = (lo + n_best) // 2
         if trial < 2 or trial <= failed:
             break
-        sol = solve_duration(inp, opts, trial, k, best.profile, best.step, attempts,
-                             max_solves=2)
+        sol = solve_duration(inp, trial_opts, trial, k, best.guess, attempts, max_solves=2,
+                             like=best.spec)
         _note(attempts, sol)
         log.debug("time: %d nodes (%.2f s) %s", trial, sol.duration,
                   "certified" if sol.certificate.ok else "failed")

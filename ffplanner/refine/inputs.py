@@ -37,6 +37,7 @@ class RefineInput:
     integrator: str  # the plan's integrator (kept)
     start_state: np.ndarray  # [q, dq]
     controls: list[Control]  # the plan's controls (steps > 0)
+    trajectory: np.ndarray  # (steps + 1, 2(n+1)): the re-simulated states at every dt
     clearance: float  # m: the planner's clearance option (kept by the refined plan)
     max_speed: float  # rad/s: the planner's joint-rate bound (kept)
 
@@ -120,5 +121,6 @@ def read_plan(plan: PlanLike, scenario: Scenario | str | Path | None = None) -> 
         raise InputError("must be a mapping of planner options", source=src, field="options")
     return RefineInput(data=data, source=src, scenario=sc, dt=view.dt,
                        integrator=view.integrator, start_state=x0, controls=controls,
+                       trajectory=view.states,
                        clearance=_option(options, "clearance", src, positive=False),
                        max_speed=_option(options, "max_speed", src, positive=True))

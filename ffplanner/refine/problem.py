@@ -6,10 +6,12 @@ State ``x = [q, dq]``: the DEM's relative angles [rad] (base attitude first) and
 joint gets no torque: the dynamics is the DEM's with ``tau = [0, u]``.
 
 The action models are written here, on Crocoddyl's core (``ActionModelAbstract``, a
-``StateVector``): the step is the plan's own compiled integrator
-(:mod:`ffplanner.refine.kernels`), so what the optimiser sees is exactly what the
-certificate re-simulates.  Crocoddyl's multibody layer (``StateMultibody``,
-``DifferentialActionModelFreeFwdDynamics``, frame residuals) is *not* used: the
+``StateVector``): the step is the project's compiled DEM integrator
+(:mod:`ffplanner.refine.kernels`) -- the plan's own (integrator and dt) or RK4 at a
+coarser step whose motion differs from the plan's by far less than any tolerance -- and
+the certificate re-simulates the result at the plan's dt.  Crocoddyl's multibody layer
+(``StateMultibody``, ``DifferentialActionModelFreeFwdDynamics``, frame residuals) is *not*
+used: the
 ``crocoddyl`` 3.2.1 wheel was built against an older Pinocchio than ``pin`` 4.1 and its
 frame placements read the wrong memory (garbage residuals, then segmentation faults).
 
@@ -33,7 +35,6 @@ from dataclasses import dataclass, field
 import crocoddyl
 import numpy as np
 
-from ..collision.world import inflate_polygon
 from ..integrators import METHODS
 from ..scenario import Scenario
 from .clearance import ClearanceTerms
@@ -51,10 +52,11 @@ class ProblemSpec:
     """
 
     scenario: Scenario
-    dt: float  # s, the plan's integration step
-    integrator: str  # the plan's integrator ("rk4" or "euler")
+    dt: float  # s, the optimiser's integration step
+    integrator: str  # "rk4" or "euler"
     substeps: int  # integration steps per optimiser step (h = substeps dt)
     nodes: int  # number of controls N (duration N h)
+    samples: int  # clearance samples per optimiser step (the plan's steps per control)
     margin: float  # m
     self_margin: float  # m
     max_speed: float  # rad/s: joint-rate bound along the motion (inf: none)
@@ -64,6 +66,7 @@ class ProblemSpec:
     w_bounds: float = 1.0e4  # per rad^2 (rad/s)^2 beyond the limits
     w_clearance: float = 1.0e5  # per m^2 inside the margin
     band: float = 0.02  # m: pairs farther than margin + band cost nothing (skipped)
+    softness: float = 0.0  # m: smoothing of the clearance barrier (0: max(0, z))
     limit_margin: float = 0.01  # rad kept inside the joint limits
     speed_margin: float = 0.9  # share of max_speed the bound allows
 
@@ -98,7 +101,7 @@ class _StepData(crocoddyl.ActionDataAbstract):
 
 
 class StepModel(crocoddyl.ActionModelAbstract):
-    """One optimiser step: ``substeps`` steps of the plan's integrator, torques held."""
+    """One optimiser step: ``substeps`` integration steps, torques held (see kernels)."""
 
     def __init__(self, spec: ProblemSpec, terms: ClearanceTerms):
         sc = spec.scenario
@@ -121,7 +124,8 @@ class StepModel(crocoddyl.ActionModelAbstract):
         lb[: terms.n_obstacle_pairs] = spec.margin
         lim = np.ascontiguousarray(sc.model.torque_limits, f64)
         self.cost = (lim, float(spec.w_effort), float(spec.step), lo, hi,
-                     float(spec.w_bounds), lb, float(spec.w_clearance), float(spec.band))
+                     float(spec.w_bounds), lb, float(spec.w_clearance), float(spec.band),
+                     int(spec.samples), float(spec.softness))
         self.ct = (terms.W, terms.lengths, terms.shapes, terms.shape_n, terms.obst,
                    terms.obst_n, terms.pairs, terms.self_pairs)
         self.u_lb = -lim
@@ -211,7 +215,3 @@ def build_problem(spec: ProblemSpec, x0: np.ndarray) -> Problem:
                                         terminal)
     return Problem(spec=spec, problem=problem, running=running, terminal=terminal, terms=terms)
 
-
-def grown_obstacles(scenario: Scenario, margin: float) -> list[np.ndarray]:
-    """The scenario's obstacles grown by ``margin`` [m] (as the planner checks them)."""
-    return [inflate_polygon(o, margin) for o in scenario.obstacle_polygons]

@@ -2,13 +2,14 @@
 
 One refinement at a fixed duration T (:func:`solve_duration`):
 
-1. the warm start is the source torque profile (the plan's, or an earlier solution's)
-   *time-scaled* to T: ``u(t) = (T_src / T)^2 tau_src(t T_src / T)``, clipped to the
-   limits (for a mechanical system in zero gravity this is exact: the same path, traversed
-   faster or slower);
-2. coarse problems (``coarse`` = (8,): 8 times fewer, longer steps, RK4 at a
-   tenth of their step) are solved first, each warm-starting the next, then the fine
-   problem at the optimiser step with the plan's integrator and dt (Crocoddyl's
+1. the warm start is the source motion (the plan's, or an earlier solution's) *time-scaled*
+   to T (:class:`ffplanner.refine.warmstart.Guess`): its states and torques, so the first
+   solve starts on the plan's own collision-free path (multiple shooting: the rollout of
+   averaged torques would not follow it);
+2. coarse problems (``coarse`` = (4,): 4 times fewer, longer steps, two RK4 steps each)
+   are solved first, each warm-starting the next, then the fine problem at the optimiser
+   step (RK4 at ``integration_step`` for RK4 plans, the plan's integrator and dt for
+   Euler plans), with the clearance sampled at every plan step (Crocoddyl's
    ``SolverBoxFDDP``, torque boxes; a solve stops when ten iterations lower its cost by
    less than ``rtol``);
 3. the fine solution is certified (:func:`ffplanner.refine.certify.certify`); when a
@@ -32,9 +33,10 @@ from ..planner.result import Control
 from .certify import Certificate, certify
 from .inputs import RefineInput
 from .problem import ProblemSpec, build_problem
+from .warmstart import Guess
 
-__all__ = ["RefineOptions", "Solution", "Attempts", "resample", "solve_duration",
-           "attitude_target", "SOLVER_NAME"]
+__all__ = ["RefineOptions", "Solution", "Attempts", "solve_duration", "attitude_target",
+           "SOLVER_NAME"]
 
 log = logging.getLogger(__name__)
 
@@ -50,16 +52,18 @@ class RefineOptions:
     duration: float | None = None  # s: the motion's duration (effort) or the longest one
     #                                tried (time); None: the plan's
     step: float = 0.05  # s: optimiser step (rounded to a multiple of the plan's dt)
-    coarse: tuple[int, ...] = (8,)  # coarse levels first: this many times fewer steps
+    integration_step: float = 0.025  # s: the optimiser's RK4 step for RK4 plans
+    coarse: tuple[int, ...] = (4,)  # coarse levels first: this many times fewer steps
     margin: float = 0.005  # m: clearance the costs keep beyond the planner's clearance
     max_iterations: int = 200  # per solve
     chunk: int = 10  # iterations between two convergence checks
-    rtol: float = 0.005  # stop when a chunk lowers the cost by less than this share
+    rtol: float = 0.02  # stop when a chunk lowers the cost by less than this share
     attempts: int = 4  # fine solves at one duration (tightening the failed penalties)
     time_solves: int = 8  # objective "time": durations tried after the first
     w_goal: float = 10.0
     w_clearance: float = 1.0e5
     w_bounds: float = 1.0e4
+    softness: float = 0.001  # m: smoothing of the clearance barrier (see kernels)
     th_stop: float = 1e-7  # Crocoddyl's stopping threshold
 
     def validate(self) -> None:
@@ -72,7 +76,8 @@ class RefineOptions:
         if self.duration is not None and not (math.isfinite(self.duration)
                                               and self.duration > 0):
             bad("duration", "must be finite and > 0")
-        for fld in ("step", "margin", "w_goal", "w_clearance", "w_bounds", "th_stop", "rtol"):
+        for fld in ("step", "integration_step", "margin", "w_goal", "w_clearance", "w_bounds",
+                    "th_stop", "rtol"):
             v = getattr(self, fld)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 bad(fld, "must be finite and > 0")
@@ -85,18 +90,25 @@ class RefineOptions:
 
 @dataclass
 class Solution:
-    """A certified (or not) solution at one duration."""
+    """The last solution at one duration, certified or not."""
 
     controls: list[Control]
-    profile: np.ndarray  # (nodes, n) torques [N m], one row per optimiser step
-    step: float  # s
+    guess: Guess  # its torques and the solver's states, one row per optimiser step
     certificate: Certificate
-    iterations: int
     cost: float
+    spec: ProblemSpec  # the last (tightened) problem: its penalties seed a next duration
+
+    @property
+    def step(self) -> float:
+        return self.guess.step
+
+    @property
+    def profile(self) -> np.ndarray:
+        return self.guess.taus
 
     @property
     def duration(self) -> float:
-        return len(self.profile) * self.step
+        return self.guess.duration
 
 
 @dataclass
@@ -106,24 +118,6 @@ class Attempts:
     iterations: int = 0
     solves: int = 0
     log: list[dict] = field(default_factory=list)  # one entry per certified duration tried
-
-
-def resample(profile: np.ndarray, step_src: float, duration: float, nodes: int,
-             limits: np.ndarray) -> np.ndarray:
-    """Time-scale a piecewise-constant torque profile (rows held ``step_src`` s) to
-    ``duration`` and average it over ``nodes`` equal steps; torques scaled by
-    ``(T_src / T)^2``, clipped to the limits [N m]."""
-    profile = np.asarray(profile, dtype=float)
-    T_src = len(profile) * step_src
-    s = T_src / duration
-    # integral of the source torque at the source times of the new step edges
-    edges_src = np.linspace(0.0, T_src, nodes + 1)
-    cum = np.vstack([np.zeros(profile.shape[1]), np.cumsum(profile * step_src, axis=0)])
-    grid = np.arange(len(profile) + 1) * step_src
-    integ = np.stack([np.interp(edges_src, grid, cum[:, j]) for j in range(profile.shape[1])],
-                     axis=1)
-    mean = np.diff(integ, axis=0) / (T_src / nodes)
-    return np.clip(mean * s * s, -limits, limits)
 
 
 def attitude_target(inp: RefineInput, final_attitude: float) -> float | None:
@@ -136,41 +130,56 @@ def attitude_target(inp: RefineInput, final_attitude: float) -> float | None:
     return goal + 2 * math.pi * round((final_attitude - goal) / (2 * math.pi))
 
 
-def _solve(spec: ProblemSpec, x0: np.ndarray, us0: np.ndarray, opts: RefineOptions,
-           attempts: Attempts) -> tuple[np.ndarray, float]:
-    """BoxFDDP from the rollout of ``us0``, in chunks of ``chunk`` iterations until a chunk
-    lowers the cost by less than ``rtol`` (relative) or ``max_iterations`` are done;
-    returns the controls and the cost."""
+def _solve(spec: ProblemSpec, x0: np.ndarray, us0: np.ndarray, xs0: np.ndarray,
+           opts: RefineOptions, attempts: Attempts) -> tuple[np.ndarray, np.ndarray, float]:
+    """BoxFDDP from the states ``xs0`` and controls ``us0`` (gaps allowed), in chunks of
+    ``chunk`` iterations until a chunk lowers the cost by less than ``rtol`` (relative) or
+    ``max_iterations`` are done; returns the controls, the states and the cost."""
     ocp = build_problem(spec, x0)
     solver = crocoddyl.SolverBoxFDDP(ocp.problem)
     solver.th_stop = opts.th_stop
     us = [np.array(u, dtype=float) for u in us0]
-    xs = ocp.problem.rollout(us)
-    prev = ocp.problem.calc(xs, us)
+    xs = [np.array(x0, dtype=float)] + [np.array(x, dtype=float) for x in xs0[1:]]
+    feasible = False
+    prev = math.inf
     done = 0
     while done < opts.max_iterations:
         n = min(opts.chunk, opts.max_iterations - done)
-        converged = solver.solve(xs, us, n, True)
+        converged = solver.solve(xs, us, n, feasible)
         done += max(int(solver.iter), 1)
         xs, us = list(solver.xs), list(solver.us)
+        feasible = bool(solver.isFeasible)
         cost = float(solver.cost)
-        if converged or prev - cost <= opts.rtol * abs(cost):
+        if feasible and (converged or prev - cost <= opts.rtol * abs(cost)):
             break
         prev = cost
     attempts.iterations += done
     attempts.solves += 1
-    log.debug("solve: %d nodes of %.3f s, %d iterations, cost %.6g", spec.nodes, spec.step,
-              done, solver.cost)
-    return np.array(us), float(solver.cost)
+    log.debug("solve: %d nodes of %.3f s, %d iterations, cost %.6g%s", spec.nodes, spec.step,
+              done, solver.cost, "" if feasible else " (gaps left)")
+    return np.array(us), np.array(xs), float(solver.cost)
+
+
+def _integration(inp: RefineInput, opts: RefineOptions, k: int) -> tuple[str, float, int]:
+    """Integrator, step [s] and steps per optimiser step of the fine problem: RK4 plans at
+    ``opts.integration_step`` (RK4's error over a whole 0.05 s step is ~1e-6 rad here);
+    Euler plans exactly as planned (Euler's own error is what the certificate sees)."""
+    h = k * inp.dt
+    if inp.integrator == "rk4":
+        sub = max(1, round(h / opts.integration_step))
+        return "rk4", h / sub, sub
+    return inp.integrator, inp.dt, k
 
 
 def _base_spec(inp: RefineInput, opts: RefineOptions, nodes: int, k: int,
                target: float | None) -> ProblemSpec:
-    return ProblemSpec(scenario=inp.scenario, dt=inp.dt, integrator=inp.integrator,
-                       substeps=k, nodes=nodes, margin=inp.clearance + opts.margin,
+    method, dt, sub = _integration(inp, opts, k)
+    return ProblemSpec(scenario=inp.scenario, dt=dt, integrator=method, substeps=sub,
+                       samples=k, nodes=nodes, margin=inp.clearance + opts.margin,
                        self_margin=opts.margin, max_speed=inp.max_speed,
                        attitude_target=target, w_goal=opts.w_goal,
-                       w_clearance=opts.w_clearance, w_bounds=opts.w_bounds)
+                       w_clearance=opts.w_clearance, w_bounds=opts.w_bounds,
+                       softness=opts.softness)
 
 
 def _tighten(spec: ProblemSpec, cert: Certificate, inp: RefineInput) -> ProblemSpec:
@@ -188,32 +197,39 @@ def _tighten(spec: ProblemSpec, cert: Certificate, inp: RefineInput) -> ProblemS
     return dataclasses.replace(spec, **changes)
 
 
+#: the penalty fields a solution passes on to the next duration tried
+TIGHTENED = ("margin", "self_margin", "w_clearance", "band", "w_goal", "w_bounds",
+             "limit_margin", "speed_margin")
+
+
 def solve_duration(inp: RefineInput, opts: RefineOptions, nodes: int, k: int,
-                   warm: np.ndarray, warm_step: float, attempts: Attempts,
-                   max_solves: int | None = None) -> Solution:
-    """Refine at ``nodes`` optimiser steps of ``k dt`` from the torque profile ``warm``
-    (rows held ``warm_step`` s); returns the last solution, certified or not."""
+                   warm: Guess, attempts: Attempts, max_solves: int | None = None,
+                   like: ProblemSpec | None = None) -> Solution:
+    """Refine at ``nodes`` optimiser steps of ``k dt`` from the motion ``warm``, with the
+    penalties of ``like`` if given; returns the last solution, certified or not."""
     h = k * inp.dt
     T = nodes * h
     lim = inp.scenario.model.torque_limits
     x0 = inp.start_state
-    us = resample(warm, warm_step, T, nodes, lim)
-    target = attitude_target(inp, _final_attitude(inp, us, k))
+    target = attitude_target(inp, float(warm.states[-1][0]))
     spec = _base_spec(inp, opts, nodes, k, target)
-    src, src_step = warm, warm_step
-    for factor in opts.coarse:  # coarse levels: RK4 at a tenth of their step
+    if like is not None:
+        spec = dataclasses.replace(spec, **{f: getattr(like, f) for f in TIGHTENED})
+    guess = warm
+    for factor in opts.coarse:  # coarse levels: RK4, two steps per optimiser step
         nc = round(nodes / factor)
         if nc < 4:
             continue
         hc = T / nc
-        level = dataclasses.replace(spec, dt=hc / 10, integrator="rk4", substeps=10, nodes=nc)
-        src, _ = _solve(level, x0, resample(src, src_step, T, nc, lim), opts, attempts)
-        src_step = hc
-    us = resample(src, src_step, T, nodes, lim)
+        level = dataclasses.replace(spec, dt=hc / 2, integrator="rk4", substeps=2, nodes=nc,
+                                    samples=max(4, k))
+        uc, xc, _ = _solve(level, x0, *guess.scaled(T, nc, lim), opts, attempts)
+        guess = Guess(uc, xc, hc)
+    us, xs = guess.scaled(T, nodes, lim)
     cert = None
-    cost = math.nan
     for _ in range(max_solves or opts.attempts):
-        us, cost = _solve(spec, x0, us, opts, attempts)
+        used = spec
+        us, xs, cost = _solve(spec, x0, us, xs, opts, attempts)
         controls = [Control(np.array(u), k) for u in us]
         cert = certify(inp.scenario, controls, inp.dt, inp.integrator, inp.clearance,
                        inp.max_speed, start_state=x0)
@@ -225,17 +241,5 @@ def solve_duration(inp: RefineInput, opts: RefineOptions, nodes: int, k: int,
             spec = dataclasses.replace(spec, attitude_target=attitude_target(
                 inp, float(cert.trajectory[-1][0])))
     assert cert is not None
-    return Solution(controls=controls, profile=us, step=h, certificate=cert,
-                    iterations=attempts.iterations, cost=cost)
-
-
-def _final_attitude(inp: RefineInput, us: np.ndarray, k: int) -> float:
-    """Final base attitude [rad] of the rollout of ``us`` (held ``k`` steps each)."""
-    from ..integrators import BatchPropagator
-
-    prop = BatchPropagator(inp.scenario.dem, dt=inp.dt, method=inp.integrator)
-    x = inp.start_state
-    for u in us:
-        x = prop.propagate(x, u[None], k)[0, -1]
-    return float(x[0])
-
+    return Solution(controls=controls, guess=Guess(us, xs, h), certificate=cert, cost=cost,
+                    spec=used)
