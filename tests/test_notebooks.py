@@ -51,7 +51,8 @@ def _number(pattern: str, text: str) -> float:
 
 def test_notebooks_are_stripped_and_present():
     names = sorted(p.name for p in NOTEBOOKS.glob("*.ipynb"))
-    assert names == ["01_dem_equivalence.ipynb", "02_plan_uarm_e.ipynb", "03_benchmark.ipynb"]
+    assert names == ["01_dem_equivalence.ipynb", "02_plan_uarm_e.ipynb", "03_benchmark.ipynb",
+                     "04_refine.ipynb"]
 
 
 def test_01_dem_equivalence():
@@ -86,3 +87,13 @@ def test_03_benchmark_full(monkeypatch):
     out = _stdout(_execute("03_benchmark.ipynb"))
     assert "5 seeds" in out
     assert re.search(r"solved \d/5", out)
+
+
+def test_04_refine():
+    nb = _execute("04_refine.ipynb")
+    out = _stdout(nb)
+    assert "planned: solved" in out
+    assert _number(r"effort ratio = (\S+)", out) < 0.5
+    assert "certified: goal True, collision-free True, DOP853 True" in out
+    assert _count_outputs(nb, "image/png") >= 1  # the before / after figure
+    assert "time objective: duration" in out
