@@ -373,3 +373,18 @@ def test_api_takes_a_plan_result_and_raises_when_nothing_certifies(rest_files):
                                   for c in data["controls"]], options=data["options"])
     with pytest.raises(RefinementFailed):
         refine(result, duration=0.5, attempts=1)
+
+
+def test_plan_refine_keeps_the_planned_plan_when_refinement_fails(monkeypatch, rest_files):
+    import argparse
+
+    from ffplanner.refine import RefinementFailed, api
+    from ffplanner.refine.cli import refine_planned
+
+    def fail(*args, **kwargs):
+        raise RefinementFailed("nothing certified")
+
+    monkeypatch.setattr(api, "refine", fail)
+    planned = object()
+    result, status = refine_planned(planned, None, argparse.Namespace(refine_objective="effort"))
+    assert result is planned and status == 1

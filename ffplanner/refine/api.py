@@ -136,7 +136,7 @@ def _result(inp: RefineInput, opts: RefineOptions, sol: Solution, attempts: Atte
         "solves": attempts.solves,
         "time_s": elapsed,
         "step_s": sol.step,
-        "margin_m": opts.margin,
+        "margin_m": sol.spec.margin - inp.clearance,  # as tightened
         **comparison(inp.controls, inp.dt, sol.controls, inp.dt),
         "durations_tried": attempts.log,
     }
