@@ -165,7 +165,11 @@ def test_an_arrival_from_a_moving_state_ends_at_rest_on_the_goal(name):
     """Re-simulated with our own loop over its controls, the arrival ends at rest within
     every goal condition, from a state that moves at about 1 rad/s."""
     sc, opts, steer = _steer(name)
-    x0 = np.array([0.3, -0.4, 1.2, -0.1, 0.8, -0.9])
+    # near the goal (an elbow-down goal pose with the base 0.1 rad short of the asked
+    # attitude, the joints 0.15 rad off), moving at up to 0.9 rad/s
+    q = solve_ik(sc.model, sc.dem, sc.goal.end_effector, np.random.default_rng(0),
+                 base_attitude=(1.45, 0.0))[0]
+    x0 = np.concatenate([q + [0.0, 0.15, -0.15], [0.0, 0.9, -0.7]])
     x0[3] = float(np.einsum("j,j->", attitude_gradient(sc.dem, x0[1:3]), x0[4:]))
     arrival = steer.steer(x0, np.random.default_rng(0), tries=3)
     assert arrival is not None, steer.failures

@@ -548,8 +548,11 @@ def test_steer_to_goal_from_a_few_millimetres(paper):
         assert sim.valid
 
 
-def test_bridge_closes_a_reachable_actuated_joint_gap(paper):
-    p = make_planner(paper, seed=9, steps=30)
+@pytest.mark.parametrize("attitude", [False, True])
+def test_bridge_closes_a_reachable_actuated_joint_gap(paper, attitude):
+    """The bridge lands on the target's joint angles and rates, and with
+    ``bridge_attitude`` on its base attitude too; without, the attitude is left free."""
+    p = make_planner(paper, seed=9, steps=30, bridge_attitude=attitude)
     rng = np.random.default_rng(0)
     x_from = paper.start_state.copy()
     x = x_from
@@ -557,13 +560,17 @@ def test_bridge_closes_a_reachable_actuated_joint_gap(paper):
         tau = rng.uniform(-0.5, 0.5, p.n) * p.limits
         x = p.prop.propagate(x, tau[None], p.opts.steps)[0, -1]
     x_to = x.copy()
-    x_to[0] += 0.3  # the base attitude is left free by the bridge
+    if not attitude:
+        x_to[0] += 0.3  # left free by the bridge
     out = p.bridge(x_from, x_to, np.zeros(p.n))
     assert out is not None and len(out) == p.opts.bridge_segments
     assert np.all(np.abs(np.array([c.tau for c in out])) <= p.limits)
     sim = resimulate(paper, p.world, out, p.opts.dt, p.opts.integrator, start_state=x_from)
     end = sim.states[-1]
-    np.testing.assert_allclose(end[[1, 2, 4, 5]], x_to[[1, 2, 4, 5]], atol=1e-6)
+    matched = [0, 1, 2, 4, 5] if attitude else [1, 2, 4, 5]
+    np.testing.assert_allclose(end[matched], x_to[matched], atol=1e-6)
+    if not attitude:
+        assert abs(end[0] - x_to[0]) > 0.2
 
 
 # ----------------------------------------------------------------------------- Reset

@@ -146,11 +146,13 @@ class ArrivalSteer:
 
     def _initial_ends(self, q0: np.ndarray) -> list[np.ndarray]:
         """Candidate final angles: the goal angles, or both elbows of the closed-form IK
-        with the present base attitude and first joints."""
+        with the present first joints and base attitude (the asked one, if any)."""
         g = self.sc.goal
         if g.q is not None:
             return [g.q[1:].copy()]
         free = np.tile(q0[: self.n1 - 2], (2, 1))
+        if g.base_attitude is not None:
+            free[:, 0] = g.base_attitude
         qs, _ = ik_last_two(self.dem, free, g.end_effector, np.array([1.0, -1.0]))
         return [q[1:] for q in qs]
 
