@@ -309,6 +309,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--port", type=int)
     v.add_argument("--no-block", action="store_true", help="return after starting the server")
     v.set_defaults(func=_cmd_view)
+
+    from .tasks.command import add_tasks_command
+    add_tasks_command(sub)
     return p
 
 

@@ -27,7 +27,7 @@ from .model import (
 )
 
 __all__ = ["Goal", "Obstacle", "Scenario", "load_scenario", "scenario_from_dict",
-           "builtin_scenario_path", "BUILTIN_SCENARIOS"]
+           "builtin_scenario_path", "box_polygon", "BUILTIN_SCENARIOS"]
 
 BUILTIN_SCENARIOS = ("paper_task", "paper_task_attitude", "two_obstacles", "narrow_passage")
 
@@ -99,6 +99,9 @@ class Scenario:
     source: str = "<memory>"
     model_ref: str = ""
     start_dq: np.ndarray | None = None
+    #: the file's ``task:`` block: metadata of a generated task (``ffplanner tasks``: seed,
+    #: witness file, whether the straight joint-space path is blocked ...); not used in planning
+    task: dict[str, Any] = field(default_factory=dict)
 
     @property
     def start_state(self) -> np.ndarray:
@@ -114,7 +117,7 @@ class Scenario:
         start: dict[str, Any] = {"q": [float(v) for v in self.start_q]}
         if self.start_dq is not None:
             start["dq"] = [float(v) for v in self.start_dq]
-        return {
+        out = {
             "name": self.name,
             "source": self.source,
             "model": self.model.to_dict(),
@@ -124,6 +127,9 @@ class Scenario:
                            "label": o.label} for o in self.obstacles],
             "planner": dict(self.planner),
         }
+        if self.task:
+            out["task"] = dict(self.task)
+        return out
 
 
 _num = finite_number
@@ -134,6 +140,15 @@ def _vec(value: Any, n: int | None, src: str, fld: str) -> np.ndarray:
         want = f"{n} numbers" if n is not None else "a list of numbers"
         raise InputError(f"must be {want} (got {value!r})", source=src, field=fld)
     return np.array([_num(v, src, fld) for v in value], dtype=float)
+
+
+def box_polygon(center: np.ndarray, size: np.ndarray, angle: float = 0.0) -> np.ndarray:
+    """The counter-clockwise corners (4, 2) [m] of a box obstacle: ``center`` [m, inertial
+    frame], side lengths ``size`` [m] along its own axes, turned by ``angle`` [rad]."""
+    hx, hy = np.asarray(size, dtype=float) / 2
+    local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+    rot = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+    return local @ rot.T + np.asarray(center, dtype=float)
 
 
 def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
@@ -165,10 +180,7 @@ def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
         if np.any(s <= 0):
             raise InputError(f"sizes must be > 0 (got {s.tolist()}): a box needs an area",
                              source=src, field=f"{fld}: size")
-        hx, hy = s / 2
-        local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
-        rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
-        poly = local @ rot.T + c
+        poly = box_polygon(c, s, a)
         return Obstacle(polygon=poly, label=label or f"obstacle {i} (box)", spec=dict(spec))
     if kind == "polygon":
         fld = f"{where} (polygon)"
@@ -227,7 +239,8 @@ def _goal(g: Any, n1: int, src: str) -> Goal:
     return Goal(q=qg, q_tolerance=qtol, **extras)
 
 
-_KEYS = {"name", "description", "model", "start", "goal", "obstacles", "planner", "source"}
+_KEYS = {"name", "description", "model", "start", "goal", "obstacles", "planner", "source",
+         "task"}
 
 
 def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | None = None
@@ -283,9 +296,13 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
     name = data.get("name", Path(src).stem)
     if not isinstance(name, str):
         raise InputError("must be a string", source=src, field="name")
+    task = data.get("task", {}) or {}
+    if not isinstance(task, dict) or not all(isinstance(k, str) for k in task):
+        raise InputError("must be a mapping (metadata of a generated task)", source=src,
+                         field="task")
     return Scenario(name=name, model=model, dem=dem, start_q=q0, start_dq=dq0, goal=goal,
                     obstacles=obstacles, planner=dict(planner), source=src,
-                    model_ref=model_ref)
+                    model_ref=model_ref, task=dict(task))
 
 
 def load_scenario(path: str | Path | None = None) -> Scenario:
