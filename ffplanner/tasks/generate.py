@@ -235,12 +235,13 @@ def generate_tasks(n: int, seed: int, model: str = "uarm-e", out_dir: str | Path
     opts = options or TaskOptions()
     opts = dataclasses.replace(opts, obstacles=obstacles, fly_through=fly_through)
     out = Path(out_dir) if out_dir is not None else Path(".")
+    if out_dir is not None:  # first: a model path relative to it must resolve
+        out.mkdir(parents=True, exist_ok=True)
     model_ref = model_reference(model, out)
     tasks = []
     for i in range(n):
         task = generate_task(i, seed, arm, model_ref, out, opts)
         if out_dir is not None:
-            out.mkdir(parents=True, exist_ok=True)
             task.write(out)
         log.debug("%s: %d obstacle(s), straight path %s, %.1f s", task.name,
                   len(task.blocking), "blocked" if task.blocked else "free", task.time_s)
