@@ -35,7 +35,7 @@ from .writer import witness_result as make_result
 log = logging.getLogger(__name__)
 
 __all__ = ["TaskOptions", "Task", "generate_task", "generate_tasks", "parse_obstacle_range",
-           "MAX_OBSTACLES"]
+           "blocked_share", "MAX_OBSTACLES"]
 
 MAX_OBSTACLES = 10
 
