@@ -126,13 +126,14 @@ def _header(index: int, seed: int, model: ArmModel, w: Witness, name: str,
             "solvable by construction.", *textwrap.wrap(text, 96)]
 
 
-def _compose(index: int, seed: int, model: ArmModel, model_ref: str, out_dir: Path,
-             w: Witness, boxes: list, blocking: list[bool], opts: TaskOptions) -> Task:
+def _compose(index: int, seed: int, model: ArmModel, dem: DEMParameters, model_ref: str,
+             out_dir: Path, w: Witness, boxes: list[Box], blocking: list[bool],
+             opts: TaskOptions) -> Task:
     """The task text, read back and verified, and its witness plan (TaskCheckError)."""
     name = f"task_{index:03d}"
     n1 = model.n_bodies
     final = w.final_state
-    ee = end_effector(compute_dem(model), final[:n1])
+    ee = end_effector(dem, final[:n1])
     goal: dict[str, Any] = {"end_effector": [round(float(v), 5) for v in ee],
                             "tolerance": opts.tolerance}
     if not opts.fly_through:
@@ -175,7 +176,8 @@ def generate_task(index: int, seed: int, model: ArmModel, model_ref: str, out_di
             continue
         w, boxes, blocking = drawn
         try:
-            task = _compose(index, seed, model, model_ref, out_dir, w, boxes, blocking, opts)
+            task = _compose(index, seed, model, dem, model_ref, out_dir, w, boxes,
+                            blocking, opts)
         except TaskCheckError as exc:  # rare: the exact checks are stricter than placement
             log.warning("task %d of seed %d, attempt %d rejected: %s", index, seed, attempt,
                         exc)

@@ -5,8 +5,9 @@ The actuated joints follow, in normalised time ``s = t / T`` in [0, 1],
     q_a(s) = q_0 + (q_f - q_0) p(s) + (q_via - (q_0 + q_f) / 2) b(s)
 
 with ``p(s) = 10 s^3 - 15 s^4 + 6 s^5`` (the minimum-jerk quintic) and the bump
-``b(s) = 64 s^3 (1 - s)^3``: zero rates and accelerations at both ends, and ``q_a(1/2) =
-q_via``, so the path bends away from the straight joint-space line through a via point.
+``b(s) = 64 s^3 (1 - s)^3`` (that of :mod:`ffplanner.planner.arrive`): zero rates and
+accelerations at both ends, and ``q_a(1/2) = q_via``, so the path bends away from the
+straight joint-space line through a via point.
 The base attitude follows from zero angular momentum (:mod:`ffplanner.momentum`).  The
 actuated torques come from the DEM inverse dynamics with the passive first joint free
 (:func:`ffplanner.dynamics.passive_inverse_dynamics`); they scale exactly as ``1 / T^2``
@@ -37,8 +38,9 @@ from ..integrators import BatchPropagator
 from ..kinematics import end_effector
 from ..model import ArmModel
 from ..momentum import attitude_along, base_rate
+from ..planner.arrive import _bump  # b(s) = 64 s^3 (1 - s)^3, b', b''
+from ..planner.lsq import least_squares_batched
 from ..planner.result import Control
-from ..planner.rrt import _least_squares  # the project's bounded least squares
 
 __all__ = ["JointPath", "Witness", "WitnessOptions", "sample_path", "duration_for",
            "smooth_motion", "smooth_configurations", "discretise", "replay", "settle",
@@ -79,13 +81,12 @@ class JointPath:
 
     def evaluate(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``q_a``, ``dq_a/ds``, ``d^2q_a/ds^2`` at normalised times ``s``, each (len(s), n)."""
-        s = np.asarray(s, dtype=float)[:, None]
+        s = np.asarray(s, dtype=float)
+        b, db, ddb = (v[:, None] for v in _bump(s))
+        s = s[:, None]
         p = s**3 * (10 - 15 * s + 6 * s**2)
         dp = 30 * s**2 * (1 - s) ** 2
         ddp = 60 * s * (1 - s) * (1 - 2 * s)
-        b = 64 * s**3 * (1 - s) ** 3
-        db = 192 * s**2 * (1 - s) ** 2 * (1 - 2 * s)
-        ddb = 384 * s * (1 - s) * (1 - 5 * s + 5 * s**2)
         D = self.end - self.start
         d = self.via - 0.5 * (self.start + self.end)
         return self.start + D * p + d * b, D * dp + d * db, D * ddp + d * ddb
@@ -162,7 +163,7 @@ def settle(prop: BatchPropagator, x0: np.ndarray, controls: list[Control], end_q
         return np.concatenate([X[:, n1:], X[:, 1:n1] - end_q], axis=1)
 
     u0 = np.concatenate([c.tau for c in tail])
-    u, _ = _least_squares(residual, u0, np.tile(limits, K), opts.settle_iterations)
+    u, _ = least_squares_batched(residual, u0, np.tile(limits, K), opts.settle_iterations)
     return head + [Control(tau=u[k * n:(k + 1) * n].copy(), steps=steps[k]) for k in range(K)]
 
 
