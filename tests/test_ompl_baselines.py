@@ -120,3 +120,36 @@ def test_bench_campaign_writes_rows(tmp_path, scenario):
     assert all(r[0] == "ompl-RRT" and r[1] in ("solved", "failed") for r in rows)
     assert all(r[2] >= 1 or r[2] == -1 for r in rows)
     assert '"time_budget": 1.0' in rows[0][3]
+
+
+LEAK_SCRIPT = """
+import weakref
+from ffplanner.baselines.fixed_base import FixedBaseProblem
+from ffplanner.baselines.ompl_control import OmplProblem
+from ffplanner.scenario import load_scenario
+
+sc = load_scenario("paper_task")
+problems = [OmplProblem(sc, name) for name in ("RRT", "KPIECE1", "EST")]
+problems.append(FixedBaseProblem(sc))
+problems[0].ss.setup()
+problems[0].ss.solve(0.05)
+refs = [weakref.ref(p) for p in problems]
+del problems
+print("alive:", sum(r() is not None for r in refs))
+"""
+
+
+def test_dropped_ompl_problems_are_freed_and_nothing_leaks_at_exit(tmp_path):
+    """What OMPL holds refers to our problems weakly: no reference cycle through C++, so a
+    dropped problem is freed at once (no gc needed) and nanobind reports no leak at exit
+    (its warnings after pytest's summary read like a failure)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    p = subprocess.run([sys.executable, "-c", LEAK_SCRIPT], cwd=root, capture_output=True,
+                       text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.splitlines()[-1] == "alive: 0", p.stdout
+    assert "leaked" not in p.stderr, p.stderr[-2000:]

@@ -53,7 +53,7 @@ from ..momentum import attitude_along
 from ..planner.checks import goal_error, in_goal
 from ..planner.result import PlanResult
 from ..scenario import Scenario, load_scenario
-from .ompl_control import ompl_session, planner_vertex_count
+from .ompl_control import ompl_session, planner_vertex_count, weak_callback
 
 __all__ = ["FIXED_BASE_PLANNERS", "FixedBaseMotion", "FixedBaseProblem", "fixed_base_ik",
            "fixed_base_motion", "interpolate_path", "solve_fixed_base"]
@@ -210,7 +210,7 @@ class FixedBaseProblem:
         # motion checks every resolution / 2 rad (Euclidean), finer than the execution's
         space.setLongestValidSegmentFraction(0.5 * self.resolution / space.getMaximumExtent())
         ss = og.SimpleSetup(space)
-        ss.setStateValidityChecker(self.state_valid)
+        ss.setStateValidityChecker(weak_callback(self, "state_valid"))  # no cycle via C++
         si = ss.getSpaceInformation()
         self.space, self.ss, self.si = space, ss, si
         start = si.allocState()

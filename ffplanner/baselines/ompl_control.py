@@ -28,6 +28,7 @@ from __future__ import annotations
 import logging
 import math
 import time
+import weakref
 from contextlib import contextmanager
 from typing import Any
 
@@ -70,7 +71,10 @@ class OmplProblem:
     """The OMPL setup of one scenario (state/control spaces, propagator, checker, goal).
 
     Kept as an object so the Python callables and subclass instances that OMPL holds stay
-    alive as long as the setup does.
+    alive as long as the setup does.  What OMPL holds refers back to the problem only
+    weakly (:func:`weak_callback`), so no reference cycle runs through C++, where Python's
+    garbage collector cannot see it: a dropped problem is freed (nanobind reports nothing
+    leaked at exit).
     """
 
     def __init__(self, scenario: Scenario, planner: str = "RRT", dt: float = 0.005,
@@ -116,12 +120,12 @@ class OmplProblem:
         self.space, self.cspace = space, cspace
         self.projection = None
         if planner == "KPIECE1":
-            self.projection = _ee_projection_class(ob)(space, self)
+            self.projection = _ee_projection_class(ob)(space, weakref.proxy(self))
             space.registerDefaultProjection(self.projection)
 
         ss = oc.SimpleSetup(cspace)
-        ss.setStatePropagator(self.propagate_state)
-        ss.setStateValidityChecker(self.state_valid)
+        ss.setStatePropagator(weak_callback(self, "propagate_state"))
+        ss.setStateValidityChecker(weak_callback(self, "state_valid"))
         si = ss.getSpaceInformation()
         si.setPropagationStepSize(self.steps * self.dt)
         si.setMinMaxControlDuration(1, 1)
@@ -130,7 +134,7 @@ class OmplProblem:
         start = si.allocState()
         self._write(start, scenario.start_state)
         ss.addStartState(start)
-        self.goal = _goal_class(ob)(si, self)
+        self.goal = _goal_class(ob)(si, weakref.proxy(self))
         ss.setGoal(self.goal)
         self.planner = {"RRT": oc.RRT, "KPIECE1": oc.KPIECE1, "EST": oc.EST}[planner](si)
         ss.setPlanner(self.planner)
@@ -201,6 +205,23 @@ class OmplProblem:
     def planner_nodes(self) -> int:
         """States in the planner's data structure (-1 if PlannerData is unavailable)."""
         return planner_vertex_count(self.si, self.planner)
+
+
+def weak_callback(obj: Any, method: str):
+    """``obj.method`` as a plain function that holds ``obj`` weakly, for OMPL to keep.
+
+    A bound method handed to OMPL would make a reference cycle through C++ (the object
+    holds the OMPL setup, which holds the method, which holds the object) that Python's
+    garbage collector cannot break: the setup would live until exit, where nanobind
+    reports it as leaked.
+    """
+    ref = weakref.ref(obj)
+
+    def call(*args: Any) -> Any:
+        return getattr(ref(), method)(*args)
+
+    call.__name__ = method
+    return call
 
 
 @contextmanager
