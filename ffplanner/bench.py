@@ -26,6 +26,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any, TextIO
 
+from .bench_table import format_table
 from .errors import InputError
 from .planner import PlannerOptions, plan
 from .scenario import Scenario, load_scenario
@@ -452,60 +453,6 @@ def campaign_stats(trials: Iterable[dict[str, Any]], within: Sequence[float] = (
             "missed": sum(r["status"] == "missed" for r in rows),
         }
     return out
-
-
-def _fmt(value: Any, digits: int = 0) -> str:
-    if value is None:
-        return "—"
-    if isinstance(value, float):
-        return f"{value:.{digits}f}"
-    return str(value)
-
-
-def _range(lo: Any, hi: Any) -> str:
-    return "—" if lo is None else f"{lo}–{hi}"
-
-
-def _outcomes(s: dict[str, Any]) -> str:
-    """``collided / missed`` of a stats row, ``—`` when it has none of either."""
-    collided, missed = s.get("collided") or 0, s.get("missed") or 0
-    return "—" if not (collided or missed) else f"{collided} / {missed}"
-
-
-def _budget(s: dict[str, Any]) -> str:
-    if s.get("max_nodes") is not None:
-        return f"{s['max_nodes']} nodes"
-    if s.get("time_budget") is not None:
-        return f"{s['time_budget']:g} s"
-    return "—"
-
-
-def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -> str:
-    """A Markdown table of :func:`campaign_stats`, the paper's own row first.
-
-    When the stats count successes within time budgets, a column gives each."""
-    budgets = list(next(iter(stats.values()), {}).get("solved_within") or {})
-    within = [f"solved ≤ {b} s" for b in budgets]
-    cols = (["planner", "budget", "trials", "solved", "success"] + within
-            + ["collided / missed", "nodes mean", "nodes median", "nodes min–max",
-               "path nodes median", "path nodes min–max", "motion s median", "time s median",
-               "time s p90"])
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    rows = ([PAPER] if include_paper else []) + list(stats.values())
-    for s in rows:
-        extra = []
-        for b in budgets:
-            n = (s.get("solved_within") or {}).get(b)
-            extra.append("—" if n is None else f"{n} ({100 * n / s['trials']:.0f} %)")
-        lines.append("| " + " | ".join([
-            str(s["planner"]), _budget(s), str(s["trials"]), str(s["solved"]),
-            f"{100 * s['success_rate']:.0f} %"] + extra + [
-            _outcomes(s), _fmt(s["nodes_mean"]),
-            _fmt(s["nodes_median"]), _range(s["nodes_min"], s["nodes_max"]),
-            _fmt(s["path_nodes_median"]), _range(s["path_nodes_min"], s["path_nodes_max"]),
-            _fmt(s["motion_s_median"], 1), _fmt(s["time_s_median"], 2),
-            _fmt(s["time_s_p90"], 2)]) + " |")
-    return "\n".join(lines)
 
 
 def stats_document(scenario: str, stats: dict[str, dict[str, Any]],

@@ -96,11 +96,15 @@ def test_campaign_statistics(serial):
         times = [r["time_s"] for r in mine]
         assert min(times) <= st["time_s_median"] <= st["time_s_p90"] <= max(times)
     table = format_table(stats)
-    lines = table.splitlines()
-    assert len(lines) == 2 + 1 + len(PLANNER_NAMES)
-    assert "3827" in lines[2] and "1604–16445" in lines[2] and "89–111" in lines[2]
-    assert all(line.count("|") == lines[0].count("|") for line in lines)
-    assert len(format_table(stats, include_paper=False).splitlines()) == 2 + len(PLANNER_NAMES)
+    outcome, effort = (block.splitlines() for block in table.split("\n\n")[:2])
+    assert len(outcome) == len(effort) == 2 + 1 + len(PLANNER_NAMES)
+    assert "| 89 |" in outcome[2]
+    assert "3827" in effort[2] and "1604–16445" in effort[2] and "89–111" in effort[2]
+    for lines in (outcome, effort):
+        assert all(line.count("|") == lines[0].count("|") for line in lines)
+    assert max(len(line) for line in table.splitlines()) <= 100
+    no_paper = format_table(stats, include_paper=False).split("\n\n")[0]
+    assert len(no_paper.splitlines()) == 2 + len(PLANNER_NAMES)
 
 
 def test_rerun_adds_nothing(serial):

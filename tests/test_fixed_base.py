@@ -156,10 +156,14 @@ def test_bench_campaign_counts_outcomes(tmp_path, scenario, capsys):
     st = campaign_stats(trials)["fixed-base"]
     assert (st["trials"], st["solved"], st["collided"], st["missed"]) == (2, 0, 1, 1)
     assert st["success_rate"] == 0 and st["path_nodes_median"] is None
-    lines = format_table(campaign_stats(trials)).splitlines()
+    table = format_table(campaign_stats(trials))
+    lines = table.split("\n\n")[0].splitlines()
     assert "collided / missed" in lines[0]
     assert all(line.count("|") == lines[0].count("|") for line in lines)
-    assert "| 1 / 1 |" in lines[3] and "| 89 % | — |" in lines[2]
+    assert lines[3].split("|")[-2].strip() == "1 / 1"
+    assert lines[2].split("|")[-2].strip() == "—" and "| 89 |" in lines[2]
+    # the note says why the row has no path figures (no trial solved)
+    assert "fixed-base:" in table and "1 missed the goal" in table.replace("\n", " ")
     # the command line: same rows from the file, the table printed
     assert cli.main(["bench", "--trials", "2", "--seed0", "6", "--planner", "fixed-base",
                      "--time-budget", "1", "--db", str(db), "-q"]) == 0
