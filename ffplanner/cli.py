@@ -58,15 +58,6 @@ def _out_dir(path: str, flag: str) -> Path:
     return out
 
 
-def _parse_value(text: str):
-    import yaml
-
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError:
-        return text
-
-
 def _writable(path: str | None, flag: str) -> Path | None:
     if path is None:
         return None
@@ -78,40 +69,80 @@ def _writable(path: str | None, flag: str) -> Path | None:
     return p
 
 
+_OPTION_FLAGS = ("algorithm", "metric", "integrator", "dt", "max_nodes")
+
+
+def _run_options(args: argparse.Namespace, scenario):
+    """(overrides, PlannerOptions) of ``plan`` / ``check``: scenario, --set, then flags."""
+    from .cli_support import planner_overrides
+
+    flags = {key: getattr(args, key, None) for key in _OPTION_FLAGS}
+    return planner_overrides(scenario, args.set, flags)
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    """Validate a scenario as ``plan`` does before searching; a summary, no search."""
+    import numpy as np
+
+    from .cli_support import compile_notice
+    from .scenario import load_scenario
+    from .scenario_tools import check_scenario
+
+    scenario = load_scenario(args.scenario)
+    _, opts = _run_options(args, scenario)
+    compile_notice(sys.stderr.isatty())
+    for line in check_scenario(scenario, opts, np.random.default_rng(args.seed)):
+        print(line)
+    return 0
+
+
+def _cmd_new(args: argparse.Namespace) -> int:
+    """Write a commented scenario template (a copy of ``--from``); never overwrite."""
+    import yaml
+
+    from .scenario import BUILTIN_SCENARIOS, load_scenario, scenario_from_dict
+    from .scenario_tools import scenario_template
+
+    path = _writable(args.path, "SCENARIO")
+    if path.exists():
+        raise InputError("exists; not overwritten (choose another name, or delete it first)",
+                         source=str(path))
+    scenario = load_scenario(args.origin)
+    origin = (f"the built-in scenario {args.origin}" if args.origin in BUILTIN_SCENARIOS
+              else f"{scenario.source}")
+    text = scenario_template(scenario, origin)
+    # the template must load as it stands, from its new folder
+    scenario_from_dict(yaml.safe_load(text), source=str(path), base_dir=path.parent)
+    with open(path, "x", encoding="utf-8") as fh:
+        fh.write(text)
+    print(f"{path}: a copy of {origin}, every field commented; check it with "
+          f"`ffplanner check {path}`")
+    return 0
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     import time
 
-    from .planner import PlannerOptions, plan
+    from .cli_support import PlanProgress, compile_notice
+    from .planner import plan
     from .scenario import load_scenario
 
     out = _writable(args.out, "--out")
     plot = _writable(args.plot, "--plot")
     html = _writable(args.html, "--html")
     scenario = load_scenario(args.scenario)
-    overrides = {}
-    for item in args.set or []:
-        if "=" not in item:
-            raise InputError("must be KEY=VALUE", source="--set", field=item)
-        key, value = item.split("=", 1)
-        overrides[key.strip()] = _parse_value(value)
-    for key in ("algorithm", "metric", "integrator", "dt", "max_nodes"):
-        value = getattr(args, key)
-        if value is not None:
-            overrides[key] = value
     # validate before any search (bad options: exit 2, nothing written)
-    PlannerOptions.from_dict({**scenario.planner, **overrides},
-                             source=f"{scenario.source}: planner")
+    overrides, opts = _run_options(args, scenario)
     t0 = time.perf_counter()
-
-    def progress(st: dict) -> None:
-        sys.stderr.write(
-            f"ffplanner: {st['elapsed_s']:6.1f} s  {st['nodes']:6d} nodes  "
-            f"{st['iterations']:6d} iterations  {st['restarts']} restarts  "
-            f"closest to goal {st['best_goal_m']:.3f} m\n")
-
-    result = plan(scenario, seed=args.seed, options=overrides,
-                  progress=None if args.quiet else progress,
-                  verify_continuous=not args.no_continuous_check)
+    compile_notice(not args.quiet)
+    progress = None if args.quiet else PlanProgress(
+        opts.max_nodes, time_limit=getattr(args, "time_limit", None))
+    try:
+        result = plan(scenario, seed=args.seed, options=overrides, progress=progress,
+                      verify_continuous=not args.no_continuous_check)
+    finally:
+        if progress is not None:
+            progress.close()
     st = result.stats
     line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
             f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
@@ -146,6 +177,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     import json
 
     from .bench import campaign_stats, check_db_path, format_table, run_campaign, stats_document
+    from .cli_support import compile_notice
     from .scenario import load_scenario
 
     if args.dask is not None and args.workers is not None:
@@ -164,6 +196,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     if len(set(names)) != len(names):
         raise InputError(f"a scenario is given twice ({', '.join(names)})", field="SCENARIO")
     planners = args.planner or ["birrt"]
+    compile_notice(not args.quiet)
     documents = []
     for scenario in scenarios:
         started = datetime.datetime.now()
@@ -233,26 +266,60 @@ def _cmd_view(args: argparse.Namespace) -> int:
     return cli_view(args)
 
 
+def _add_check_and_new(sub, scenarios: str) -> None:
+    """The ``check`` and ``new`` subcommands."""
+    from .cli_support import nonneg_int
+
+    c = sub.add_parser("check", help="validate a scenario without planning (exit 0 or 2)")
+    c.add_argument("scenario", help=f"scenario YAML or built-in name ({scenarios})")
+    c.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="planner options as for `plan` (checked too)")
+    c.add_argument("--seed", type=nonneg_int, default=0,
+                   help="seed of the inverse kinematics that roots the goal tree")
+    c.set_defaults(func=_cmd_check)
+
+    n = sub.add_parser("new", help="write a commented scenario template to start from")
+    n.add_argument("path", metavar="SCENARIO.yaml", help="the file to write (never overwritten)")
+    n.add_argument("--from", dest="origin", default="paper_task", metavar="SCENARIO",
+                   help=f"the scenario to copy: a built-in ({scenarios}) or a file "
+                   "(default: paper_task)")
+    n.set_defaults(func=_cmd_new)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="ffplanner", description=__doc__.splitlines()[0])
+    from . import __version__
+    from .cli_support import nonneg_int
+    from .model import MODEL_NAMES
+    from .scenario import BUILTIN_SCENARIOS
+
+    models = ", ".join(MODEL_NAMES)
+    scenarios = ", ".join(BUILTIN_SCENARIOS)
+    p = _Parser(prog="ffplanner", description="Plan collision-free, dynamically feasible "
+                "motions (torque sequences) for free-floating planar space manipulators.",
+                epilog=f"built-in models: {models}; built-in scenarios: {scenarios}.  "
+                "Exit status: 0 solved / done, 1 searched and found no path, 2 bad input.  "
+                "`ffplanner COMMAND -h` for a command's options; docs/cli.md.")
     p.add_argument("-v", "--verbose", action="store_true", help="debug logging")
+    p.add_argument("--version", action="version", version=f"ffplanner {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     d = sub.add_parser("dem", help="print the DEM table (the paper's Table 3 for UARM-E)")
-    d.add_argument("model", nargs="?", default="uarm-e", help="model YAML, URDF or built-in name")
+    d.add_argument("model", nargs="?", default="uarm-e",
+                   help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
     d.add_argument("--decimals", type=int, default=4)
     d.set_defaults(func=_cmd_dem)
 
     u = sub.add_parser("urdf", help="write the SM and DEM URDFs of a model")
-    u.add_argument("model", nargs="?", default="uarm-e")
+    u.add_argument("model", nargs="?", default="uarm-e",
+                   help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
     u.add_argument("--out-dir", default=".", help="folder for <name>_sm.urdf, <name>_dem.urdf")
     u.set_defaults(func=_cmd_urdf)
 
     pl = sub.add_parser("plan", help="plan a torque sequence (default: the paper task)")
     pl.add_argument("scenario", nargs="?", default=None,
-                    help="scenario YAML or built-in name (paper_task, two_obstacles, "
-                         "narrow_passage)")
-    pl.add_argument("--seed", type=int, default=0)
+                    help=f"scenario YAML or built-in name ({scenarios}; default paper_task)")
+    pl.add_argument("--seed", type=nonneg_int, default=0,
+                    help="seed of the planner's random generator (>= 0; default 0)")
     pl.add_argument("--out", help="write the plan JSON here")
     pl.add_argument("--plot", help="write the trees + path figure (PNG) here")
     pl.add_argument("--html", help="write a self-contained meshcat playback HTML here")
@@ -294,9 +361,11 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--within", type=float, nargs="+", metavar="S",
                    help="also count the trials solved within these seconds (the table "
                    "always has the --time-budget column)")
-    b.add_argument("--seed0", type=int, default=0, help="first seed")
+    b.add_argument("--seed0", type=nonneg_int, default=0, help="first seed (>= 0)")
     b.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     b.set_defaults(func=_cmd_bench)
+
+    _add_check_and_new(sub, scenarios)
 
     pt = sub.add_parser("plot", help="the paper's figures (Figs. 6-9) from a plan file")
     pt.add_argument("plan")
@@ -314,6 +383,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if not [a for a in argv if a not in ("-v", "--verbose")]:
+        parser.print_help(sys.stderr)  # no command: the usage, as a bad-input exit
+        return 2
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
                         format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)

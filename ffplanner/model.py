@@ -15,7 +15,9 @@ The end-effector is the point R_{n+1} beyond the last link's CoM.
 
 from __future__ import annotations
 
+import difflib
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -33,10 +35,16 @@ __all__ = [
     "builtin_model_path",
     "models_dir",
     "BUILTIN_MODELS",
+    "MODEL_NAMES",
+    "read_text",
+    "read_yaml",
+    "not_found_error",
 ]
 
 #: Built-in model names and their files in ``models/``.
 BUILTIN_MODELS = {"uarm-e": "uarm_e.yaml", "uarm_e": "uarm_e.yaml"}
+#: One name per built-in model (the aliases left out), for messages and help.
+MODEL_NAMES = ("uarm-e",)
 
 
 def models_dir() -> Path:
@@ -330,19 +338,44 @@ def model_from_dict(data: Any, source: str = "<memory>") -> ArmModel:
     return ArmModel(name=name, bodies=bodies, source=source)
 
 
-def read_yaml(path: Path) -> Any:
-    """Parse a YAML file; errors become one-line :class:`InputError`."""
+def read_text(path: Path) -> str:
+    """The text of a UTF-8 file; unreadable, binary and non-UTF-8 files are one-line
+    :class:`InputError` naming the file."""
     try:
-        text = path.read_text()
+        data = path.read_bytes()
     except OSError as exc:
         raise InputError(f"cannot read file ({exc.strerror})", source=str(path)) from None
+    if b"\0" in data:
+        raise InputError(f"a binary file (a NUL byte at offset {data.index(0)}), not a text "
+                         "file", source=str(path))
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"not a UTF-8 text file (byte 0x{data[exc.start]:02x} at offset "
+                         f"{exc.start}); save it as UTF-8", source=str(path)) from None
+
+
+def read_yaml(path: Path) -> Any:
+    """Parse a YAML file; errors become one-line :class:`InputError`."""
+    text = read_text(path)
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else None
-        problem = getattr(exc, "problem", None) or "malformed YAML"
+        problem = getattr(exc, "problem", None) or getattr(exc, "reason", None) or \
+            "malformed YAML"
         raise InputError(f"malformed YAML: {problem}", source=str(path), field=where) from None
+
+
+def not_found_error(name: str, builtins: Iterable[str], kind: str) -> InputError:
+    """The error for ``name``, neither an existing file nor a built-in ``kind`` name: it
+    lists the built-ins and suggests the closest one."""
+    names = list(dict.fromkeys(builtins))
+    close = difflib.get_close_matches(str(name), names, n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    return InputError(f"no such file, and not a built-in {kind} (built-in {kind}s: "
+                      f"{', '.join(names)}){hint}", source=str(name))
 
 
 def load_model(path_or_name: str | Path = "uarm-e") -> ArmModel:
@@ -351,6 +384,8 @@ def load_model(path_or_name: str | Path = "uarm-e") -> ArmModel:
         builtin = builtin_model_path(path_or_name)
         if builtin is not None:
             path_or_name = builtin
+        elif not Path(path_or_name).exists():
+            raise not_found_error(path_or_name, MODEL_NAMES, "model")
     path = Path(path_or_name)
     if path.suffix.lower() == ".urdf":
         from .urdf_import import model_from_urdf

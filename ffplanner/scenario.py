@@ -16,6 +16,7 @@ import numpy as np
 from .dem import DEMParameters, compute_dem
 from .errors import InputError
 from .model import (
+    MODEL_NAMES,
     ArmModel,
     builtin_model_path,
     check_convex_ccw,
@@ -23,6 +24,7 @@ from .model import (
     load_model,
     model_from_dict,
     models_dir,
+    not_found_error,
     read_yaml,
 )
 
@@ -251,7 +253,8 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
         builtin = builtin_model_path(mref)
         path = builtin if builtin is not None else (base_dir or Path(".")) / mref
         if builtin is None and not path.exists():
-            raise InputError(f"model file {str(path)!r} not found", source=src, field="model")
+            raise InputError(f"model file {str(path)!r} not found (built-in models: "
+                             f"{', '.join(MODEL_NAMES)})", source=src, field="model")
         model = load_model(path)
     else:
         raise InputError("must be a model file path, a built-in name or a mapping",
@@ -294,5 +297,7 @@ def load_scenario(path: str | Path | None = None) -> Scenario:
         path = builtin_scenario_path("paper_task")
     elif isinstance(path, str) and path in BUILTIN_SCENARIOS:
         path = builtin_scenario_path(path)
+    elif not Path(path).exists():
+        raise not_found_error(str(path), BUILTIN_SCENARIOS, "scenario")
     path = Path(path)
     return scenario_from_dict(read_yaml(path), source=str(path), base_dir=path.parent)
