@@ -75,14 +75,16 @@ def planner_overrides(scenario, set_items: list[str] | None, flags: dict[str, An
     return overrides, opts
 
 
-def compile_notice(enabled: bool = True, stream: TextIO | None = None) -> bool:
-    """One line on stderr when numba's cache of the planning kernels is cold (they are
-    about to compile); returns whether it was printed."""
+def compile_notice(enabled: bool = True, stream: TextIO | None = None,
+                   kernels: dict | None = None) -> bool:
+    """One line on stderr when numba's cache of the planning kernels (or of ``kernels``:
+    name -> dispatcher) is cold, so they are about to compile; returns whether it was
+    printed."""
     if not enabled:
         return False
     from .jit_cache import cold_kernels
 
-    if not cold_kernels():
+    if not cold_kernels(kernels):
         return False
     stream = sys.stderr if stream is None else stream
     stream.write("ffplanner: compiling the numba kernels (first run only, about 20 s) ...\n")
