@@ -1,6 +1,6 @@
 # UARM-E free-floating planar arm, single arm with two active joints.
 # Masses, inertias, L and R: Table 2 of the paper (seed-paper-ffm-rrt).
-# Shapes, joint limits and torque limits: the project's design (DESIGN.md).
+# Shapes, joint limits and torque limits: the project's choice (docs/model-format.md).
 # Everything else (DEM table, URDFs, collision polygons) is derived from this file.
 name: uarm-e
 description: UnderActuated Robot Arm-E, base + 2 links (Table 2)
