@@ -248,11 +248,21 @@ def _write_bench_log(args: argparse.Namespace, scenario, trials, started, severa
                        f"{json.dumps(scenario.planner, sort_keys=True, default=str)}"))
 
 
+def _text_file(path: str) -> None:
+    """A plan file must be UTF-8 text: a binary file is a one-line error naming it."""
+    from .model import read_text
+
+    p = Path(path)
+    if p.is_file():
+        read_text(p)
+
+
 def _cmd_plot(args: argparse.Namespace) -> int:
     from .planner.result import load_plan_json
     from .plotting import save_figures
     from .viewer import plan_view
 
+    _text_file(args.plan)
     plan_view(args.plan)  # validates: one-line errors naming the file and the field
     plan_data = load_plan_json(args.plan)
     for path in save_figures(plan_data, _out_dir(args.out, "--out")):
@@ -263,6 +273,7 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 def _cmd_view(args: argparse.Namespace) -> int:
     from .viewer import cli_view
 
+    _text_file(args.plan)
     return cli_view(args)
 
 

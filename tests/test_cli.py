@@ -1,6 +1,6 @@
 """The ``ffplanner`` command line, run as a subprocess (``python -m ffplanner.cli``).
 
-Exit statuses (DESIGN.md): 0 solved / done, 1 searched and found no path, 2 bad input with
+Exit statuses (docs/cli.md): 0 solved / done, 1 searched and found no path, 2 bad input with
 a one-line message on stderr, no traceback and nothing written.
 """
 

@@ -113,6 +113,17 @@ def test_a_binary_or_non_utf8_file_is_one_line_naming_it(tmp_path):
     assert str(binary) in one_error_line(p.returncode, p.stderr, p.stdout)
 
 
+@pytest.mark.parametrize("command", ["plot", "view"])
+def test_a_binary_plan_file_is_one_line_naming_it(capsys, tmp_path, command):
+    bad = tmp_path / "plan.json"
+    bad.write_bytes(b'{"format": "ffplanner.plan/1", "status": "\xd2\xff"}')
+    out = tmp_path / "out.html"
+    args = ["--html", out] if command == "view" else ["--out", tmp_path / "figs"]
+    line = error_line(capsys, command, bad, *args)
+    assert str(bad) in line and "not a UTF-8 text file" in line
+    assert not out.exists() and not (tmp_path / "figs").exists()
+
+
 def test_a_set_typo_blames_set_and_suggests_the_option(capsys, tmp_path):
     line = error_line(capsys, "plan", "-q", "--set", "goal_bais=0.1")
     assert line == ("ffplanner: error: --set: goal_bais: unknown planner option; did you mean "
