@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .model import BUILTIN_MODELS, MODEL_NAMES
+from .model import MODEL_NAMES, builtin_model_path
 from .scenario import Scenario
 
 __all__ = ["scenario_template", "check_scenario"]
@@ -28,12 +28,13 @@ def _flow(value: Any) -> str:
 
 
 def _model_lines(scenario: Scenario) -> list[str]:
-    """The ``model:`` entry: a built-in name, an absolute path, or the model in full."""
-    ref = scenario.model_ref
-    if ref.lower() in BUILTIN_MODELS:
-        return [f"model: {ref}"]
+    """The ``model:`` entry: the built-in name when the model is a built-in file, else the
+    file's absolute path, else (a model given inline) the model in full."""
     source = Path(scenario.model.source)
     if source.is_file():
+        for name in MODEL_NAMES:
+            if builtin_model_path(name).resolve() == source.resolve():
+                return [f"model: {name}"]
         return [f"model: {_flow(str(source.resolve()))}"]
     body = yaml.safe_dump({"model": scenario.model.to_dict()}, sort_keys=False,
                           default_flow_style=None, width=100)

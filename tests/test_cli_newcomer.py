@@ -262,6 +262,20 @@ def test_new_from_a_file_with_a_relative_model_path(capsys, tmp_path):
     assert load_scenario(dest).model.to_dict() == load_scenario("paper_task").model.to_dict()
 
 
+def test_new_writes_an_inline_model_out_in_full(capsys, tmp_path):
+    """An inline model named like a built-in but heavier stays itself (not the built-in)."""
+    model = load_scenario("paper_task").model.to_dict()
+    model["bodies"][0]["mass"] = 9.0
+    src = tmp_path / "inline.yaml"
+    src.write_text(yaml.safe_dump({**yaml.safe_load(PAPER_TASK), "model": model}))
+    dest = tmp_path / "copy.yaml"
+    rc, _, err = main(capsys, "new", dest, "--from", src)
+    assert rc == 0, err
+    copy = load_scenario(dest)
+    assert copy.model.name == "uarm-e" and copy.model.bodies[0].mass == 9.0
+    assert copy.model.to_dict() == load_scenario(src).model.to_dict()
+
+
 def test_new_never_overwrites(capsys, tmp_path):
     path = tmp_path / "taken.yaml"
     path.write_text("mine\n")
