@@ -66,7 +66,11 @@ PAPER: dict[str, Any] = {
 }
 
 _COLUMNS = ("scenario", "planner", "seed", "status", "nodes", "iterations", "restarts",
-            "time_s", "controls", "motion_s", "goal_error_m", "options")
+            "time_s", "controls", "motion_s", "goal_error_m", "options", "cpu_s",
+            "final_max_rate", "attitude_error_rad", "certified_clearance_m")
+#: columns added after the first results databases (added to an older file on opening)
+_LATER_COLUMNS = {"cpu_s": "REAL", "final_max_rate": "REAL", "attitude_error_rad": "REAL",
+                  "certified_clearance_m": "REAL"}
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS trials (
@@ -81,14 +85,20 @@ CREATE TABLE IF NOT EXISTS trials (
     controls INT,
     motion_s REAL,
     goal_error_m REAL,
+    cpu_s REAL,
+    final_max_rate REAL,
+    attitude_error_rad REAL,
+    certified_clearance_m REAL,
     options TEXT,
     PRIMARY KEY (scenario, planner, seed)
 )
 """
 
 
-def planner_options(name: str, max_nodes: int, time_budget: float = 10.0) -> dict[str, Any]:
-    """The options of a registered planner with the node budget ``max_nodes``.
+def planner_options(name: str, max_nodes: int, time_budget: float = 10.0,
+                    time_limit: float | None = None) -> dict[str, Any]:
+    """The options of a registered planner with the node budget ``max_nodes`` and, for
+    ours, the wall-clock cap ``time_limit`` [s] (None: none).
 
     OMPL planners (``ompl-*`` and ``fixed-base``) get the time budget ``time_budget`` [s]
     instead; ours ignore it.
@@ -98,7 +108,8 @@ def planner_options(name: str, max_nodes: int, time_budget: float = 10.0) -> dic
                          field="--planner")
     if "ompl" in PLANNERS[name] or "fixed_base" in PLANNERS[name]:
         return {**PLANNERS[name], "time_budget": time_budget}
-    return {**PLANNERS[name], "max_nodes": max_nodes}
+    capped = {} if time_limit is None else {"time_limit": float(time_limit)}
+    return {**PLANNERS[name], "max_nodes": max_nodes, **capped}
 
 
 def _run_ompl_trial(scenario: Scenario, options: dict[str, Any], seed: int):
@@ -146,13 +157,16 @@ def _check_int(value: Any, flag: str) -> int:
 def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: int
                ) -> dict[str, Any]:
     """One trial (runs in a worker process when ``workers > 1``, on a Dask worker with ``dask``)."""
+    cpu0 = time.process_time()
     if "ompl" in options:
         result = _run_ompl_trial(scenario, options, seed)
     elif "fixed_base" in options:
         result = _run_fixed_base_trial(scenario, options, seed)
     else:
         result = plan(scenario, seed=seed, options=options)
+    cpu = time.process_time() - cpu0
     solved = result.solved
+    checks = result.checks if solved else {}
     # a fixed-base motion that misses the goal has a goal error too (how far it misses);
     # a geometric path has no controls, hence no motion time
     with_error = solved or result.status == "missed"
@@ -172,7 +186,15 @@ def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: 
                          if with_error and result.checks.get("goal_error_m") is not None
                          else None),
         "options": json.dumps(options, sort_keys=True),
+        "cpu_s": float(cpu),
+        "final_max_rate": _maybe_float(checks.get("final_max_rate")),
+        "attitude_error_rad": _maybe_float(checks.get("base_attitude_error_rad")),
+        "certified_clearance_m": _maybe_float(checks.get("certified_clearance_m")),
     }
+
+
+def _maybe_float(value: Any) -> float | None:
+    return None if value is None else float(value)
 
 
 def _dask_client(address: str, timeout: float = 5.0):
@@ -224,6 +246,10 @@ class _Store:
         self.conn = sqlite3.connect(":memory:" if path is None else str(path))
         try:
             self.conn.execute(_SCHEMA)
+            have = {row[1] for row in self.conn.execute("PRAGMA table_info(trials)")}
+            for name, kind in _LATER_COLUMNS.items():
+                if have and name not in have:
+                    self.conn.execute(f"ALTER TABLE trials ADD COLUMN {name} {kind}")
             self.conn.execute(f"SELECT {', '.join(_COLUMNS)} FROM trials LIMIT 1").fetchall()
             self.conn.commit()
         except sqlite3.DatabaseError as exc:
@@ -285,11 +311,13 @@ class _Progress:
 def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str], trials: int,
                  db_path: str | Path | None = None, workers: int = 1, max_nodes: int = 25000,
                  seed0: int = 0, progress: bool = True, time_budget: float = 10.0,
-                 dask: str | None = None) -> list[dict[str, Any]]:
+                 dask: str | None = None, time_limit: float | None = None
+                 ) -> list[dict[str, Any]]:
     """Run (or resume) a campaign; return every trial of it, stored ones included.
 
     ``time_budget`` [s] is the budget of each OMPL trial (``ompl-*`` and ``fixed-base``);
-    ours use ``max_nodes``.  Trials are ordered by planner (in the order given) then seed.
+    ours use ``max_nodes`` and, when given, the wall-clock cap ``time_limit`` [s].
+    Trials are ordered by planner (in the order given) then seed.
     ``dask`` is the address of a running Dask scheduler to run the trials on (exclusive with
     ``workers > 1``); the results are the same as a local run's.  Bad input, an unreachable
     scheduler included, raises :class:`InputError` before anything is written.
@@ -302,8 +330,13 @@ def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str]
     if (isinstance(time_budget, bool) or not isinstance(time_budget, (int, float))
             or not math.isfinite(time_budget) or time_budget <= 0):
         raise InputError(f"must be finite and > 0 (got {time_budget!r})", field="--time-budget")
+    if time_limit is not None and (isinstance(time_limit, bool)
+                                   or not isinstance(time_limit, (int, float))
+                                   or not math.isfinite(time_limit) or time_limit <= 0):
+        raise InputError(f"must be finite and > 0 (got {time_limit!r})", field="--time-limit")
     planners = list(dict.fromkeys(planners)) or ["birrt"]
-    options = {name: planner_options(name, max_nodes, float(time_budget)) for name in planners}
+    options = {name: planner_options(name, max_nodes, float(time_budget), time_limit)
+               for name in planners}
     db = check_db_path(db_path)
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
@@ -451,8 +484,25 @@ def campaign_stats(trials: Iterable[dict[str, Any]], within: Sequence[float] = (
             "solved_within": counts,
             "collided": sum(r["status"] == "collided" for r in rows),
             "missed": sum(r["status"] == "missed" for r in rows),
+            "cpu_s_median": _median([r["cpu_s"] for r in rows if r.get("cpu_s") is not None]),
+            **_arrival_stats(solved),
         }
     return out
+
+
+def _arrival_stats(solved: list[dict[str, Any]]) -> dict[str, Any]:
+    """How the solved plans end: final rate, goal and attitude error, certified clearance."""
+    def col(name: str) -> list[float]:
+        return [r[name] for r in solved if r.get(name) is not None]
+
+    rate, err, att, cert = (col(c) for c in ("final_max_rate", "goal_error_m",
+                                              "attitude_error_rad", "certified_clearance_m"))
+    return {
+        "final_max_rate_median": _median(rate), "final_max_rate_max": max(rate, default=None),
+        "goal_error_m_median": _median(err), "attitude_error_rad_median": _median(att),
+        "certified_clearance_m_median": _median(cert),
+        "certified_clearance_m_min": min(cert, default=None),
+    }
 
 
 def stats_document(scenario: str, stats: dict[str, dict[str, Any]],

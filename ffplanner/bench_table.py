@@ -12,7 +12,8 @@ from __future__ import annotations
 import textwrap
 from typing import Any
 
-__all__ = ["format_table", "outcome_table", "effort_table", "table_notes", "WIDTH"]
+__all__ = ["format_table", "outcome_table", "effort_table", "arrival_table", "table_notes",
+           "WIDTH"]
 
 #: the terminal width the tables are made for (characters)
 WIDTH = 100
@@ -20,7 +21,10 @@ WIDTH = 100
 _LEGEND = ("≤B s: trials solved within B seconds of planning; "
            "nodes: over solved trials (mean, median, min–max), both trees and restarts "
            "included; path: controls of the plan (median, min–max); motion s: its duration "
-           "(median); time s: planning time over all trials (median, 90th percentile).")
+           "(median); time s: planning time over all trials (median, 90th percentile); rate: the "
+           "largest DEM rate at the end [rad/s]; goal / att: final goal and base attitude "
+           "errors; cert: the certified continuous-time clearance; cpu s: CPU time per trial "
+           "(median).")
 
 
 def _fmt(value: Any, digits: int = 0) -> str:
@@ -95,6 +99,26 @@ def effort_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -
     return _markdown(header, body, right=set(range(1, len(header))))
 
 
+def arrival_table(stats: dict[str, dict[str, Any]]) -> str:
+    """How the solved plans end (medians over solved trials): final largest rate [rad/s]
+    (median and max), goal error [mm], base attitude error [mrad], certified clearance [mm]
+    (median and min), and the median CPU time per trial [s]."""
+    header = ["planner", "rate med", "rate max", "goal mm", "att mrad", "cert mm", "cert min",
+              "cpu s"]
+
+    def scaled(v: Any, k: float, digits: int) -> str:
+        return "—" if v is None else f"{v * k:.{digits}f}"
+
+    body = [[str(s["planner"]), scaled(s.get("final_max_rate_median"), 1, 4),
+             scaled(s.get("final_max_rate_max"), 1, 4), scaled(s.get("goal_error_m_median"),
+                                                                1e3, 2),
+             scaled(s.get("attitude_error_rad_median"), 1e3, 1),
+             scaled(s.get("certified_clearance_m_median"), 1e3, 2),
+             scaled(s.get("certified_clearance_m_min"), 1e3, 2),
+             _fmt(s.get("cpu_s_median"), 2)] for s in stats.values()]
+    return _markdown(header, body, right=set(range(1, len(header))))
+
+
 def table_notes(stats: dict[str, dict[str, Any]]) -> list[str]:
     """Notes under the tables: what a fixed-base row's outcomes mean, and why it has no path
     figures when none of its trials solved the task."""
@@ -123,7 +147,7 @@ def table_notes(stats: dict[str, dict[str, Any]]) -> list[str]:
 def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -> str:
     """The campaign's tables (the paper's own row first), legend and notes, as Markdown."""
     parts = [outcome_table(stats, include_paper), "", effort_table(stats, include_paper), "",
-             *textwrap.wrap(_LEGEND, WIDTH)]
+             arrival_table(stats), "", *textwrap.wrap(_LEGEND, WIDTH)]
     for note in table_notes(stats):
         parts += ["", *textwrap.wrap(note, WIDTH)]
     return "\n".join(parts)

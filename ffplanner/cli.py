@@ -191,6 +191,10 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
         check_log_path(args.ompl_log)
     scenarios = [load_scenario(name) for name in (args.scenario or [None])]
+    if args.fly_through:  # each scenario beside its fly-through twin, in one run
+        from .scenario import fly_through
+
+        scenarios = [v for sc in scenarios for v in (sc, fly_through(sc))]
     names = [sc.name for sc in scenarios]
     if len(set(names)) != len(names):
         raise InputError(f"a scenario is given twice ({', '.join(names)})", field="SCENARIO")
@@ -203,6 +207,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                               workers=1 if args.workers is None else args.workers,
                               max_nodes=args.max_nodes, seed0=args.seed0,
                               progress=not args.quiet, time_budget=args.time_budget,
+                              time_limit=args.time_limit,
                               dask=args.dask)
         if args.ompl_log is not None:
             _write_bench_log(args, scenario, trials, started, several=len(scenarios) > 1)
@@ -368,6 +373,11 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--time-budget", dest="time_budget", type=float, default=10.0,
                    help="seconds per trial of the ompl-* and fixed-base planners (ours "
                    "ignore it)")
+    b.add_argument("--time-limit", dest="time_limit", type=float, metavar="S",
+                   help="wall-clock cap of each trial of our planners [s] (default: none)")
+    b.add_argument("--fly-through", dest="fly_through", action="store_true",
+                   help="also run each scenario with its goal's max_rate dropped (named "
+                   "SCENARIO-fly): the fly-through criterion, side by side in one run")
     b.add_argument("--within", type=float, nargs="+", metavar="S",
                    help="also count the trials solved within these seconds (the table "
                    "always has the --time-budget column)")

@@ -308,6 +308,15 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
                     model_ref=model_ref, task=dict(task))
 
 
+def fly_through(scenario: Scenario) -> Scenario:
+    """The same task with the goal's ``max_rate`` dropped (any speed inside the goal
+    region), named ``<name>-fly``; the base attitude condition, if any, is kept."""
+    import dataclasses
+
+    return dataclasses.replace(scenario, name=f"{scenario.name}-fly",
+                               goal=dataclasses.replace(scenario.goal, max_rate=None))
+
+
 def load_scenario(path: str | Path | None = None) -> Scenario:
     """Load a scenario file, or a built-in scenario by name; ``None`` = the paper task."""
     if path is None:

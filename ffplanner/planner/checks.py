@@ -96,11 +96,12 @@ def goal_report(scenario: Scenario, state: np.ndarray) -> GoalReport:
     g = scenario.goal
     n1 = scenario.model.n_bodies
     state = np.asarray(state, dtype=float)
+    rates = state[n1:2 * n1] if len(state) >= 2 * n1 else np.zeros(1)  # a pose: at rest
     att = (None if g.base_attitude is None
            else float(abs(wrap_angle(state[0] - g.base_attitude))))
     return GoalReport(goal_error=goal_error(scenario, state),
                       position_tolerance=g.position_tolerance,
-                      final_max_rate=float(np.abs(state[n1:2 * n1]).max()),
+                      final_max_rate=float(np.abs(rates).max()),
                       max_rate=g.max_rate, attitude_error=att,
                       attitude_tolerance=g.attitude_tolerance,
                       position_unit="m" if g.end_effector is not None else "rad")

@@ -55,8 +55,9 @@ class PlannerOptions:
     #                         is the only collision); checks report the true clearance
     bridge_segments: int = 3  # tight connection: constant-torque segments of `steps` each
     bridge_iterations: int = 12  # Jacobian evaluations of the bridge's least squares
-    bridge_attitude: bool = True  # the bridge matches the base attitude too (the joined
-    #                               path then retraces the backward tree onto its root)
+    bridge_attitude: bool = False  # the bridge matches the base attitude too (the joined
+    #   path then retraces the backward tree onto its root; rarely converges with 3
+    #   segments, so off: the final repair takes the end onto every goal condition)
     time_limit: float = 0.0  # s: wall-clock limit of the search (0: none)
     # arrival at rest (goals with max_rate): the steering function of planner/arrive.py
     arrive_radius: float = 0.15  # m (rad for q goals): steer to rest from forward nodes
