@@ -216,24 +216,19 @@ def _write_bench_log(args: argparse.Namespace, scenario, trials, started, severa
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from .planner.result import load_plan_json
     from .plotting import save_figures
-    from .viewer import plan_view
+    from .rollout import plan_view
 
-    plan_view(args.plan)  # validates: one-line errors naming the file and the field
-    plan_data = load_plan_json(args.plan)
-    for path in save_figures(plan_data, _out_dir(args.out, "--out")):
+    view = plan_view(args.plan)  # validates (one-line errors) and re-simulates, once
+    for path in save_figures(view, _out_dir(args.out, "--out")):
         print(path)
     return 0
 
 
-def _cmd_view(args: argparse.Namespace) -> int:
-    from .viewer import cli_view
-
-    return cli_view(args)
-
-
 def build_parser() -> argparse.ArgumentParser:
+    from .export import add_export_command
+    from .viewer.cli import add_view_command
+
     p = _Parser(prog="ffplanner", description=__doc__.splitlines()[0])
     p.add_argument("-v", "--verbose", action="store_true", help="debug logging")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -303,12 +298,8 @@ def build_parser() -> argparse.ArgumentParser:
     pt.add_argument("--out", default=".", help="folder for trees.png, path.png, timeseries.png")
     pt.set_defaults(func=_cmd_plot)
 
-    v = sub.add_parser("view", help="meshcat playback of a plan file in the browser")
-    v.add_argument("plan")
-    v.add_argument("--html", help="write a self-contained HTML file instead of serving")
-    v.add_argument("--port", type=int)
-    v.add_argument("--no-block", action="store_true", help="return after starting the server")
-    v.set_defaults(func=_cmd_view)
+    add_view_command(sub)
+    add_export_command(sub)
     return p
 
 

@@ -1,17 +1,21 @@
-"""Figures of a plan, after the paper's Figs. 6-8, from a plan dict alone.
+"""Figures of a plan, after the paper's Figs. 6-8, from the plan alone.
 
-A *plan dict* is what :func:`ffplanner.planner.result.load_plan_json` returns (or
-:meth:`PlanResult.to_dict`): everything here is rebuilt from it — the scenario (model,
-start, goal, obstacles) from ``plan["scenario"]``, the motion by re-simulating
-``plan["controls"]`` forward from ``plan["start_state"]`` with the plan's integrator and
-step.  Coordinates are the inertial frame (origin = system CoM) in metres, angles in
-radians, time in seconds.
+Every function takes a plan as :func:`ffplanner.rollout.plan_view` does (a plan file's
+path, its parsed JSON, a :class:`~ffplanner.planner.result.PlanResult`, or a
+:class:`~ffplanner.rollout.PlanView`): the scenario (model, start, goal, obstacles) comes
+from the plan's ``scenario``, the motion from re-simulating its ``controls`` forward from
+its ``start_state`` with the plan's integrator and step.  Pass a PlanView to draw several
+figures from one re-simulation (:func:`save_figures` does).  Coordinates are the inertial
+frame (origin = system CoM) in metres, angles in radians, time in seconds.
 
 * :func:`plot_trees` — Fig. 6/7: end-effector points of both trees, obstacles, goal region;
-* :func:`plot_path` — Fig. 8: DEM poses along the path, grey to black towards the goal;
-* :func:`plot_time_series` — joint angles, base attitude, torques, angular momentum;
+* :func:`plot_path` — Fig. 8: the space manipulator's bodies and its DEM along the path,
+  light grey to black towards the goal;
+* :func:`plot_time_series` — joint angles, base attitude (with the goal's attitude band),
+  joint rates (with the goal's rest band), torques, angular momentum;
 * :func:`save_figures`, :func:`plan_figure` — PNG files (``ffplanner plan --plot``).
 
+Colours are the Okabe-Ito palette (:data:`OKABE_ITO`), told apart with any colour vision.
 Figures are plain :class:`matplotlib.figure.Figure` objects drawn with the Agg canvas: no
 pyplot state, no display, safe in scripts, tests and notebooks alike.
 """
@@ -20,9 +24,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -32,13 +34,12 @@ from matplotlib.patches import Circle, Polygon
 
 from .collision.world import body_polygons
 from .dem import DEMParameters
-from .integrators import BatchPropagator
 from .kinematics import dem_joint_positions, end_effector
-from .scenario import Scenario, scenario_from_dict
+from .rollout import PlanLike, PlanView, plan_view
+from .scenario import Scenario
 
 __all__ = [
-    "scenario_from_plan",
-    "plan_trajectory",
+    "OKABE_ITO",
     "dem_angular_momentum",
     "goal_region",
     "plot_trees",
@@ -50,74 +51,32 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-PlanDict = Mapping[str, Any]
+#: The Okabe-Ito colour-blind-safe palette (Okabe & Ito, 2002).
+OKABE_ITO: dict[str, str] = {
+    "orange": "#E69F00",
+    "sky blue": "#56B4E9",
+    "bluish green": "#009E73",
+    "yellow": "#F0E442",
+    "blue": "#0072B2",
+    "vermillion": "#D55E00",
+    "reddish purple": "#CC79A7",
+    "black": "#000000",
+}
 
 DPI = 120
-FORWARD_COLOR = "blue"
-BACKWARD_COLOR = "red"
-GOAL_COLOR = "green"
+FORWARD_COLOR = OKABE_ITO["blue"]
+BACKWARD_COLOR = OKABE_ITO["vermillion"]
+GOAL_COLOR = OKABE_ITO["bluish green"]
 OBSTACLE_COLOR = "black"
-EE_TRACE_COLOR = "tab:orange"
-POSE_GREY_START = 0.78  # grey level of the first DEM pose (1 = white); the last is 0 (black)
-
-#: keys of a plan's "scenario" that :func:`scenario_from_dict` accepts
-_SCENARIO_KEYS = ("name", "description", "model", "start", "goal", "obstacles", "planner")
+EE_TRACE_COLOR = OKABE_ITO["orange"]
+DEM_COLOR = OKABE_ITO["reddish purple"]
+BAND_COLOR = OKABE_ITO["bluish green"]  # the goal's bands in the time series
+POSE_GREY_START = 0.78  # grey level of the first pose (1 = white); the last is 0 (black)
+#: s: the rates inset shows at least this much of the end of the motion
+RATE_INSET_S = 1.0
 
 
 # ----------------------------------------------------------------------------- data
-
-
-def scenario_from_plan(plan: PlanDict) -> Scenario:
-    """The :class:`Scenario` of a plan dict (``plan["scenario"]``, as Scenario.to_dict()).
-
-    Drops what the scenario loader does not take (``source``; obstacles' ``label``) and
-    keeps the rest: the model mapping, start, goal, obstacle polygons, planner options.
-    """
-    sc = plan["scenario"]
-    data = {k: sc[k] for k in _SCENARIO_KEYS if k in sc}
-    obstacles = []
-    for o in sc.get("obstacles", []) or []:
-        o = {k: v for k, v in dict(o).items() if k != "label"}
-        if "polygon" in o:
-            o = {"polygon": [[float(x), float(y)] for x, y in o["polygon"]]}
-        obstacles.append(o)
-    data["obstacles"] = obstacles
-    source = str(sc.get("source") or "<plan>")
-    return scenario_from_dict(_plain(data), source=source)
-
-
-def _plain(value: Any) -> Any:
-    """Nested numpy arrays / scalars to lists and floats (the loader wants plain types)."""
-    if isinstance(value, Mapping):
-        return {k: _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
-def plan_trajectory(plan: PlanDict, scenario: Scenario | None = None
-                    ) -> tuple[np.ndarray, np.ndarray]:
-    """Times [s] (K,) and DEM states (K, 2(n+1)) at every step of the plan, start included.
-
-    Re-simulates ``plan["controls"]`` forward from ``plan["start_state"]`` with
-    :class:`BatchPropagator` at ``plan["dt"]`` with ``plan["integrator"]``.
-    """
-    sc = scenario_from_plan(plan) if scenario is None else scenario
-    dt = float(plan["dt"])
-    prop = BatchPropagator(sc.dem, dt=dt, method=str(plan.get("integrator", "rk4")))
-    x = np.asarray(plan.get("start_state", sc.start_state), dtype=float)
-    pieces = [x[None]]
-    for c in plan.get("controls", []) or []:
-        steps = int(c["steps"])
-        if steps <= 0:
-            continue
-        traj = prop.propagate(x, np.asarray(c["tau"], dtype=float)[None], steps)[0]
-        pieces.append(traj)
-        x = traj[-1]
-    X = np.concatenate(pieces, axis=0)
-    return np.arange(len(X)) * dt, X
 
 
 def dem_angular_momentum(dem: DEMParameters, X: np.ndarray) -> np.ndarray:
@@ -194,40 +153,39 @@ def _finish(ax: Axes, title: str) -> None:
     ax.autoscale_view()
 
 
-def _tree_points(plan: PlanDict, key: str) -> np.ndarray:
-    pts = (plan.get("trees") or {}).get(key)
-    if pts is None or len(pts) == 0:
-        return np.zeros((0, 2))
-    return np.asarray(pts, dtype=float).reshape(-1, 2)
+def _label(view: PlanView) -> str:
+    """``<scenario>, seed <seed>`` (figure titles name both)."""
+    return f"{view.scenario.name}, seed {'?' if view.seed is None else view.seed}"
 
 
-def plot_trees(plan: PlanDict, ax: Axes | None = None) -> Axes:
+def plot_trees(plan: PlanLike, ax: Axes | None = None) -> Axes:
     """Fig. 6/7: both trees' end-effector points, obstacles, goal region; metres, equal axes.
 
-    Forward tree (rooted at the start) blue, backward tree (rooted at the goal) red, one
-    small dot per node; the start and goal end-effectors marked.
+    Forward tree (rooted at the start) Okabe-Ito blue, backward tree (rooted at the goal)
+    vermillion, one dot per node; the start and goal end-effectors marked.
     """
     ax = _new_axes(ax)
-    sc = scenario_from_plan(plan)
-    fwd, bwd = _tree_points(plan, "forward"), _tree_points(plan, "backward")
-    dot = dict(s=2.0, marker=".", linewidths=0, zorder=1, rasterized=True)
+    view = plan_view(plan)
+    sc = view.scenario
+    empty = np.zeros((0, 2))
+    fwd, bwd = view.trees.get("forward", empty), view.trees.get("backward", empty)
+    dot = dict(s=7.0, marker="o", linewidths=0, alpha=0.7, zorder=1, rasterized=True)
     ax.scatter(fwd[:, 0], fwd[:, 1], color=FORWARD_COLOR, label=f"forward tree ({len(fwd)})",
                gid="tree-forward", **dot)
     if len(bwd):
         ax.scatter(bwd[:, 0], bwd[:, 1], color=BACKWARD_COLOR,
                    label=f"backward tree ({len(bwd)})", gid="tree-backward", **dot)
     _draw_scene(ax, sc)
-    start_ee = end_effector(sc.dem, np.asarray(plan.get("start_state", sc.start_state),
-                                               dtype=float)[: sc.model.n_bodies])
+    start_ee = end_effector(sc.dem, view.states[0, : sc.model.n_bodies])
     centre, _ = goal_region(sc)
-    ax.plot(*start_ee, marker="o", ms=7, color=FORWARD_COLOR, mec="white", mew=1.2, ls="none",
+    ax.plot(*start_ee, marker="o", ms=8, color=FORWARD_COLOR, mec="white", mew=1.2, ls="none",
             zorder=5, label="start end-effector", gid="start-ee")
-    ax.plot(*centre, marker="*", ms=8, color=GOAL_COLOR, mec="black", mew=0.6, ls="none",
+    ax.plot(*centre, marker="*", ms=10, color=GOAL_COLOR, mec="black", mew=0.6, ls="none",
             zorder=5, label="goal end-effector", gid="goal-ee")
-    ax.legend(loc="best", fontsize=7, markerscale=1.0, framealpha=0.85)
-    nodes = (plan.get("stats") or {}).get("nodes")
+    ax.legend(loc="best", fontsize=7, markerscale=1.5, framealpha=0.85)
+    nodes = view.stats.get("nodes")
     extra = f", {nodes} nodes grown" if nodes is not None else ""
-    _finish(ax, f"Trees ({plan.get('status', '?')}{extra})")
+    _finish(ax, f"Trees, {_label(view)} ({view.status}{extra})")
     return ax
 
 
@@ -236,103 +194,159 @@ def _pose_indices(K: int, n_poses: int) -> np.ndarray:
 
 
 def pose_grey(k: int, count: int) -> float:
-    """Grey level (1 = white, 0 = black) of DEM pose ``k`` of ``count``: darker to the goal."""
+    """Grey level (1 = white, 0 = black) of pose ``k`` of ``count``: darker to the goal."""
     return POSE_GREY_START * (1.0 - k / (count - 1)) if count > 1 else 0.0
 
 
-def plot_path(plan: PlanDict, ax: Axes | None = None, n_poses: int = 15) -> Axes:
-    """Fig. 8: the DEM at ``n_poses`` instants along the path, grey (start) to black (goal).
+def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 15) -> Axes:
+    """Fig. 8: the arm at ``n_poses`` instants along the path, light grey (start) to black.
 
-    The DEM is drawn from the CoM origin through its joints to the end-effector; the SM
-    bodies are drawn faintly at the start (blue) and the end (green); the obstacles, the
-    goal region and the end-effector trace (orange).  Each pose line has gid
-    ``dem-pose-<k>`` (k = 0 at the start).
+    At each instant the space manipulator's bodies (their collision polygons, gid
+    ``sm-pose-<k>-<body>``) are outlined in the pose's grey and its DEM is drawn from the CoM
+    origin through its joints to the end-effector (gid ``dem-pose-<k>``, purple, stronger
+    towards the goal); k = 0 at the start.  With the obstacles, the goal region and the
+    end-effector trace (orange).
     """
     ax = _new_axes(ax)
-    sc = scenario_from_plan(plan)
+    view = plan_view(plan)
+    sc = view.scenario
     n1 = sc.model.n_bodies
-    t, X = plan_trajectory(plan, sc)
-    Q = X[:, :n1]
-    ends = [(Q[0], "tab:blue", "start")] + ([(Q[-1], "tab:green", "end")] if len(Q) > 1 else [])
-    for q, color, name in ends:
-        for i, poly in enumerate(body_polygons(sc.model, sc.dem, q)):
-            ax.add_patch(Polygon(poly, closed=True, facecolor=color, alpha=0.15,
-                                 edgecolor=color, lw=0.6, zorder=1,
-                                 label=f"SM at {name}" if i == 0 else None,
-                                 gid=f"sm-{name}-{i}"))
+    Q = view.states[:, :n1]
     _draw_scene(ax, sc)
     ee = end_effector(sc.dem, Q)
-    ax.plot(ee[:, 0], ee[:, 1], color=EE_TRACE_COLOR, lw=1.2, zorder=6,
+    ax.plot(ee[:, 0], ee[:, 1], color=EE_TRACE_COLOR, lw=1.6, zorder=20,
             label="end-effector trace", gid="ee-trace")
     idx = _pose_indices(len(Q), n_poses)
     joints = dem_joint_positions(sc.dem, Q[idx])
-    for k, J in enumerate(joints):
+    last = len(idx) - 1
+    for k, (i, J) in enumerate(zip(idx, joints)):
         g = pose_grey(k, len(idx))
-        ax.plot(J[:, 0], J[:, 1], color=(g, g, g), lw=1.4, marker="o", ms=2.5,
-                zorder=7 + k / len(idx),
-                label="DEM (darker towards the goal)" if k == len(idx) - 1 else None,
-                gid=f"dem-pose-{k}")
+        z = 7 + 2 * k / len(idx)
+        for b, poly in enumerate(body_polygons(sc.model, sc.dem, Q[i])):
+            ax.add_patch(Polygon(poly, closed=True, facecolor=(g, g, g, 0.2 if k == last else 0.04),
+                                 edgecolor=(g, g, g), lw=0.9, zorder=z,
+                                 label="space manipulator (darker towards the goal)"
+                                 if k == last and b == 0 else None, gid=f"sm-pose-{k}-{b}"))
+        alpha = 0.35 + 0.65 * k / last if last else 1.0
+        ax.plot(J[:, 0], J[:, 1], color=DEM_COLOR, alpha=alpha, lw=1.2, marker="o", ms=2.5,
+                zorder=z + 0.5,
+                label="its DEM" if k == last else None, gid=f"dem-pose-{k}")
     ax.legend(loc="best", fontsize=7, framealpha=0.85)
-    checks = plan.get("checks") or {}
-    parts = [f"{t[-1]:.1f} s", f"{len(plan.get('controls') or [])} controls"]
+    checks = view.checks
+    parts = [f"{view.duration:.1f} s", f"{len(view.plan.steps)} controls"]
     if "goal_error_m" in checks:
         parts.append(f"goal error {1000 * float(checks['goal_error_m']):.1f} mm")
     if "min_clearance_m" in checks and math.isfinite(float(checks["min_clearance_m"])):
         parts.append(f"clearance {100 * float(checks['min_clearance_m']):.1f} cm")
-    _finish(ax, f"Path ({plan.get('status', '?')}): " + ", ".join(parts))
+    _finish(ax, f"Path, {_label(view)} ({view.status}): " + ", ".join(parts))
     return ax
 
 
-def plot_time_series(plan: PlanDict, fig: Figure | None = None) -> Figure:
-    """Joint angles, base attitude, torques and angular momentum over time [s].
+def _wrapped_near(target: float, value: float) -> float:
+    """``target`` [rad] shifted by the multiple of 2 pi that brings it nearest ``value``."""
+    return target + 2 * math.pi * round((value - target) / (2 * math.pi))
 
-    Four panels sharing the time axis, from the re-simulated states: (1) the relative
-    joint angles, base attitude first [rad]; (2) the base attitude theta_1 [rad];
-    (3) the actuated torques, a step plot of the controls [N m], with the limits dotted;
-    (4) the DEM angular momentum about the origin [kg m^2/s] (gid ``angular-momentum``),
-    which is conserved.
+
+def _plot_base(a: Axes, view: PlanView) -> None:
+    """Base attitude theta_1 [rad]; the goal's band base_attitude +- attitude_tolerance
+    (gid ``attitude-band``, at the 2 pi turn nearest the final attitude) when asked."""
+    t, X = view.times, view.states
+    dth = X[-1, 0] - X[0, 0]
+    a.plot(t, X[:, 0], color=OKABE_ITO["blue"], lw=1.2, gid="base-attitude",
+           label=rf"$\theta_1$, change {dth:+.3f} rad ({math.degrees(dth):+.1f}°)")
+    goal = view.scenario.goal
+    if goal.base_attitude is not None:
+        c = _wrapped_near(goal.base_attitude, float(X[-1, 0]))
+        tol = float(goal.attitude_tolerance)
+        a.axhspan(c - tol, c + tol, color=BAND_COLOR, alpha=0.25, lw=0, gid="attitude-band",
+                  label=f"goal {goal.base_attitude:g} ± {tol:g} rad")
+    a.set_ylabel("base attitude [rad]")
+    a.legend(loc="best", fontsize=7)
+
+
+def _plot_rates(a: Axes, view: PlanView) -> None:
+    """The DEM rates [rad/s]; with a rest goal, the band +-max_rate (gid ``rate-limit``) and
+    an inset (gid ``rate-inset``) zoomed on the end of the motion, where the band applies."""
+    t, X = view.times, view.states
+    n1 = view.model.n_bodies
+    dq = X[:, n1:2 * n1]
+    names = [r"$\dot\theta_1$ (base)"] + [rf"$\dot\theta_{j + 1}$" for j in range(1, n1)]
+    for j in range(n1):
+        a.plot(t, dq[:, j], lw=1.1, ls="--" if j == 0 else "-", label=names[j],
+               gid=f"dq-{j}")
+    r = view.scenario.goal.max_rate
+    final = float(np.abs(dq[-1]).max())
+    if r is not None:
+        ok = "≤" if final <= r else ">"
+        a.axhspan(-r, r, color=BAND_COLOR, alpha=0.3, lw=0, gid="rate-limit",
+                  label=f"goal: |rate| ≤ {r:g} rad/s (final {final:.2g} {ok} {r:g})")
+        if view.duration > 0:
+            ins = a.inset_axes((0.66, 0.52, 0.32, 0.44))
+            ins.set_gid("rate-inset")
+            t0 = max(0.0, view.duration - max(RATE_INSET_S, 0.1 * view.duration))
+            sel = t >= t0
+            ins.axhspan(-r, r, color=BAND_COLOR, alpha=0.3, lw=0)
+            for j in range(n1):
+                ins.plot(t[sel], dq[sel, j], lw=1.0, ls="--" if j == 0 else "-")
+            ins.set_xlim(t0, view.duration)
+            ins.set_ylim(-3 * r, 3 * r)
+            ins.tick_params(labelsize=6)
+            ins.set_title("end of the motion", fontsize=6, pad=2)
+    a.set_ylabel("joint rate [rad/s]")
+    a.legend(loc="upper left", fontsize=7, ncol=n1 + 1)
+
+
+def _plot_torques(a: Axes, view: PlanView) -> None:
+    """The actuated torques [N m], a step plot of the controls, with the limits dotted."""
+    limits = [b.torque_limit for b in view.model.bodies[1:]]
+    pf = view.plan
+    if len(pf.steps):
+        edges = np.concatenate([[0.0], np.cumsum(pf.steps)]) * view.dt
+        for j in range(pf.taus.shape[1]):
+            a.stairs(pf.taus[:, j], edges, lw=1.2, label=rf"$\tau_{j + 2}$",
+                     gid=f"tau-{j + 2}", baseline=None)
+    for i, lim in enumerate(sorted({lim for lim in limits if lim is not None})):
+        for sign in (-1, 1):
+            a.axhline(sign * lim, color="0.4", ls=":", lw=0.9,
+                      label="torque limit" if i == 0 and sign > 0 else None)
+    a.set_ylabel("torque [N m]")
+    a.legend(loc="best", fontsize=7, ncol=len(limits) + 1)
+
+
+def plot_time_series(plan: PlanLike, fig: Figure | None = None) -> Figure:
+    """Joint angles, base attitude, joint rates, torques and angular momentum over time [s].
+
+    Five panels sharing the time axis, from the re-simulated states: (1) the relative
+    joint angles, base attitude first [rad]; (2) the base attitude theta_1 [rad], with the
+    goal's attitude band when it asks for one; (3) the rates [rad/s], with the goal's rest
+    band +-max_rate and a zoom on the end when it asks for rest; (4) the actuated torques,
+    a step plot of the controls [N m], with the limits dotted; (5) the DEM angular momentum
+    about the origin [kg m^2/s] (gid ``angular-momentum``), which is conserved.  The title
+    names the scenario and the seed.
     """
     if fig is None:
-        fig = Figure(figsize=(8.0, 9.0), dpi=DPI)
+        fig = Figure(figsize=(8.0, 11.0), dpi=DPI)
         FigureCanvasAgg(fig)
-    sc = scenario_from_plan(plan)
+    view = plan_view(plan)
+    sc = view.scenario
     n1 = sc.model.n_bodies
-    t, X = plan_trajectory(plan, sc)
-    axes = fig.subplots(4, 1, sharex=True)
-    a_q, a_base, a_tau, a_h = axes
+    t, X = view.times, view.states
+    axes = fig.subplots(5, 1, sharex=True)
+    a_q, a_base, a_rate, a_tau, a_h = axes
 
     for j in range(n1):
         name = r"$\theta_1$ (base)" if j == 0 else rf"$\theta_{j + 1}$"
         a_q.plot(t, X[:, j], lw=1.2, ls="--" if j == 0 else "-", label=name, gid=f"q-{j}")
     a_q.set_ylabel("joint angle [rad]")
     a_q.legend(loc="best", fontsize=7, ncol=n1)
-
-    dth = X[-1, 0] - X[0, 0]
-    a_base.plot(t, X[:, 0], color="tab:blue", lw=1.2, gid="base-attitude",
-                label=rf"$\theta_1$, change {dth:+.3f} rad ({math.degrees(dth):+.1f}°)")
-    a_base.set_ylabel("base attitude [rad]")
-    a_base.legend(loc="best", fontsize=7)
-
-    controls = plan.get("controls") or []
-    limits = [b.torque_limit for b in sc.model.bodies[1:]]
-    if controls:
-        edges = np.concatenate([[0.0], np.cumsum([int(c["steps"]) for c in controls])])
-        edges = edges * float(plan["dt"])
-        taus = np.array([np.asarray(c["tau"], dtype=float) for c in controls])
-        for j in range(taus.shape[1]):
-            a_tau.stairs(taus[:, j], edges, lw=1.2, label=rf"$\tau_{j + 2}$",
-                         gid=f"tau-{j + 2}", baseline=None)
-    for i, lim in enumerate(sorted({lim for lim in limits if lim is not None})):
-        for sign in (-1, 1):
-            a_tau.axhline(sign * lim, color="0.4", ls=":", lw=0.9,
-                          label="torque limit" if i == 0 and sign > 0 else None)
-    a_tau.set_ylabel("torque [N m]")
-    a_tau.legend(loc="best", fontsize=7, ncol=len(limits) + 1)
+    _plot_base(a_base, view)
+    _plot_rates(a_rate, view)
+    _plot_torques(a_tau, view)
 
     h = dem_angular_momentum(sc.dem, X)
     h0 = float(h[0])
     drift = float(np.abs(h - h0).max())
-    a_h.plot(t, h, color="tab:purple", lw=1.2, gid="angular-momentum",
+    a_h.plot(t, h, color=OKABE_ITO["reddish purple"], lw=1.2, gid="angular-momentum",
              label=f"max |h - h(0)| = {drift:.1e} kg m²/s")
     # a conserved quantity: show it on the scale of the momenta that make it up
     scale = _momentum_scale(sc.dem, X)
@@ -343,8 +357,8 @@ def plot_time_series(plan: PlanDict, fig: Figure | None = None) -> Figure:
     a_h.legend(loc="best", fontsize=7)
     for a in axes:
         a.grid(True, lw=0.3, alpha=0.5)
-    fig.suptitle(f"Time series ({plan.get('integrator', '?')}, dt = {float(plan['dt']):g} s)",
-                 fontsize=10)
+    fig.suptitle(f"{_label(view)} ({view.status}): time series ({view.integrator}, "
+                 f"dt = {view.dt:g} s)", fontsize=10)
     fig.align_ylabels(axes)
     fig.tight_layout()
     return fig
@@ -369,28 +383,30 @@ def _save(fig: Figure, path: Path) -> Path:
     return path
 
 
-def save_figures(plan: PlanDict, out_dir: str | Path) -> list[Path]:
-    """Write ``trees.png``, ``path.png`` and ``timeseries.png`` into ``out_dir``."""
+def save_figures(plan: PlanLike, out_dir: str | Path) -> list[Path]:
+    """Write ``trees.png``, ``path.png`` and ``timeseries.png`` into ``out_dir``
+    (one re-simulation for the three)."""
+    view = plan_view(plan)
     out = Path(out_dir)
     files = []
-    ax = plot_trees(plan)
+    ax = plot_trees(view)
     ax.figure.tight_layout()
     files.append(_save(ax.figure, out / "trees.png"))
-    ax = plot_path(plan)
+    ax = plot_path(view)
     ax.figure.tight_layout()
     files.append(_save(ax.figure, out / "path.png"))
-    files.append(_save(plot_time_series(plan), out / "timeseries.png"))
+    files.append(_save(plot_time_series(view), out / "timeseries.png"))
     return files
 
 
-def plan_figure(plan: PlanDict, path: str | Path) -> Path:
+def plan_figure(plan: PlanLike, path: str | Path) -> Path:
     """One PNG with the trees (Fig. 6/7, left) and the path (Fig. 8, right)."""
+    view = plan_view(plan)
     fig = Figure(figsize=(12.0, 6.0), dpi=DPI)
     FigureCanvasAgg(fig)
     left, right = fig.subplots(1, 2)
-    plot_trees(plan, ax=left)
-    plot_path(plan, ax=right)
-    fig.suptitle(f"{plan.get('scenario', {}).get('name', 'plan')}: "
-                 f"{plan.get('status', '?')}, seed {plan.get('seed')}", fontsize=11)
+    plot_trees(view, ax=left)
+    plot_path(view, ax=right)
+    fig.suptitle(f"{_label(view)}: {view.status}", fontsize=11)
     fig.tight_layout()
     return _save(fig, Path(path))

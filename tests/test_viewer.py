@@ -20,6 +20,7 @@ import umsgpack
 
 from ffplanner import viewer
 from ffplanner.errors import InputError
+from ffplanner.viewer import server as vserver
 from ffplanner.integrators import BatchPropagator
 from ffplanner.kinematics import build_sm
 from ffplanner.planner.result import Control, PlanResult
@@ -203,14 +204,18 @@ def test_plan_animation_frames_follow_the_motion(view):
     assert set(clips) == ANIMATED
     base = clips["/meshcat/ffplanner/sm/base"]
     frames = base.tracks["position"].frames
-    assert len(frames) == 181  # 6 s at 30 fps, both ends
-    assert frames[-1] / base.fps == pytest.approx(view.duration)
-    # last key = final SM pose (base position and attitude from Build SM)
+    assert len(frames) == 182  # 6 s at 30 fps, both ends, and the end of the hold
+    assert frames[-2] / base.fps == pytest.approx(view.duration)
+    assert frames[-1] / base.fps == pytest.approx(view.duration + viewer.HOLD_S)
+    # the last two keys = final SM pose (base position and attitude from Build SM): the
+    # arm rests there for HOLD_S
     pose = build_sm(view.model, view.dem, view.states[-1, :3])
-    np.testing.assert_allclose(base.tracks["position"].values[-1][:2], pose.base_position,
-                               atol=1e-12)
-    qx, qy, qz, qw = base.tracks["quaternion"].values[-1]
-    assert 2 * np.arctan2(qz, qw) == pytest.approx(pose.base_angle)
+    for k in (-2, -1):
+        np.testing.assert_allclose(base.tracks["position"].values[k][:2], pose.base_position,
+                                   atol=1e-12)
+        qx, qy, qz, qw = base.tracks["quaternion"].values[k]
+        assert 2 * np.arctan2(qz, qw) == pytest.approx(pose.base_angle)
+    assert base.tracks["position"].values[-3] != base.tracks["position"].values[-2]
     # the base moves and rotates
     yaw = [2 * np.arctan2(q[2], q[3]) for q in base.tracks["quaternion"].values]
     assert max(yaw) - min(yaw) > 0.5
@@ -218,14 +223,17 @@ def test_plan_animation_frames_follow_the_motion(view):
     np.testing.assert_allclose(ee[-1][:2], pose.end_effector, atol=1e-12)
     # fewer frames when a cap is given
     few = viewer.plan_animation(vis, view, fps=30, max_frames=50)
-    assert len(next(iter(few.clips.values())).tracks["position"].frames) <= 51
+    assert len(next(iter(few.clips.values())).tracks["position"].frames) <= 52
+    still = viewer.plan_animation(vis, view, fps=30, hold=0.0)
+    base = {p.lower(): c for p, c in still.clips.items()}["/meshcat/ffplanner/sm/base"]
+    assert len(base.tracks["position"].frames) == 181
 
 
 def test_write_html_is_self_contained(tmp_path, view):
     out = viewer.write_html(view, tmp_path / "play.html")
     html = out.read_text()
     assert out.stat().st_size > 100_000
-    assert "<title>ffplanner: paper_task (solved, 6.00 s)</title>" in html
+    assert "<title>ffplanner: paper_task · seed 0 · solved (6.00 s)</title>" in html
     assert "new MeshCat.Viewer" in html and "viewer.connect" not in html
     assert not re.search(r'src="(http|//)', html)  # no external scripts
     cmds = html_commands(html)
@@ -242,6 +250,51 @@ def test_failed_plan_without_controls_shows_a_still_scene(tmp_path):
     cmds = html_commands(out.read_text())
     assert not [c for c in cmds if c["type"] == "set_animation"]
     assert EXPECTED_PATHS <= {c["path"] for c in cmds}
+
+
+def test_overlay_titles_the_plan_and_lists_what_the_scene_draws(view):
+    html = viewer.scene_html(view)
+    assert '<div id="ffplanner-title">paper_task · seed 0 · solved</div>' in html
+    assert '<div id="ffplanner-info">6.00 s of motion, 4 controls</div>' in html
+    goal = re.search(r'<div id="ffplanner-goal">([^<]*)</div>', html).group(1)
+    # the paper task asks for rest at the goal: the goal line says so, with units
+    assert "within 10 mm of (0.377, 0.114) m" in goal and "rates ≤ 0.01 rad/s" in goal
+    items = re.findall(r'<li data-key="([^"]+)" data-colors="([^"]+)">', html)
+    keys = [k for k, _ in items]
+    assert keys == ["sm", "dem", "tree-forward", "tree-backward", "trace", "ee", "goal",
+                    "obstacle"]
+    colors = {k: json.loads(c.replace("&quot;", '"')) for k, c in items}
+    assert colors["sm"] == [viewer.COLORS["base"], viewer.COLORS["link"]]
+    assert colors["tree-forward"] == [viewer.COLORS["forward"]]
+    assert colors["tree-backward"] == [viewer.COLORS["backward"]]
+    assert '<div id="ffplanner-time">t = 0.00 s / 6.00 s</div>' in html
+    # the overlay's script runs after the page has made `viewer` (it reads its clock)
+    assert html.index("new MeshCat.Viewer") < html.index("viewer.animator")
+
+
+def test_overlay_of_a_failed_plan_and_an_attitude_goal():
+    plan = hand_plan(controls=[], status="failed", seed=12).to_dict()
+    plan["scenario"]["goal"].update(base_attitude=1.55, attitude_tolerance=0.05)
+    del plan["trees"]["backward"]
+    html = viewer.scene_html(plan)
+    assert '<div id="ffplanner-title">paper_task · seed 12 · failed</div>' in html
+    assert "base attitude 1.55 ± 0.05 rad" in html
+    assert "tree-backward" not in html and 'data-key="tree-forward"' in html
+
+
+def test_camera_looks_straight_down_with_x_to_the_right(view):
+    vis = viewer.offline_visualizer()
+    viewer.build_scene(vis, view)
+    node = vis.window.tree["Cameras"]["default"]["rotated"]["<object>"]
+    props = {p["property"]: p["value"] for p in map(umsgpack.unpackb, node.properties)}
+    # meshcat's camera frame is y-up: (x, y_r, z_r) = world (x, z, -y)
+    x, up, back = props["position"]
+    world = np.array([x, -back, up])
+    tilt = np.degrees(np.arccos(world[2] / np.linalg.norm(world)))
+    assert tilt < 0.1  # looking down the z axis at the plane of motion
+    assert world[1] < 0 and abs(x) < 1e-12  # off vertical towards -y only: +y is up on screen
+    assert world[2] > 0.5  # high enough to see the 0.9 m wide scene with a 40 degree view
+    assert props["fov"] == 40.0
 
 
 def test_cli_view_html(tmp_path, plan_file):
@@ -267,7 +320,7 @@ def test_offline_html_equals_the_servers_static_html(view):
 
     import meshcat
 
-    proc, zmq_url, _ = viewer._start_server(None)
+    proc, zmq_url, _ = vserver._start_server(None)
     try:
         with contextlib.redirect_stdout(io.StringIO()):
             vis = meshcat.Visualizer(zmq_url=zmq_url)
@@ -292,16 +345,22 @@ def test_cli_view_no_block_serves_on_the_port(plan_file):
     try:
         assert viewer.cli_view(args) == 0
         url = f"http://127.0.0.1:{port}/static/"
-        assert url in viewer._SERVERS
+        assert url in vserver._SERVERS
         with urllib.request.urlopen(url, timeout=10) as r:
             page = r.read().decode()
         assert "MeshCat.Viewer" in page and "viewer.connect" in page
+        # meshcat's live page with our overlay, after the viewer is made
+        assert '<div id="ffplanner-title">paper_task · seed 0 · solved</div>' in page
+        assert page.index("viewer.connect") < page.index('id="ffplanner-time"')
+        assert "<title>ffplanner: paper_task · seed 0 · solved (6.00 s)</title>" in page
+        with urllib.request.urlopen(url + "main.min.js", timeout=10) as r:
+            assert r.status == 200  # meshcat's own files are still served
         # the port is taken now: a second server on it is bad input
         with pytest.raises(InputError, match="--port"):
             viewer.serve(plan_file, block=False, port=port)
     finally:
         viewer.stop_server()
-    assert not viewer._SERVERS
+    assert not vserver._SERVERS
 
 
 @pytest.mark.parametrize("signame", ["SIGINT", "SIGTERM"])
