@@ -198,7 +198,7 @@ def pose_grey(k: int, count: int) -> float:
     return POSE_GREY_START * (1.0 - k / (count - 1)) if count > 1 else 0.0
 
 
-def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 15) -> Axes:
+def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
     """Fig. 8: the arm at ``n_poses`` instants along the path, light grey (start) to black.
 
     At each instant the space manipulator's bodies (their collision polygons, gid
@@ -231,14 +231,16 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 15) -> Axes
         ax.plot(J[:, 0], J[:, 1], color=DEM_COLOR, alpha=alpha, lw=1.2, marker="o", ms=2.5,
                 zorder=z + 0.5,
                 label="its DEM" if k == last else None, gid=f"dem-pose-{k}")
-    ax.legend(loc="best", fontsize=7, framealpha=0.85)
+    # below the axes: the arm sweeps most of the picture
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=7,
+              frameon=False)
     checks = view.checks
     parts = [f"{view.duration:.1f} s", f"{len(view.plan.steps)} controls"]
     if "goal_error_m" in checks:
         parts.append(f"goal error {1000 * float(checks['goal_error_m']):.1f} mm")
     if "min_clearance_m" in checks and math.isfinite(float(checks["min_clearance_m"])):
         parts.append(f"clearance {100 * float(checks['min_clearance_m']):.1f} cm")
-    _finish(ax, f"Path, {_label(view)} ({view.status}): " + ", ".join(parts))
+    _finish(ax, f"Path, {_label(view)} ({view.status})\n" + ", ".join(parts))
     return ax
 
 
@@ -281,7 +283,7 @@ def _plot_rates(a: Axes, view: PlanView) -> None:
         a.axhspan(-r, r, color=BAND_COLOR, alpha=0.3, lw=0, gid="rate-limit",
                   label=f"goal: |rate| ≤ {r:g} rad/s (final {final:.2g} {ok} {r:g})")
         if view.duration > 0:
-            ins = a.inset_axes((0.66, 0.52, 0.32, 0.44))
+            ins = a.inset_axes((0.70, 0.50, 0.28, 0.44))
             ins.set_gid("rate-inset")
             t0 = max(0.0, view.duration - max(RATE_INSET_S, 0.1 * view.duration))
             sel = t >= t0
@@ -291,9 +293,9 @@ def _plot_rates(a: Axes, view: PlanView) -> None:
             ins.set_xlim(t0, view.duration)
             ins.set_ylim(-3 * r, 3 * r)
             ins.tick_params(labelsize=6)
-            ins.set_title("end of the motion", fontsize=6, pad=2)
+            ins.set_title(f"last {view.duration - t0:.2g} s", fontsize=6, pad=2)
     a.set_ylabel("joint rate [rad/s]")
-    a.legend(loc="upper left", fontsize=7, ncol=n1 + 1)
+    a.legend(loc="lower left", fontsize=7, ncol=n1 + 1)
 
 
 def _plot_torques(a: Axes, view: PlanView) -> None:

@@ -8,7 +8,9 @@ Two ways of driving it:
 * the DevTools protocol (over tornado's websocket client, which meshcat already needs) on
   the HTML file and on the live server's page: the scene's objects exist with their
   colours, the animation clock advances in real time, and seeking the animation puts the
-  base where Build SM says it is at that time.
+  base where Build SM says it is at that time; the overlay (title, legend, time readout)
+  is there and follows the clock, the camera looks straight down, and the final pose is
+  held at the end.
 
 Nothing is skipped: without chromium, or if it cannot start, the tests fail saying why
 (install Debian's ``chromium`` package).
@@ -268,7 +270,65 @@ def _check_loaded(info: dict, view) -> None:
     assert info["webgl"] and info["canvas"], info
     assert info["base"] == viewer.COLORS["base"]
     assert info["link"] == viewer.COLORS["link"]
-    assert info["duration"] == pytest.approx(view.duration, abs=1e-6)
+    # the motion, then the final pose held
+    assert info["duration"] == pytest.approx(view.duration + viewer.HOLD_S, abs=1e-6)
+
+
+OVERLAY = """(() => {
+  const box = (id) => { const r = document.getElementById(id).getBoundingClientRect();
+    return [r.left, r.top, r.right, r.bottom]; };
+  const items = Array.from(document.querySelectorAll("#ffplanner-legend li")).map((li) => ({
+    key: li.dataset.key, text: li.textContent.trim(),
+    swatches: Array.from(li.querySelectorAll(".sw")).map(
+      (s) => getComputedStyle(s).backgroundColor)}));
+  return {title: document.getElementById("ffplanner-title").textContent,
+          page_title: document.title, items: items,
+          boxes: ["ffplanner-overlay", "ffplanner-legend", "ffplanner-time"].map(box),
+          time: document.getElementById("ffplanner-time").textContent};
+})()"""
+
+# where points of meshcat's world frame (z up) land on the screen (normalized device
+# coordinates, x right, y up), seen by the viewer's camera
+PROJECT = """((pts) => {
+  const world = viewer.scene_tree.children["meshcat"].object;
+  world.updateMatrixWorld(true);
+  viewer.camera.updateMatrixWorld(true);
+  const V = viewer.camera.position.constructor;
+  return pts.map(([x, y, z]) => {
+    const p = new V(x, y, z).applyMatrix4(world.matrixWorld).project(viewer.camera);
+    return [p.x, p.y];
+  });
+})"""
+
+TIME_TEXT = 'document.getElementById("ffplanner-time").textContent'
+
+
+def _css_rgb(color: int) -> str:
+    return f"rgb({color >> 16 & 255}, {color >> 8 & 255}, {color & 255})"
+
+
+def _check_overlay(info: dict, view) -> None:
+    """Title (scenario, seed, status), legend (what the scene draws, in its colours), time
+    readout: all inside the window, apart from each other."""
+    assert info["title"] == "paper_task · seed 0 · solved"
+    assert info["page_title"] == "ffplanner: paper_task · seed 0 · solved (6.00 s)"
+    items = {i["key"]: i for i in info["items"]}
+    assert list(items) == ["sm", "dem", "tree-forward", "tree-backward", "trace", "ee", "goal",
+                           "obstacle"]
+    assert items["sm"]["text"] == "space manipulator (base, links)"
+    assert items["sm"]["swatches"] == [_css_rgb(viewer.COLORS["base"]),
+                                       _css_rgb(viewer.COLORS["link"])]
+    assert "DEM" in items["dem"]["text"]
+    assert items["tree-forward"]["text"] == f"forward tree ({len(view.trees['forward'])} nodes)"
+    assert items["tree-backward"]["swatches"] == [_css_rgb(viewer.COLORS["backward"])]
+    assert items["trace"]["text"] == "end-effector trace"
+    assert items["goal"]["text"] == "goal region"
+    boxes = info["boxes"]
+    for left, top, right, bottom in boxes:
+        assert 0 <= left < right <= WIDTH and 0 <= top < bottom <= HEIGHT, boxes
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:  # no two overlap
+            assert a[2] <= b[0] or b[2] <= a[0] or a[3] <= b[1] or b[3] <= a[1], boxes
 
 
 def _check_clock_runs(browser: Browser) -> None:
@@ -314,12 +374,40 @@ def test_static_html_animation_plays_and_seeks(browser, html_file, view, tmp_pat
     assert moved > 3000, f"seeking did not move the base ({moved} px changed)"
 
 
+def test_static_html_overlay_time_readout_and_top_down_camera(browser, html_file, view):
+    browser.navigate(html_file.as_uri())
+    _check_loaded(browser.wait_for(SCENE_LOADED), view)
+    _check_overlay(browser.evaluate(OVERLAY), view)
+    # the time readout follows the animation clock (seeking as the time slider does)
+    browser.evaluate("viewer.animator.pause(), viewer.animator.seek(4.0), true")
+    browser.wait_for(f"{TIME_TEXT} === 't = 4.00 s / 6.00 s'")
+    # during the hold: the clock reads the end and the arm rests at the final pose
+    browser.evaluate(f"viewer.animator.seek({view.duration + 0.6}), true")
+    browser.next_frames()
+    assert browser.wait_for(TIME_TEXT) == "t = 6.00 s / 6.00 s (end: final pose)"
+    x, y, qz, qw = browser.evaluate(BASE_POSE)
+    pose = build_sm(view.model, view.dem, view.states[-1, :3])
+    np.testing.assert_allclose([x, y], pose.base_position, atol=1e-5)
+    assert 2 * np.arctan2(qz, qw) == pytest.approx(pose.base_angle, abs=1e-5)
+    # top-down: the point under the camera and the points above it project alike; +x is
+    # right and +y up on the screen
+    (o, px, py, pz), = [browser.evaluate(f"{PROJECT}({json.dumps(pts)})") for pts in
+                        [[[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]]]]
+    assert np.hypot(*o) < 0.01  # the scene's centre is the screen's
+    assert np.hypot(pz[0] - o[0], pz[1] - o[1]) < 1e-3
+    assert px[0] - o[0] > 0.05 and abs(px[1] - o[1]) < 1e-3
+    assert py[1] - o[1] > 0.05 and abs(py[0] - o[0]) < 1e-3
+    # equal scales on the screen (4:3 window: NDC x spans 4/3 as many metres as NDC y)
+    assert (px[0] - o[0]) * WIDTH == pytest.approx((py[1] - o[1]) * HEIGHT, rel=1e-3)
+
+
 def test_live_server_page_renders_and_plays(browser, view, tmp_path):
     url = viewer.serve(view, block=False)
     try:
         assert url.startswith("http://127.0.0.1:")
         browser.navigate(url)
         _check_loaded(browser.wait_for(SCENE_LOADED), view)
+        _check_overlay(browser.evaluate(OVERLAY), view)
         _check_clock_runs(browser)
         assert_renders_robot(browser.screenshot(tmp_path / "live.png"))
     finally:

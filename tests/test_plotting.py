@@ -9,23 +9,35 @@ import pytest
 from matplotlib.colors import to_rgb
 from matplotlib.image import imread
 
+from ffplanner.collision.world import body_polygons
 from ffplanner.integrators import BatchPropagator
 from ffplanner.kinematics import dem_joint_positions, end_effector
 from ffplanner.pinocchio_models import dem_angular_momentum as pin_momentum
 from ffplanner.pinocchio_models import dem_pin_model
 from ffplanner.planner.result import Control, PlanResult, load_plan_json
 from ffplanner.plotting import (
+    BACKWARD_COLOR,
+    FORWARD_COLOR,
+    OKABE_ITO,
     dem_angular_momentum,
     goal_region,
     plan_figure,
-    plan_trajectory,
     plot_path,
     plot_time_series,
     plot_trees,
     save_figures,
-    scenario_from_plan,
 )
+from ffplanner.rollout import plan_view, read_plan
 from ffplanner.scenario import load_scenario
+
+
+def scenario_from_plan(plan):
+    return read_plan(plan).scenario
+
+
+def plan_trajectory(plan):
+    view = plan_view(plan)
+    return view.times, view.states
 
 DT = 0.005
 START_DQ = np.array([0.05, -0.1, 0.2])  # moving start: a non-zero angular momentum
@@ -117,8 +129,12 @@ def test_trees_figure_draws_both_trees_and_the_scene(plan):
     by_gid = {a.get_gid(): a for a in ax.get_children() if a.get_gid()}
     fwd, bwd = by_gid["tree-forward"], by_gid["tree-backward"]
     assert len(fwd.get_offsets()) == 300 and len(bwd.get_offsets()) == 250
-    assert to_rgb(fwd.get_facecolor()[0]) == to_rgb("blue")
-    assert to_rgb(bwd.get_facecolor()[0]) == to_rgb("red")
+    # colour-blind-safe (Okabe-Ito) and visible
+    assert to_rgb(fwd.get_facecolor()[0]) == to_rgb(OKABE_ITO["blue"]) == to_rgb(FORWARD_COLOR)
+    assert to_rgb(bwd.get_facecolor()[0]) == to_rgb(OKABE_ITO["vermillion"])
+    assert to_rgb(BACKWARD_COLOR) == to_rgb(OKABE_ITO["vermillion"])
+    assert min(fwd.get_sizes()) >= 5 and min(bwd.get_sizes()) >= 5
+    assert "paper_task, seed 7" in ax.get_title()
     assert to_rgb(by_gid["obstacle-0"].get_facecolor()) == (0.0, 0.0, 0.0)
     goal = by_gid["goal-region"]
     np.testing.assert_allclose(goal.center, plan["scenario"]["goal"]["end_effector"])
@@ -126,25 +142,34 @@ def test_trees_figure_draws_both_trees_and_the_scene(plan):
     assert ax.get_aspect() == 1.0
 
 
-def test_path_poses_darken_towards_the_goal(plan):
+def test_path_draws_the_arm_darkening_towards_the_goal(plan):
     ax = plot_path(plan, n_poses=10)
+    sc = scenario_from_plan(plan)
+    n1 = sc.model.n_bodies
+    _, X = plan_trajectory(plan)
+    idx = np.unique(np.linspace(0, len(X) - 1, 10).round().astype(int))
+    # the real arm: every SM body's polygon at each of the 10 instants
+    sm = {p.get_gid(): p for p in ax.patches if (p.get_gid() or "").startswith("sm-pose-")}
+    assert len(sm) == 10 * n1
+    grey = []
+    for k, i in enumerate(idx):
+        for b, poly in enumerate(body_polygons(sc.model, sc.dem, X[i, :n1])):
+            patch = sm[f"sm-pose-{k}-{b}"]
+            np.testing.assert_allclose(patch.get_xy()[:len(poly)], poly, atol=1e-12)
+        grey.append(np.mean(to_rgb(sm[f"sm-pose-{k}-0"].get_edgecolor())))
+    assert np.all(np.diff(grey) < 0)  # strictly darker, pose after pose
+    assert grey[0] > 0.6 and grey[-1] == 0.0  # light grey at the start, black at the end
+    # and its DEM, from the CoM origin to the end-effector, at the same instants
     poses = sorted((a for a in ax.get_lines() if (a.get_gid() or "").startswith("dem-pose-")),
                    key=lambda a: int(a.get_gid().rsplit("-", 1)[1]))
     assert len(poses) == 10
-    grey = np.array([np.mean(to_rgb(a.get_color())) for a in poses])
-    assert np.all(np.diff(grey) < 0)  # strictly darker, pose after pose
-    assert grey[0] > 0.6 and grey[-1] == 0.0  # light grey at the start, black at the end
-    # the poses are the DEM from the CoM origin to the end-effector along the path
-    sc = scenario_from_plan(plan)
-    _, X = plan_trajectory(plan)
     first, last = poses[0].get_xydata(), poses[-1].get_xydata()
     np.testing.assert_allclose(first[0], [0.0, 0.0], atol=1e-15)
     np.testing.assert_allclose(first[-1], end_effector(sc.dem, X[0, :3]), atol=1e-12)
     np.testing.assert_allclose(last[-1], end_effector(sc.dem, X[-1, :3]), atol=1e-12)
     trace = next(a for a in ax.get_lines() if a.get_gid() == "ee-trace")
     assert len(trace.get_xdata()) == len(X)
-    sm = [p for p in ax.patches if (p.get_gid() or "").startswith("sm-")]
-    assert len(sm) == 2 * sc.model.n_bodies  # start and end
+    assert "paper_task, seed 7" in ax.get_title()
 
 
 def test_time_series_momentum_is_flat(plan):
@@ -158,6 +183,11 @@ def test_time_series_momentum_is_flat(plan):
     tau_artists = [a for ax in fig.axes for a in ax.patches
                    if (a.get_gid() or "").startswith("tau-")]
     assert len(tau_artists) == 2  # one step plot per actuated joint
+    assert fig._suptitle.get_text().startswith("paper_task, seed 7 (solved): time series")
+    # the rates panel: every DEM rate of the re-simulation
+    _, X = plan_trajectory(plan)
+    for j in range(3):
+        np.testing.assert_array_equal(lines[f"dq-{j}"].get_ydata(), X[:, 3 + j])
 
 
 def test_figures_from_a_plan_file(tmp_path):
@@ -187,3 +217,61 @@ def test_failed_plan_and_joint_goal(tmp_path):
     assert all(f.stat().st_size > 5_000 for f in files)
     ax = plot_path(plan)
     assert len([a for a in ax.get_lines() if (a.get_gid() or "").startswith("dem-pose-")]) == 1
+    assert "seed 7" in ax.get_title() and "failed" in ax.get_title()
+
+
+def _span_y(patch) -> tuple[float, float]:
+    """The y extent [data units] of an axhspan (a Rectangle or a Polygon, by version)."""
+    ys = patch.get_path().transformed(patch.get_patch_transform()).vertices[:, 1]
+    return float(ys.min()), float(ys.max())
+
+
+def _by_gid(fig):
+    out = {}
+    for a in [*fig.axes, *(c for ax in fig.axes for c in ax.child_axes)]:
+        if a.get_gid():
+            out[a.get_gid()] = a
+        for artist in [*a.patches, *a.get_lines()]:
+            if artist.get_gid():
+                out[artist.get_gid()] = artist
+    return out
+
+
+def test_time_series_draws_the_rest_band_and_zooms_on_the_end(plan):
+    assert plan["scenario"]["goal"]["max_rate"] == 0.01  # the paper task: rest-to-rest
+    fig = plot_time_series(plan)
+    art = _by_gid(fig)
+    assert _span_y(art["rate-limit"]) == pytest.approx((-0.01, 0.01))
+    assert "final" in art["rate-limit"].get_label()
+    ins = art["rate-inset"]
+    T = sum(c["steps"] for c in plan["controls"]) * DT
+    assert ins.get_xlim() == pytest.approx((T - 1.0, T))  # the last second
+    assert ins.get_ylim() == pytest.approx((-0.03, 0.03))  # the band at a readable scale
+    band = [p for p in ins.patches if _span_y(p) == pytest.approx((-0.01, 0.01))]
+    assert len(band) == 1
+    _, X = plan_trajectory(plan)
+    t0 = T - 1.0
+    shown = ins.get_lines()[0]
+    assert min(shown.get_xdata()) >= t0 - 1e-12
+    np.testing.assert_array_equal(shown.get_ydata()[-1], X[-1, 3])  # ends at the final rate
+    assert "attitude-band" not in art  # no attitude asked
+
+
+def test_time_series_draws_the_attitude_band_at_the_nearest_turn():
+    plan = _make_plan()
+    _, X = plan_trajectory(plan)
+    final = float(X[-1, 0])
+    target = final + 0.02 - 2 * np.pi  # a turn away: the band is drawn near the motion
+    plan["scenario"]["goal"].update(base_attitude=target, attitude_tolerance=0.05)
+    art = _by_gid(plot_time_series(plan))
+    lo, hi = _span_y(art["attitude-band"])
+    assert (lo, hi) == pytest.approx((final + 0.02 - 0.05, final + 0.02 + 0.05))
+    assert lo < final < hi
+
+
+def test_time_series_of_a_fly_through_goal_has_no_goal_bands():
+    plan = _make_plan()
+    del plan["scenario"]["goal"]["max_rate"]
+    art = _by_gid(plot_time_series(plan))
+    assert not {"rate-limit", "rate-inset", "attitude-band"} & set(art)
+    assert {"dq-0", "dq-1", "dq-2", "base-attitude", "angular-momentum"} <= set(art)

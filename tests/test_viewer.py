@@ -20,11 +20,11 @@ import umsgpack
 
 from ffplanner import viewer
 from ffplanner.errors import InputError
-from ffplanner.viewer import server as vserver
 from ffplanner.integrators import BatchPropagator
 from ffplanner.kinematics import build_sm
 from ffplanner.planner.result import Control, PlanResult
 from ffplanner.scenario import load_scenario
+from ffplanner.viewer import server as vserver
 
 #: (tau_2, tau_3) [N m] and steps of dt = 1 ms: 6 s of motion that swings the arm and
 #: turns the base by ~0.7 rad (well inside the 0.1 N m limits)

@@ -111,8 +111,11 @@ _SCRIPT = """<script>
   const el = document.getElementById("ffplanner-time");
   function fmt(t) { return t.toFixed(2) + " s"; }
   function tick() {
-    let t = 0;
-    try { t = (viewer.animator && viewer.animator.time) || 0; } catch (e) { t = 0; }
+    let t = 0;  // the clip's own time: it follows play, the time slider and seek alike
+    try {
+      const a = viewer.animator;
+      t = a.actions.length ? a.actions[0].time : (a.time || 0);
+    } catch (e) { t = 0; }
     el.dataset.t = String(t);
     el.textContent = t < T ? "t = " + fmt(t) + " / " + fmt(T)
                            : "t = " + fmt(T) + " / " + fmt(T) + " (end: final pose)";
