@@ -258,10 +258,14 @@ def _plot_base(a: Axes, view: PlanView) -> None:
            label=rf"$\theta_1$, change {dth:+.3f} rad ({math.degrees(dth):+.1f}°)")
     goal = view.scenario.goal
     if goal.base_attitude is not None:
+        from .planner.checks import goal_report
+
+        err = goal_report(view.scenario, X[-1]).attitude_error
         c = _wrapped_near(goal.base_attitude, float(X[-1, 0]))
         tol = float(goal.attitude_tolerance)
         a.axhspan(c - tol, c + tol, color=BAND_COLOR, alpha=0.25, lw=0, gid="attitude-band",
-                  label=f"goal {goal.base_attitude:g} ± {tol:g} rad")
+                  label=f"goal {goal.base_attitude:g} ± {tol:g} rad (final error {err:.2g} "
+                  f"{'≤' if err <= tol else '>'} {tol:g})")
     a.set_ylabel("base attitude [rad]")
     a.legend(loc="best", fontsize=7)
 

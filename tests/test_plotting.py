@@ -267,6 +267,7 @@ def test_time_series_draws_the_attitude_band_at_the_nearest_turn():
     lo, hi = _span_y(art["attitude-band"])
     assert (lo, hi) == pytest.approx((final + 0.02 - 0.05, final + 0.02 + 0.05))
     assert lo < final < hi
+    assert art["attitude-band"].get_label().endswith("(final error 0.02 ≤ 0.05)")
 
 
 def test_time_series_of_a_fly_through_goal_has_no_goal_bands():

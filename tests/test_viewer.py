@@ -259,6 +259,15 @@ def test_overlay_titles_the_plan_and_lists_what_the_scene_draws(view):
     goal = re.search(r'<div id="ffplanner-goal">([^<]*)</div>', html).group(1)
     # the paper task asks for rest at the goal: the goal line says so, with units
     assert "within 10 mm of (0.377, 0.114) m" in goal and "rates ≤ 0.01 rad/s" in goal
+    # the goal conditions at the re-simulated end, met or missed, with their values
+    from ffplanner.planner.checks import goal_report
+
+    r = goal_report(view.scenario, view.states[-1])
+    final = re.search(r'<div id="ffplanner-final">([^<]*)</div>', html).group(1)
+    assert final == (f"at the end: goal error {1000 * r.goal_error:.1f} mm "
+                     f"{'✓' if r.position_ok else '✗'}, max rate {r.final_max_rate:.2g} "
+                     f"rad/s {'✓' if r.rate_ok else '✗'}")
+    assert r.goal_error > 0.01 and "✗" in final  # the hand-made motion misses the goal
     items = re.findall(r'<li data-key="([^"]+)" data-colors="([^"]+)">', html)
     keys = [k for k, _ in items]
     assert keys == ["sm", "dem", "tree-forward", "tree-backward", "trace", "ee", "goal",
@@ -280,6 +289,21 @@ def test_overlay_of_a_failed_plan_and_an_attitude_goal():
     assert '<div id="ffplanner-title">paper_task · seed 12 · failed</div>' in html
     assert "base attitude 1.55 ± 0.05 rad" in html
     assert "tree-backward" not in html and 'data-key="tree-forward"' in html
+
+
+def test_overlay_marks_the_goal_conditions_met(view):
+    from ffplanner.kinematics import end_effector
+
+    plan = hand_plan().to_dict()
+    ee = end_effector(view.dem, view.states[-1, :3])
+    plan["scenario"]["goal"] = {"end_effector": [float(v) for v in ee + [0.002, 0.0]],
+                                "tolerance": 0.01, "max_rate": 5.0, "base_attitude":
+                                float(view.states[-1, 0]) + 2 * np.pi - 0.01,
+                                "attitude_tolerance": 0.05}
+    final = re.search(r'<div id="ffplanner-final">([^<]*)</div>',
+                      viewer.scene_html(plan)).group(1)
+    assert final.startswith("at the end: goal error 2.0 mm ✓, max rate ")
+    assert final.endswith("rad/s ✓, base attitude error 0.01 rad ✓")  # compared wrapped
 
 
 def test_camera_looks_straight_down_with_x_to_the_right(view):

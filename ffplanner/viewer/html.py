@@ -20,7 +20,14 @@ import umsgpack
 
 from ..errors import InputError
 from ..rollout import PlanLike, PlanView, plan_view
-from .scene import build_scene, goal_summary, legend_entries, plan_animation, plan_title
+from .scene import (
+    build_scene,
+    final_summary,
+    goal_summary,
+    legend_entries,
+    plan_animation,
+    plan_title,
+)
 
 with warnings.catch_warnings():
     warnings.simplefilter("ignore", DeprecationWarning)
@@ -147,6 +154,7 @@ def overlay_html(view: PlanView) -> str:
         f'<div id="ffplanner-title">{esc(plan_title(view))}</div>',
         f'<div id="ffplanner-info">{esc(info)}</div>',
         f'<div id="ffplanner-goal">{esc(goal_summary(view))}</div>',
+        f'<div id="ffplanner-final">{esc(final_summary(view))}</div>',
         "</div>",
         f'<ul id="ffplanner-legend">{"".join(items)}</ul>',
         f'<div id="ffplanner-time">t = 0.00 s / {view.duration:.2f} s</div>',

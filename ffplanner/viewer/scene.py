@@ -46,7 +46,8 @@ with warnings.catch_warnings():  # meshcat imports its server, which imports a d
 log = logging.getLogger(__name__)
 
 __all__ = ["COLORS", "ROOT", "HOLD_S", "build_scene", "plan_animation", "legend_entries",
-           "plan_title", "goal_summary", "sample_times", "scene_bounds", "body_poses"]
+           "plan_title", "goal_summary", "final_summary", "sample_times", "scene_bounds",
+           "body_poses"]
 
 
 def _hex(name: str) -> int:
@@ -114,6 +115,27 @@ def goal_summary(view: PlanView) -> str:
     if goal.base_attitude is not None:
         parts.append(f"base attitude {goal.base_attitude:g} ± {goal.attitude_tolerance:g} rad")
     return "goal: " + ", ".join(parts)
+
+
+def final_summary(view: PlanView) -> str:
+    """Every goal condition at the re-simulated final state: met (✓) or missed (✗), with
+    the value and its unit (one line)."""
+    from ..planner.checks import goal_report
+
+    r = goal_report(view.scenario, view.states[-1])
+
+    def mark(ok: bool) -> str:
+        return "✓" if ok else "✗"
+
+    if r.position_unit == "m":
+        parts = [f"goal error {1000 * r.goal_error:.1f} mm {mark(r.position_ok)}"]
+    else:
+        parts = [f"goal error {r.goal_error:.3g} rad {mark(r.position_ok)}"]
+    if r.max_rate is not None:
+        parts.append(f"max rate {r.final_max_rate:.2g} rad/s {mark(r.rate_ok)}")
+    if r.attitude_error is not None:
+        parts.append(f"base attitude error {r.attitude_error:.3g} rad {mark(r.attitude_ok)}")
+    return "at the end: " + ", ".join(parts)
 
 
 def legend_entries(view: PlanView) -> list[tuple[str, str, tuple[int, ...]]]:

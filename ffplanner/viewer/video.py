@@ -34,6 +34,7 @@ from .scene import (
     COLORS,
     HOLD_S,
     body_poses,
+    final_summary,
     goal_summary,
     legend_entries,
     plan_title,
@@ -89,8 +90,9 @@ class _FrameRenderer:
         self.fig = Figure(figsize=(w / _DPI, h / _DPI), dpi=_DPI)
         self.canvas = FigureCanvasAgg(self.fig)
         self.fig.suptitle(plan_title(view), fontsize=12, fontweight="bold", y=0.985)
-        self.fig.text(0.5, 0.935, goal_summary(view), ha="center", fontsize=7.5)
-        ax = self.ax = self.fig.add_axes((0.1, 0.2, 0.86, 0.71))
+        self.fig.text(0.5, 0.945, goal_summary(view), ha="center", fontsize=7.5)
+        self.fig.text(0.5, 0.922, final_summary(view), ha="center", fontsize=7.5)
+        ax = self.ax = self.fig.add_axes((0.1, 0.2, 0.86, 0.69))
         self._draw_still(ax)
         self.fig.legend(handles=_legend_handles(view), loc="lower center", ncol=2,
                         fontsize=7, frameon=False, bbox_to_anchor=(0.5, 0.0))
