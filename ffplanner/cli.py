@@ -262,23 +262,14 @@ def _text_file(path: str) -> None:
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from .planner.result import load_plan_json
     from .plotting import save_figures
-    from .viewer import plan_view
+    from .rollout import plan_view
 
     _text_file(args.plan)
-    plan_view(args.plan)  # validates: one-line errors naming the file and the field
-    plan_data = load_plan_json(args.plan)
-    for path in save_figures(plan_data, _out_dir(args.out, "--out")):
+    view = plan_view(args.plan)  # validates (one-line errors) and re-simulates, once
+    for path in save_figures(view, _out_dir(args.out, "--out")):
         print(path)
     return 0
-
-
-def _cmd_view(args: argparse.Namespace) -> int:
-    from .viewer import cli_view
-
-    _text_file(args.plan)
-    return cli_view(args)
 
 
 def _add_check_and_new(sub, scenarios: str) -> None:
@@ -304,8 +295,10 @@ def _add_check_and_new(sub, scenarios: str) -> None:
 def build_parser() -> argparse.ArgumentParser:
     from . import __version__
     from .cli_support import nonneg_int
+    from .export import add_export_command
     from .model import MODEL_NAMES
     from .scenario import BUILTIN_SCENARIOS
+    from .viewer.cli import add_view_command
 
     models = ", ".join(MODEL_NAMES)
     scenarios = ", ".join(BUILTIN_SCENARIOS)
@@ -392,12 +385,8 @@ def build_parser() -> argparse.ArgumentParser:
     pt.add_argument("--out", default=".", help="folder for trees.png, path.png, timeseries.png")
     pt.set_defaults(func=_cmd_plot)
 
-    v = sub.add_parser("view", help="meshcat playback of a plan file in the browser")
-    v.add_argument("plan")
-    v.add_argument("--html", help="write a self-contained HTML file instead of serving")
-    v.add_argument("--port", type=int)
-    v.add_argument("--no-block", action="store_true", help="return after starting the server")
-    v.set_defaults(func=_cmd_view)
+    add_view_command(sub)
+    add_export_command(sub)
 
     from .tasks.command import add_tasks_command
     add_tasks_command(sub)
