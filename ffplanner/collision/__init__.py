@@ -9,6 +9,9 @@ Touching (distance exactly 0) counts as collision everywhere in this package.
 * :mod:`.coal_world` -- the same check through Coal (:class:`CoalWorld`) and through
   Pinocchio's GeometryModel of the SM URDF (:class:`PinocchioCollisionWorld`); imported
   lazily (they load Pinocchio).
+* :mod:`.certificate` -- a proven lower bound on the clearance over the whole continuous
+  motion (:func:`certified_clearance`), with :mod:`.distance` (every checked pair's signed
+  distance, batched) and :mod:`.enclosure` (the DEM's acceleration bound); imported lazily.
 """
 
 from typing import Any
@@ -35,15 +38,21 @@ from ffplanner.collision.sat import (
 )
 from ffplanner.collision.world import SATWorld, body_polygons, min_clearance
 
-_LAZY = ("BROAD_PHASE_MIN_OBSTACLES", "CoalWorld", "PinocchioCollisionWorld", "sm_configurations")
+_LAZY = {
+    **dict.fromkeys(("BROAD_PHASE_MIN_OBSTACLES", "CoalWorld", "PinocchioCollisionWorld",
+                     "sm_configurations"), "coal_world"),
+    **dict.fromkeys(("ClearanceCertificate", "certified_clearance", "certify_clearance",
+                     "interval_clearance_bounds"), "certificate"),
+    **dict.fromkeys(("pair_distances", "pair_labels"), "distance"),
+}
 
 
 def __getattr__(name: str) -> Any:
-    """Lazy access to the Coal / Pinocchio world checkers (PEP 562)."""
+    """Lazy access to the Coal / Pinocchio world checkers and the certificate (PEP 562)."""
     if name in _LAZY:
-        from ffplanner.collision import coal_world
+        import importlib
 
-        return getattr(coal_world, name)
+        return getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -53,16 +62,22 @@ __all__ = [
     "PRISM_HALF_HEIGHT",
     "CoalBody",
     "CoalPolygonSet",
+    "ClearanceCertificate",
     "CoalWorld",
     "PinocchioCollisionWorld",
     "SATWorld",
     "any_collision_grouped",
     "body_polygons",
+    "certified_clearance",
+    "certify_clearance",
     "coal_collide",
     "coal_distance",
     "ensure_ccw",
+    "interval_clearance_bounds",
     "min_clearance",
     "pack_polygons",
+    "pair_distances",
+    "pair_labels",
     "polygon_axes",
     "polygon_to_convex",
     "pose_to_transform",

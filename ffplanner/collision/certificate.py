@@ -39,13 +39,14 @@ Per interval and pair: ``bound = min_m min(d_m, d_{m+1}, (d_m + d_{m+1} - N(Delt
 never above the true distance) keep this valid when a sample collides.  The certificate is the
 minimum over pairs and intervals.
 
-The sample allowance (``angle_error``, ``rate_error``): the bound holds for the true motion if
-its states at the sample times are within these of the samples.  Measured against DOP853 at
-rtol 1e-13, planner-like motions (relative rates <= 2 rad/s, torques within the limits,
-10-20 s) sampled by DOP853 at rtol 1e-10 (``continuous_check``) deviate by < 1e-8 rad, by RK4
-at dt = 5 ms by < 1e-7 rad; the defaults (1e-6 rad, 1e-5 rad/s) keep a factor >= 10.  The
-error of faster motions (rates >> 2 rad/s) can be much larger (sensitivity grows with the
-rates): pass a measured value then (see docs/certificate.md).
+The sample allowance (``angle_error``, ``rate_error``): the bound holds for the true motion
+when its absolute angles / rates at the sample times are within these of the samples.
+Measured against DOP853 at rtol 1e-12 (``benchmarks/bench_certificate.py``): on solved plans
+of the built-in scenarios (7.6-12.2 s, rates up to 2 rad/s) the planner's RK4 at dt = 5 ms
+deviates by <= 1.2e-9 rad (rad/s) and DOP853 at rtol 1e-10 by <= 4e-10; random 20 s motions
+within 2 rad/s, by <= 1.1e-8.  The defaults (1e-6 rad, 1e-5 rad/s) keep a factor >= 90.  The
+error grows fast with the rates and the duration (random 14 s motions reaching 15 rad/s:
+1e-3 rad for RK4): outside the planner's envelope, pass a measured value.
 
 Also: a bound on the joint-limit margin between samples, ``min(q_j - lo_j, hi_j - q_j) >=
 min over the two samples - 2 ebar`` (``q_j = phi_j - phi_{j-1}``, linear between samples).

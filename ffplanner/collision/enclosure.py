@@ -105,12 +105,19 @@ def accel_enclosure(dem: DEMParameters, phi: np.ndarray, w: np.ndarray, Q_abs: n
 
     K = phi.shape[0]
     todo = np.arange(K)
+    with np.errstate(over="ignore", invalid="ignore"):  # violent motions: alpha = inf, not ok
+        return _iterate(alpha_of, K, todo, dt, iterations)
+
+
+def _iterate(alpha_of, K: int, todo: np.ndarray, dt: float,
+             iterations: int) -> tuple[np.ndarray, np.ndarray]:
+    """Fixed point of the enclosure test ``alpha(r) dt <= r``, from ``r = 1.25 alpha(0) dt``."""
     r = 1.25 * alpha_of(np.zeros(K), todo) * abs(dt)
     alpha = np.full(K, np.inf)
     ok = np.zeros(K, dtype=bool)
     for _ in range(iterations):
         a = alpha_of(r, todo)
-        good = a * abs(dt) <= r
+        good = np.isfinite(a) & (a * abs(dt) <= r)
         alpha[todo[good]] = a[good]
         ok[todo[good]] = True
         todo, r = todo[~good], 1.5 * a[~good] * abs(dt)
