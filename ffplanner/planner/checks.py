@@ -5,7 +5,8 @@ Two re-simulations from the start state, forward in time, under piecewise-consta
 * :func:`resimulate` — the planner's own integrator and step (the Model Integration block),
   every step checked for collision, joint limits and the joint-rate bound;
 * :func:`continuous_check` — the real, continuous-time arm: scipy's DOP853 with tight
-  tolerances, sampled on the same time grid for the collision check.
+  tolerances, sampled on the same time grid for the collision check, and the proven
+  continuous-time clearance certificate of that motion.
 """
 
 from __future__ import annotations
@@ -172,8 +173,15 @@ def resimulate(scenario: Scenario, world: SATWorld, controls: list[Control], dt:
 
 
 def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
-                     rtol: float = 1e-10, atol: float = 1e-12) -> dict:
-    """Re-simulate with DOP853 (adaptive, 8th order) under the same piecewise torques."""
+                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True) -> dict:
+    """Re-simulate with DOP853 (adaptive, 8th order) under the same piecewise torques, in
+    ``world`` (the true obstacles), sampled every ``dt``; with ``certify``, also the
+    continuous-time clearance certificate of that motion
+    (:func:`ffplanner.collision.certificate.certify_clearance`: a proven lower bound on the
+    clearance to obstacles and between the checked body pairs, between samples too).
+
+    ``ok`` holds when the motion is collision-free at every sample, meets every goal
+    condition at its end and, with ``certify``, its certified clearance is > 0."""
     from scipy.integrate import solve_ivp
 
     from ..dynamics import DEMDynamics
@@ -212,6 +220,18 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
     }
     if report.attitude_error is not None:
         out["base_attitude_error_rad"] = report.attitude_error
+    if certify and valid:
+        from ..collision.certificate import certify_clearance
+
+        taus = np.repeat(np.array([c.tau for c in controls], dtype=float).reshape(
+            len(controls), -1), [int(c.steps) for c in controls], axis=0)
+        cert = certify_clearance(world, traj, dt, taus)
+        out["certified_clearance_m"] = float(cert.clearance)
+        out["certified_weakest_pair"] = cert.weakest_pair
+        out["certified_weakest_time_s"] = float(cert.weakest_interval * dt)
+        out["ok"] = bool(out["ok"] and cert.clearance > 0)
     if not out["ok"]:
-        out["missed"] = ([] if valid else ["collision"]) + report.missed()
+        out["missed"] = (([] if valid else ["collision"]) + report.missed()
+                         + (["certified clearance <= 0"]
+                            if out.get("certified_clearance_m", 1.0) <= 0 else []))
     return out

@@ -500,8 +500,9 @@ class KinodynamicRRT:
     def verify(self, controls: list[Control]):
         """The plan passes only if its forward re-simulation is valid (every step, in the
         world grown by ``clearance``) and meets every goal condition, and then its
-        independent DOP853 re-simulation does too in the true world (a plan that fails
-        the second is demoted: the search goes on)."""
+        independent DOP853 re-simulation does too in the true world, with a positive
+        continuous-time clearance certificate (a plan that fails the second is demoted:
+        the search goes on)."""
         opts = self.opts
         sim = resimulate(self.scenario, self.world, controls, opts.dt, opts.integrator,
                          opts.max_speed)
@@ -689,5 +690,6 @@ class KinodynamicRRT:
                                       f"{missed}", **common)
         controls, sim = found
         checks = sim.checks(self.true_world)
+        checks["certified_clearance_m"] = sim.continuous["certified_clearance_m"]
         return PlanResult(status="solved", controls=controls, states=sim.states, checks=checks,
                           message="solved", **common)
