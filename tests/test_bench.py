@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import signal
 import sqlite3
 import statistics
@@ -98,7 +99,7 @@ def test_campaign_statistics(serial):
     table = format_table(stats)
     outcome, effort = (block.splitlines() for block in table.split("\n\n")[:2])
     assert len(outcome) == len(effort) == 2 + 1 + len(PLANNER_NAMES)
-    assert "| 89 |" in outcome[2]
+    assert re.search(r"\|\s+89 \|", outcome[2])
     assert "3827" in effort[2] and "1604–16445" in effort[2] and "89–111" in effort[2]
     for lines in (outcome, effort):
         assert all(line.count("|") == lines[0].count("|") for line in lines)

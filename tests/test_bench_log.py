@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import sqlite3
 import subprocess
 import sys
@@ -212,7 +213,7 @@ def test_cli_ompl_log(campaign, tmp_path, capsys):
     assert cli.main(["bench", "--trials", str(TRIALS), "--planner", *PLANNER_NAMES,
                      "--max-nodes", str(BUDGET), "--db", str(db), "--ompl-log", str(log),
                      "-q"]) == 0
-    assert "| birrt |" in capsys.readouterr().out
+    assert re.search(r"^\| birrt\s+\|", capsys.readouterr().out, re.M)
     text = log.read_text()
     assert "planners: birrt rrt\n" in text and f"max_nodes {BUDGET} (ours)" in text
     out_db = tmp_path / "cli.db"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import sqlite3
 
 import numpy as np
@@ -161,7 +162,7 @@ def test_bench_campaign_counts_outcomes(tmp_path, scenario, capsys):
     assert "collided / missed" in lines[0]
     assert all(line.count("|") == lines[0].count("|") for line in lines)
     assert lines[3].split("|")[-2].strip() == "1 / 1"
-    assert lines[2].split("|")[-2].strip() == "—" and "| 89 |" in lines[2]
+    assert lines[2].split("|")[-2].strip() == "—" and re.search(r"\|\s+89 \|", lines[2])
     # the note says why the row has no path figures (no trial solved)
     assert "fixed-base:" in table and "1 missed the goal" in table.replace("\n", " ")
     # the command line: same rows from the file, the table printed

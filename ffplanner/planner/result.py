@@ -88,12 +88,11 @@ class PlanResult:
 def load_plan_json(path: str | Path) -> dict[str, Any]:
     """Read a plan file written by ``ffplanner plan --out`` (checks its format tag)."""
     from ..errors import InputError
+    from ..model import read_text
 
     path = Path(path)
     try:
-        data = json.loads(path.read_text())
-    except OSError as exc:
-        raise InputError(f"cannot read file ({exc.strerror})", source=str(path)) from None
+        data = json.loads(read_text(path))
     except json.JSONDecodeError as exc:
         raise InputError(f"not JSON: {exc.msg} at line {exc.lineno}", source=str(path)) from None
     if not isinstance(data, dict) or data.get("format") != PLAN_FORMAT:
