@@ -149,10 +149,16 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if result.solved:
         c = result.checks
         line += (f"; {len(result.controls)} controls, {result.duration:.1f} s of motion, "
-                 f"goal error {c['goal_error_m'] * 1000:.2f} mm, clearance "
-                 f"{c['min_clearance_m'] * 1000:.1f} mm")
+                 f"goal error {c['goal_error_m'] * 1000:.2f} mm, final rate "
+                 f"{c['final_max_rate']:.4f} rad/s")
+        if "base_attitude_error_rad" in c:
+            line += f", attitude error {c['base_attitude_error_rad']:.4f} rad"
+        line += (f", clearance {c['min_clearance_m'] * 1000:.1f} mm (certified "
+                 f"{c['certified_clearance_m'] * 1000:.2f} mm over the continuous motion)")
         if "continuous" in c:
             line += f", DOP853 check {'passed' if c['continuous']['ok'] else 'FAILED'}"
+    else:
+        line += f": {result.message}"
     print(line)
     if out is not None:
         out.write_text(result.to_json() + "\n")
