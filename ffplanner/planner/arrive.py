@@ -43,7 +43,7 @@ from ..kinematics import end_effector, ik_last_two
 from ..momentum import attitude_along, attitude_gradient
 from ..scenario import Scenario
 from .checks import goal_report, wrap_angle
-from .lsq import least_squares_batched
+from .lsq import levenberg_marquardt_batched
 from .result import Control
 
 __all__ = ["ArrivalSteer", "Arrival"]
@@ -162,10 +162,10 @@ class ArrivalSteer:
         n, n1 = self.n, self.n1
         a0, v0 = x0[1:n1], x0[n1 + 1:] * T
         bend = np.full(n, 4.0 * self.opts.arrive_bump + 1.0)
-        z, r = least_squares_batched(
+        z, r = levenberg_marquardt_batched(
             lambda Z: self._residual(Z, x0[0], a0, v0, w0), np.concatenate([a1_guess, w0]),
-            np.concatenate([self.hi, bend]), self.opts.arrive_iterations,
-            lower=np.concatenate([self.lo, -bend]))
+            np.concatenate([self.lo, -bend]), np.concatenate([self.hi, bend]),
+            self.opts.arrive_iterations, done=lambda r: np.abs(r[:-n]).max() <= 0.05)
         if not np.all(np.isfinite(z)) or np.abs(r[:-n]).max() > 0.25:
             return None
         return z[:n], z[n:]

@@ -38,3 +38,44 @@ def least_squares_batched(residual: Callable[[np.ndarray], np.ndarray], u0: np.n
     sol = least_squares(fun, u0, jac=jac, bounds=(lo, lim), method="trf", x_scale="jac",
                         xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=max_jac * 2)
     return sol.x, sol.fun
+
+
+def levenberg_marquardt_batched(residual: Callable[[np.ndarray], np.ndarray], u0: np.ndarray,
+                                lower: np.ndarray, upper: np.ndarray, max_iter: int,
+                                done: Callable[[np.ndarray], bool] | None = None,
+                                h: float = 1e-7) -> tuple[np.ndarray, np.ndarray]:
+    """A small projected Levenberg-Marquardt for few unknowns and a cheap batched residual.
+
+    ``residual`` maps rows of U (B, P) to rows of r (B, M).  Each iteration evaluates the
+    forward-difference Jacobian in one batched call (P + 1 rows) and takes damped
+    Gauss-Newton steps clipped to ``[lower, upper]``, raising the damping until the cost
+    falls; it stops after ``max_iter`` Jacobians, when ``done(r)`` holds, or when no step
+    lowers the cost.  Returns ``(u, r)``.
+    """
+    P = len(u0)
+    u = np.clip(np.asarray(u0, dtype=float), lower, upper)
+    r = residual(u[None])[0]
+    cost = float(r @ r)
+    lam = 1e-3
+    eye = h * np.eye(P)
+    for _ in range(max_iter):
+        if done is not None and done(r):
+            break
+        step = np.where(u + h > upper, -eye, eye)
+        R = residual(np.vstack([u, u + step]))
+        J = (R[1:] - R[0]).T / np.diag(step)  # (M, P)
+        H, g = J.T @ J, J.T @ r
+        scale = np.diag(H) + 1e-12
+        while lam < 1e8:
+            du = -np.linalg.solve(H + lam * np.diag(scale), g)
+            un = np.clip(u + du, lower, upper)
+            rn = residual(un[None])[0]
+            cn = float(rn @ rn)
+            if cn < cost:
+                u, r, cost = un, rn, cn
+                lam = max(lam / 4.0, 1e-9)
+                break
+            lam *= 5.0
+        else:
+            break
+    return u, r
