@@ -1,0 +1,1 @@
+"""Closed-loop execution of plans under model error (filled in below)."""

@@ -1,0 +1,176 @@
+"""One trial: a controller flying a plan on a perturbed robot, and its trial file.
+
+The real robot is the DEM of the perturbed model (:mod:`.perturbation`), integrated with
+RK4 at the reference's step (1 ms by default) under piecewise-constant torques: at each
+controller tick the controller reads the true state (perfect sensing) and returns its
+correction; the command ``u_ff + correction + noise`` is saturated at the torque limits
+and held over the tick (split where the plan's feed-forward changes inside a tick).
+
+A trial **succeeds** when the motion is collision-free (obstacles, self-collision, joint
+limits) at every simulation step up to the judgement time and every goal condition holds
+then (:func:`ffplanner.planner.checks.goal_report`): the end-effector within the
+tolerance, and for goals at rest every DEM rate within ``max_rate`` (and the base attitude
+if asked).  Goals at rest are judged at the end of the settle window, fly-through goals
+(no ``max_rate``) on the position only when the plan ends.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..collision.world import SATWorld, min_clearance
+from ..integrators import BatchPropagator
+from ..kinematics import end_effector
+from ..planner.checks import GoalReport, goal_report
+from ..planner.result import Control, PlanResult
+from ..scenario import Scenario
+from .controllers import Controller, make_controller
+from .perturbation import Perturbation, true_scenario
+from .reference import DEFAULT_PERIOD, Reference, make_reference
+
+__all__ = ["Trial", "simulate_trial", "execute", "trial_outcome"]
+
+log = logging.getLogger(__name__)
+
+#: a torque this close to its limit counts as saturated [N m]
+SATURATION_TOL = 1e-12
+
+
+@dataclass
+class Trial:
+    """The outcome of one trial (the real robot's frame: origin at its true CoM)."""
+
+    controller: dict[str, Any]
+    perturbation: Perturbation
+    scenario: Scenario  # the real robot's scenario (perturbed model, shifted world)
+    offset: np.ndarray  # m: world point p of the plan is at p + offset here
+    dt: float
+    trajectory: np.ndarray  # (J + 1, 2(n+1)) true state at every simulation step
+    controls: list[Control]  # the torques actually applied
+    judged_step: int  # the step whose state the goal is judged on
+    report: GoalReport
+    collision_free: bool
+    first_collision_s: float | None
+    min_clearance: float  # m, 0 if it collided
+    peak_torque_share: float  # largest |applied torque| / limit
+    saturated_share: float  # share of the applied controls with a joint at its limit
+    settle: float
+
+    @property
+    def success(self) -> bool:
+        return self.collision_free and self.report.met
+
+    @property
+    def final_error(self) -> float:
+        """Goal error at the judgement time [m] (end-effector goals) or [rad]."""
+        return self.report.goal_error
+
+    def end_effector_world(self, stride: int = 1) -> np.ndarray:
+        """End-effector path (K, 2) [m] in the plan's (world) frame, every ``stride`` steps."""
+        n1 = self.scenario.model.n_bodies
+        return end_effector(self.scenario.dem, self.trajectory[::stride, :n1]) - self.offset
+
+    def to_plan(self, source: str = "") -> dict[str, Any]:
+        """The trial as an ``ffplanner.plan/1`` dict: the real robot's scenario, the true
+        start, the applied torques; ``status`` solved iff the trial succeeded."""
+        ends = np.cumsum([c.steps for c in self.controls])
+        checks = {**self.report.checks(), "reached_goal": self.report.met,
+                  "collision_free": self.collision_free,
+                  "min_clearance_m": self.min_clearance, "resimulated": True,
+                  "judged_at_s": self.judged_step * self.dt}
+        result = PlanResult(
+            status="solved" if self.success else "failed", scenario=self.scenario.to_dict(),
+            integrator="rk4", dt=self.dt, start_state=self.trajectory[0],
+            controls=self.controls, states=self.trajectory[ends], checks=checks,
+            message="" if self.success else "; ".join(self._missed()))
+        d = result.to_dict(include_trees=False)
+        d["tracking"] = {
+            "plan": source, "controller": self.controller,
+            "perturbation": self.perturbation.to_dict(),
+            "world_offset_m": [float(v) for v in self.offset], "settle_s": self.settle,
+            "success": self.success, "peak_torque_share": self.peak_torque_share,
+            "saturated_share": self.saturated_share,
+            "first_collision_s": self.first_collision_s,
+        }
+        return d
+
+    def _missed(self) -> list[str]:
+        out = [] if self.collision_free else [f"collision at {self.first_collision_s:.3f} s"]
+        return out + self.report.missed()
+
+
+def trial_outcome(scenario: Scenario, trajectory: np.ndarray, judged_step: int, dt: float
+                  ) -> tuple[GoalReport, bool, float | None, float]:
+    """Goal report at ``judged_step``, collision-freedom and clearance [m] up to it, with
+    every simulation step checked (obstacles, self-collision, joint limits)."""
+    n1 = scenario.model.n_bodies
+    world = SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons)
+    Q = trajectory[: judged_step + 1, :n1]
+    ok = world.valid(Q)
+    bad = np.flatnonzero(~ok)
+    first = float(bad[0] * dt) if bad.size else None
+    clearance = min_clearance(world, Q) if not bad.size else 0.0
+    return goal_report(scenario, trajectory[judged_step]), not bad.size, first, clearance
+
+
+def simulate_trial(controller: Controller, perturbation: Perturbation | None = None) -> Trial:
+    """Fly ``controller``'s reference on the robot of ``perturbation`` (None: nominal)."""
+    ref: Reference = controller.reference
+    nominal = ref.scenario
+    n1 = nominal.model.n_bodies
+    p = Perturbation.none(n1) if perturbation is None else perturbation
+    sc, offset = true_scenario(nominal, ref.x[0], p)
+    prop = BatchPropagator(sc.dem, dt=ref.dt, method="rk4")
+    limits = sc.model.torque_limits
+    noise_rng = np.random.default_rng(p.noise_seed)
+    traj = np.empty((ref.steps + 1, 2 * n1))
+    x = sc.start_state
+    traj[0] = x
+    controls: list[Control] = []
+    tick = -1
+    delta = noise = 0.0
+    saturated = 0
+    for a, b, k in ref.segments:
+        if k != tick:
+            tick = k
+            delta = controller.correction(k, x)
+            if p.torque_noise > 0:
+                noise = p.torque_noise * noise_rng.standard_normal(n1 - 1)
+        u = np.clip(ref.u[a] + delta + noise, -limits, limits)
+        saturated += bool(np.any(np.abs(u) >= limits - SATURATION_TOL))
+        seg = prop.propagate(x, u[None], b - a)[0]
+        traj[a + 1: b + 1] = seg
+        x = seg[-1]
+        controls.append(Control(tau=u, steps=b - a))
+    judged = ref.steps if ref.at_rest else ref.plan_steps
+    report, free, first, clearance = trial_outcome(sc, traj, judged, ref.dt)
+    peak = max(float(np.max(np.abs(c.tau) / limits)) for c in controls)
+    return Trial(controller=controller.describe(), perturbation=p, scenario=sc, offset=offset,
+                 dt=ref.dt, trajectory=traj, controls=controls, judged_step=judged,
+                 report=report, collision_free=free, first_collision_s=first,
+                 min_clearance=clearance, peak_torque_share=peak,
+                 saturated_share=saturated / len(controls), settle=ref.settle)
+
+
+def execute(plan: Mapping[str, Any] | PlanResult | str | Path,
+            perturbation: Perturbation | None = None,
+            controller: str | Controller = "open-loop", *, settle: float | None = None,
+            period: float = DEFAULT_PERIOD, dt: float | None = None,
+            **controller_options: Any) -> Trial:
+    """Execute ``plan`` with ``controller`` on the robot of ``perturbation``.
+
+    ``plan`` is a plan file, a :class:`PlanResult` or a plan dict (solved); ``controller``
+    a name (``open-loop``, ``pd``, ``ddp``, built with ``controller_options``) or a
+    :class:`Controller` already built for this plan (then ``settle``, ``period`` and ``dt``
+    are its reference's).  ``perturbation`` None runs the nominal robot.
+    """
+    if isinstance(controller, Controller):
+        return simulate_trial(controller, perturbation)
+    ref = make_reference(plan, settle=settle, period=period, dt=dt)
+    return simulate_trial(make_controller(controller, ref, **controller_options), perturbation)
