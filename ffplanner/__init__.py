@@ -6,8 +6,12 @@ Model / data separation as in Pinocchio, swappable planning parts as in OMPL:
 * :mod:`ffplanner.kinematics` — DEM forward kinematics, Build SM, inverse kinematics;
 * :mod:`ffplanner.dynamics`, :mod:`ffplanner.integrators` — DEM dynamics and propagation;
 * :mod:`ffplanner.urdf`, :mod:`ffplanner.pinocchio_models` — URDFs and Pinocchio models;
-* :mod:`ffplanner.collision` — the paper's SAT and Coal, cross-checked.
+* :mod:`ffplanner.collision` — the paper's SAT and Coal, cross-checked;
+* :mod:`ffplanner.tracking` — plans executed by controllers on perturbed robots
+  (:func:`execute`, imported lazily).
 """
+
+from typing import Any
 
 from .dem import DEMParameters, compute_dem
 from .errors import InputError
@@ -15,4 +19,14 @@ from .model import ArmModel, Body, load_model
 
 __version__ = "0.1.0"
 
-__all__ = ["ArmModel", "Body", "DEMParameters", "InputError", "compute_dem", "load_model"]
+__all__ = ["ArmModel", "Body", "DEMParameters", "InputError", "compute_dem", "execute",
+           "load_model"]
+
+
+def __getattr__(name: str) -> Any:
+    """``ffplanner.execute`` without importing the tracking package up front (PEP 562)."""
+    if name == "execute":
+        from .tracking.simulate import execute
+
+        return execute
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

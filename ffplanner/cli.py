@@ -309,6 +309,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--port", type=int)
     v.add_argument("--no-block", action="store_true", help="return after starting the server")
     v.set_defaults(func=_cmd_view)
+
+    from .tracking.cli import add_track_command
+    add_track_command(sub)
     return p
 
 

@@ -103,7 +103,7 @@ def run_trials(reference: Reference, controllers: Sequence[str], trials: int,
             if progress is not None:
                 progress(name, i, trial)
         results[name] = rows
-        log.info("%s: %d/%d trials succeeded", name, sum(r.success for r in rows), trials)
+        log.debug("%s: %d/%d trials succeeded", name, sum(r.success for r in rows), trials)
     return results
 
 
