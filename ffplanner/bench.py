@@ -26,6 +26,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any, TextIO
 
+from .bench_table import format_table
 from .errors import InputError
 from .planner import PlannerOptions, plan
 from .scenario import Scenario, load_scenario
@@ -65,7 +66,11 @@ PAPER: dict[str, Any] = {
 }
 
 _COLUMNS = ("scenario", "planner", "seed", "status", "nodes", "iterations", "restarts",
-            "time_s", "controls", "motion_s", "goal_error_m", "options")
+            "time_s", "controls", "motion_s", "goal_error_m", "options", "cpu_s",
+            "final_max_rate", "attitude_error_rad", "certified_clearance_m")
+#: columns added after the first results databases (added to an older file on opening)
+_LATER_COLUMNS = {"cpu_s": "REAL", "final_max_rate": "REAL", "attitude_error_rad": "REAL",
+                  "certified_clearance_m": "REAL"}
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS trials (
@@ -80,14 +85,20 @@ CREATE TABLE IF NOT EXISTS trials (
     controls INT,
     motion_s REAL,
     goal_error_m REAL,
+    cpu_s REAL,
+    final_max_rate REAL,
+    attitude_error_rad REAL,
+    certified_clearance_m REAL,
     options TEXT,
     PRIMARY KEY (scenario, planner, seed)
 )
 """
 
 
-def planner_options(name: str, max_nodes: int, time_budget: float = 10.0) -> dict[str, Any]:
-    """The options of a registered planner with the node budget ``max_nodes``.
+def planner_options(name: str, max_nodes: int, time_budget: float = 10.0,
+                    time_limit: float | None = None) -> dict[str, Any]:
+    """The options of a registered planner with the node budget ``max_nodes`` and, for
+    ours, the wall-clock cap ``time_limit`` [s] (None: none).
 
     OMPL planners (``ompl-*`` and ``fixed-base``) get the time budget ``time_budget`` [s]
     instead; ours ignore it.
@@ -97,7 +108,8 @@ def planner_options(name: str, max_nodes: int, time_budget: float = 10.0) -> dic
                          field="--planner")
     if "ompl" in PLANNERS[name] or "fixed_base" in PLANNERS[name]:
         return {**PLANNERS[name], "time_budget": time_budget}
-    return {**PLANNERS[name], "max_nodes": max_nodes}
+    capped = {} if time_limit is None else {"time_limit": float(time_limit)}
+    return {**PLANNERS[name], "max_nodes": max_nodes, **capped}
 
 
 def _run_ompl_trial(scenario: Scenario, options: dict[str, Any], seed: int):
@@ -145,13 +157,16 @@ def _check_int(value: Any, flag: str) -> int:
 def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: int
                ) -> dict[str, Any]:
     """One trial (runs in a worker process when ``workers > 1``, on a Dask worker with ``dask``)."""
+    cpu0 = time.process_time()
     if "ompl" in options:
         result = _run_ompl_trial(scenario, options, seed)
     elif "fixed_base" in options:
         result = _run_fixed_base_trial(scenario, options, seed)
     else:
         result = plan(scenario, seed=seed, options=options)
+    cpu = time.process_time() - cpu0
     solved = result.solved
+    checks = result.checks if solved else {}
     # a fixed-base motion that misses the goal has a goal error too (how far it misses);
     # a geometric path has no controls, hence no motion time
     with_error = solved or result.status == "missed"
@@ -171,7 +186,15 @@ def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: 
                          if with_error and result.checks.get("goal_error_m") is not None
                          else None),
         "options": json.dumps(options, sort_keys=True),
+        "cpu_s": float(cpu),
+        "final_max_rate": _maybe_float(checks.get("final_max_rate")),
+        "attitude_error_rad": _maybe_float(checks.get("base_attitude_error_rad")),
+        "certified_clearance_m": _maybe_float(checks.get("certified_clearance_m")),
     }
+
+
+def _maybe_float(value: Any) -> float | None:
+    return None if value is None else float(value)
 
 
 def _dask_client(address: str, timeout: float = 5.0):
@@ -223,6 +246,10 @@ class _Store:
         self.conn = sqlite3.connect(":memory:" if path is None else str(path))
         try:
             self.conn.execute(_SCHEMA)
+            have = {row[1] for row in self.conn.execute("PRAGMA table_info(trials)")}
+            for name, kind in _LATER_COLUMNS.items():
+                if have and name not in have:
+                    self.conn.execute(f"ALTER TABLE trials ADD COLUMN {name} {kind}")
             self.conn.execute(f"SELECT {', '.join(_COLUMNS)} FROM trials LIMIT 1").fetchall()
             self.conn.commit()
         except sqlite3.DatabaseError as exc:
@@ -284,11 +311,13 @@ class _Progress:
 def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str], trials: int,
                  db_path: str | Path | None = None, workers: int = 1, max_nodes: int = 25000,
                  seed0: int = 0, progress: bool = True, time_budget: float = 10.0,
-                 dask: str | None = None) -> list[dict[str, Any]]:
+                 dask: str | None = None, time_limit: float | None = None
+                 ) -> list[dict[str, Any]]:
     """Run (or resume) a campaign; return every trial of it, stored ones included.
 
     ``time_budget`` [s] is the budget of each OMPL trial (``ompl-*`` and ``fixed-base``);
-    ours use ``max_nodes``.  Trials are ordered by planner (in the order given) then seed.
+    ours use ``max_nodes`` and, when given, the wall-clock cap ``time_limit`` [s].
+    Trials are ordered by planner (in the order given) then seed.
     ``dask`` is the address of a running Dask scheduler to run the trials on (exclusive with
     ``workers > 1``); the results are the same as a local run's.  Bad input, an unreachable
     scheduler included, raises :class:`InputError` before anything is written.
@@ -301,8 +330,13 @@ def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str]
     if (isinstance(time_budget, bool) or not isinstance(time_budget, (int, float))
             or not math.isfinite(time_budget) or time_budget <= 0):
         raise InputError(f"must be finite and > 0 (got {time_budget!r})", field="--time-budget")
+    if time_limit is not None and (isinstance(time_limit, bool)
+                                   or not isinstance(time_limit, (int, float))
+                                   or not math.isfinite(time_limit) or time_limit <= 0):
+        raise InputError(f"must be finite and > 0 (got {time_limit!r})", field="--time-limit")
     planners = list(dict.fromkeys(planners)) or ["birrt"]
-    options = {name: planner_options(name, max_nodes, float(time_budget)) for name in planners}
+    options = {name: planner_options(name, max_nodes, float(time_budget), time_limit)
+               for name in planners}
     db = check_db_path(db_path)
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
@@ -450,62 +484,25 @@ def campaign_stats(trials: Iterable[dict[str, Any]], within: Sequence[float] = (
             "solved_within": counts,
             "collided": sum(r["status"] == "collided" for r in rows),
             "missed": sum(r["status"] == "missed" for r in rows),
+            "cpu_s_median": _median([r["cpu_s"] for r in rows if r.get("cpu_s") is not None]),
+            **_arrival_stats(solved),
         }
     return out
 
 
-def _fmt(value: Any, digits: int = 0) -> str:
-    if value is None:
-        return "—"
-    if isinstance(value, float):
-        return f"{value:.{digits}f}"
-    return str(value)
+def _arrival_stats(solved: list[dict[str, Any]]) -> dict[str, Any]:
+    """How the solved plans end: final rate, goal and attitude error, certified clearance."""
+    def col(name: str) -> list[float]:
+        return [r[name] for r in solved if r.get(name) is not None]
 
-
-def _range(lo: Any, hi: Any) -> str:
-    return "—" if lo is None else f"{lo}–{hi}"
-
-
-def _outcomes(s: dict[str, Any]) -> str:
-    """``collided / missed`` of a stats row, ``—`` when it has none of either."""
-    collided, missed = s.get("collided") or 0, s.get("missed") or 0
-    return "—" if not (collided or missed) else f"{collided} / {missed}"
-
-
-def _budget(s: dict[str, Any]) -> str:
-    if s.get("max_nodes") is not None:
-        return f"{s['max_nodes']} nodes"
-    if s.get("time_budget") is not None:
-        return f"{s['time_budget']:g} s"
-    return "—"
-
-
-def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -> str:
-    """A Markdown table of :func:`campaign_stats`, the paper's own row first.
-
-    When the stats count successes within time budgets, a column gives each."""
-    budgets = list(next(iter(stats.values()), {}).get("solved_within") or {})
-    within = [f"solved ≤ {b} s" for b in budgets]
-    cols = (["planner", "budget", "trials", "solved", "success"] + within
-            + ["collided / missed", "nodes mean", "nodes median", "nodes min–max",
-               "path nodes median", "path nodes min–max", "motion s median", "time s median",
-               "time s p90"])
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    rows = ([PAPER] if include_paper else []) + list(stats.values())
-    for s in rows:
-        extra = []
-        for b in budgets:
-            n = (s.get("solved_within") or {}).get(b)
-            extra.append("—" if n is None else f"{n} ({100 * n / s['trials']:.0f} %)")
-        lines.append("| " + " | ".join([
-            str(s["planner"]), _budget(s), str(s["trials"]), str(s["solved"]),
-            f"{100 * s['success_rate']:.0f} %"] + extra + [
-            _outcomes(s), _fmt(s["nodes_mean"]),
-            _fmt(s["nodes_median"]), _range(s["nodes_min"], s["nodes_max"]),
-            _fmt(s["path_nodes_median"]), _range(s["path_nodes_min"], s["path_nodes_max"]),
-            _fmt(s["motion_s_median"], 1), _fmt(s["time_s_median"], 2),
-            _fmt(s["time_s_p90"], 2)]) + " |")
-    return "\n".join(lines)
+    rate, err, att, cert = (col(c) for c in ("final_max_rate", "goal_error_m",
+                                              "attitude_error_rad", "certified_clearance_m"))
+    return {
+        "final_max_rate_median": _median(rate), "final_max_rate_max": max(rate, default=None),
+        "goal_error_m_median": _median(err), "attitude_error_rad_median": _median(att),
+        "certified_clearance_m_median": _median(cert),
+        "certified_clearance_m_min": min(cert, default=None),
+    }
 
 
 def stats_document(scenario: str, stats: dict[str, dict[str, Any]],

@@ -16,6 +16,7 @@ import numpy as np
 from .dem import DEMParameters, compute_dem
 from .errors import InputError
 from .model import (
+    MODEL_NAMES,
     ArmModel,
     builtin_model_path,
     check_convex_ccw,
@@ -23,11 +24,12 @@ from .model import (
     load_model,
     model_from_dict,
     models_dir,
+    not_found_error,
     read_yaml,
 )
 
 __all__ = ["Goal", "Obstacle", "Scenario", "load_scenario", "scenario_from_dict",
-           "builtin_scenario_path", "BUILTIN_SCENARIOS"]
+           "builtin_scenario_path", "box_polygon", "BUILTIN_SCENARIOS"]
 
 BUILTIN_SCENARIOS = ("paper_task", "paper_task_attitude", "two_obstacles", "narrow_passage")
 
@@ -99,6 +101,9 @@ class Scenario:
     source: str = "<memory>"
     model_ref: str = ""
     start_dq: np.ndarray | None = None
+    #: the file's ``task:`` block: metadata of a generated task (``ffplanner tasks``: seed,
+    #: witness file, whether the straight joint-space path is blocked ...); not used in planning
+    task: dict[str, Any] = field(default_factory=dict)
 
     @property
     def start_state(self) -> np.ndarray:
@@ -114,7 +119,7 @@ class Scenario:
         start: dict[str, Any] = {"q": [float(v) for v in self.start_q]}
         if self.start_dq is not None:
             start["dq"] = [float(v) for v in self.start_dq]
-        return {
+        out = {
             "name": self.name,
             "source": self.source,
             "model": self.model.to_dict(),
@@ -124,6 +129,9 @@ class Scenario:
                            "label": o.label} for o in self.obstacles],
             "planner": dict(self.planner),
         }
+        if self.task:
+            out["task"] = dict(self.task)
+        return out
 
 
 _num = finite_number
@@ -134,6 +142,15 @@ def _vec(value: Any, n: int | None, src: str, fld: str) -> np.ndarray:
         want = f"{n} numbers" if n is not None else "a list of numbers"
         raise InputError(f"must be {want} (got {value!r})", source=src, field=fld)
     return np.array([_num(v, src, fld) for v in value], dtype=float)
+
+
+def box_polygon(center: np.ndarray, size: np.ndarray, angle: float = 0.0) -> np.ndarray:
+    """The counter-clockwise corners (4, 2) [m] of a box obstacle: ``center`` [m, inertial
+    frame], side lengths ``size`` [m] along its own axes, turned by ``angle`` [rad]."""
+    hx, hy = np.asarray(size, dtype=float) / 2
+    local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+    rot = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+    return local @ rot.T + np.asarray(center, dtype=float)
 
 
 def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
@@ -165,10 +182,7 @@ def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
         if np.any(s <= 0):
             raise InputError(f"sizes must be > 0 (got {s.tolist()}): a box needs an area",
                              source=src, field=f"{fld}: size")
-        hx, hy = s / 2
-        local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
-        rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
-        poly = local @ rot.T + c
+        poly = box_polygon(c, s, a)
         return Obstacle(polygon=poly, label=label or f"obstacle {i} (box)", spec=dict(spec))
     if kind == "polygon":
         fld = f"{where} (polygon)"
@@ -227,7 +241,8 @@ def _goal(g: Any, n1: int, src: str) -> Goal:
     return Goal(q=qg, q_tolerance=qtol, **extras)
 
 
-_KEYS = {"name", "description", "model", "start", "goal", "obstacles", "planner", "source"}
+_KEYS = {"name", "description", "model", "start", "goal", "obstacles", "planner", "source",
+         "task"}
 
 
 def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | None = None
@@ -251,7 +266,8 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
         builtin = builtin_model_path(mref)
         path = builtin if builtin is not None else (base_dir or Path(".")) / mref
         if builtin is None and not path.exists():
-            raise InputError(f"model file {str(path)!r} not found", source=src, field="model")
+            raise InputError(f"model file {str(path)!r} not found (built-in models: "
+                             f"{', '.join(MODEL_NAMES)})", source=src, field="model")
         model = load_model(path)
     else:
         raise InputError("must be a model file path, a built-in name or a mapping",
@@ -283,9 +299,22 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
     name = data.get("name", Path(src).stem)
     if not isinstance(name, str):
         raise InputError("must be a string", source=src, field="name")
+    task = data.get("task", {}) or {}
+    if not isinstance(task, dict) or not all(isinstance(k, str) for k in task):
+        raise InputError("must be a mapping (metadata of a generated task)", source=src,
+                         field="task")
     return Scenario(name=name, model=model, dem=dem, start_q=q0, start_dq=dq0, goal=goal,
                     obstacles=obstacles, planner=dict(planner), source=src,
-                    model_ref=model_ref)
+                    model_ref=model_ref, task=dict(task))
+
+
+def fly_through(scenario: Scenario) -> Scenario:
+    """The same task with the goal's ``max_rate`` dropped (any speed inside the goal
+    region), named ``<name>-fly``; the base attitude condition, if any, is kept."""
+    import dataclasses
+
+    return dataclasses.replace(scenario, name=f"{scenario.name}-fly",
+                               goal=dataclasses.replace(scenario.goal, max_rate=None))
 
 
 def load_scenario(path: str | Path | None = None) -> Scenario:
@@ -294,5 +323,7 @@ def load_scenario(path: str | Path | None = None) -> Scenario:
         path = builtin_scenario_path("paper_task")
     elif isinstance(path, str) and path in BUILTIN_SCENARIOS:
         path = builtin_scenario_path(path)
+    elif not Path(path).exists():
+        raise not_found_error(str(path), BUILTIN_SCENARIOS, "scenario")
     path = Path(path)
     return scenario_from_dict(read_yaml(path), source=str(path), base_dir=path.parent)

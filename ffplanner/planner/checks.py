@@ -5,7 +5,8 @@ Two re-simulations from the start state, forward in time, under piecewise-consta
 * :func:`resimulate` — the planner's own integrator and step (the Model Integration block),
   every step checked for collision, joint limits and the joint-rate bound;
 * :func:`continuous_check` — the real, continuous-time arm: scipy's DOP853 with tight
-  tolerances, sampled on the same time grid for the collision check.
+  tolerances, sampled on the same time grid for the collision check, and the proven
+  continuous-time clearance certificate of that motion.
 """
 
 from __future__ import annotations
@@ -96,11 +97,12 @@ def goal_report(scenario: Scenario, state: np.ndarray) -> GoalReport:
     g = scenario.goal
     n1 = scenario.model.n_bodies
     state = np.asarray(state, dtype=float)
+    rates = state[n1:2 * n1] if len(state) >= 2 * n1 else np.zeros(1)  # a pose: at rest
     att = (None if g.base_attitude is None
            else float(abs(wrap_angle(state[0] - g.base_attitude))))
     return GoalReport(goal_error=goal_error(scenario, state),
                       position_tolerance=g.position_tolerance,
-                      final_max_rate=float(np.abs(state[n1:2 * n1]).max()),
+                      final_max_rate=float(np.abs(rates).max()),
                       max_rate=g.max_rate, attitude_error=att,
                       attitude_tolerance=g.attitude_tolerance,
                       position_unit="m" if g.end_effector is not None else "rad")
@@ -122,16 +124,24 @@ class Resimulation:
     goal_error: float
     reached: bool
 
+    report: GoalReport | None = None  # every goal condition at the final state
+    continuous: dict | None = None  # the DOP853 re-simulation's checks, when run
+
     def checks(self, world: SATWorld, clearance_stride: int = 1) -> dict:
         n1 = world.model.n_bodies
         Q = self.trajectory[::clearance_stride, :n1]
-        return {
+        out = {
             "goal_error_m": self.goal_error,
             "min_clearance_m": min_clearance(world, Q) if self.valid else 0.0,
             "collision_free": self.valid,
             "reached_goal": self.reached,
             "resimulated": True,
         }
+        if self.report is not None:
+            out.update(self.report.checks())
+        if self.continuous is not None:
+            out["continuous"] = self.continuous
+        return out
 
 
 def _step_ok(world: SATWorld, traj: np.ndarray, max_speed: float) -> np.ndarray:
@@ -156,15 +166,22 @@ def resimulate(scenario: Scenario, world: SATWorld, controls: list[Control], dt:
     trajectory = np.concatenate(pieces, axis=0)
     ok = _step_ok(world, trajectory, max_speed)
     bad = np.flatnonzero(~ok)
-    err = goal_error(scenario, trajectory[-1])
+    report = goal_report(scenario, trajectory[-1])
     return Resimulation(states=states, trajectory=trajectory, valid=bad.size == 0,
-                        first_invalid_step=int(bad[0]) if bad.size else -1, goal_error=err,
-                        reached=in_goal(scenario, trajectory[-1]))
+                        first_invalid_step=int(bad[0]) if bad.size else -1,
+                        goal_error=report.goal_error, reached=report.met, report=report)
 
 
 def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
-                     rtol: float = 1e-10, atol: float = 1e-12) -> dict:
-    """Re-simulate with DOP853 (adaptive, 8th order) under the same piecewise torques."""
+                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True) -> dict:
+    """Re-simulate with DOP853 (adaptive, 8th order) under the same piecewise torques, in
+    ``world`` (the true obstacles), sampled every ``dt``; with ``certify``, also the
+    continuous-time clearance certificate of that motion
+    (:func:`ffplanner.collision.certificate.certify_clearance`: a proven lower bound on the
+    clearance to obstacles and between the checked body pairs, between samples too).
+
+    ``ok`` holds when the motion is collision-free at every sample, meets every goal
+    condition at its end and, with ``certify``, its certified clearance is > 0."""
     from scipy.integrate import solve_ivp
 
     from ..dynamics import DEMDynamics
@@ -189,14 +206,32 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         x = sol.y[:, -1]
     traj = np.concatenate(samples, axis=0)
     valid = bool(np.all(world.valid(traj[:, :n1])))
-    err = goal_error(scenario, traj[-1])
-    return {
+    report = goal_report(scenario, traj[-1])
+    out = {
         "method": "DOP853",
         "rtol": rtol,
         "atol": atol,
-        "goal_error_m": err,
-        "reached_goal": in_goal(scenario, traj[-1]),
+        "goal_error_m": report.goal_error,
+        "final_max_rate": report.final_max_rate,
+        "reached_goal": report.met,
         "collision_free": valid,
         "min_clearance_m": min_clearance(world, traj[:, :n1]) if valid else 0.0,
-        "ok": bool(valid and in_goal(scenario, traj[-1])),
+        "ok": bool(valid and report.met),
     }
+    if report.attitude_error is not None:
+        out["base_attitude_error_rad"] = report.attitude_error
+    if certify and valid:
+        from ..collision.certificate import certify_clearance
+
+        taus = np.repeat(np.array([c.tau for c in controls], dtype=float).reshape(
+            len(controls), -1), [int(c.steps) for c in controls], axis=0)
+        cert = certify_clearance(world, traj, dt, taus)
+        out["certified_clearance_m"] = float(cert.clearance)
+        out["certified_weakest_pair"] = cert.weakest_pair
+        out["certified_weakest_time_s"] = float(cert.weakest_interval * dt)
+        out["ok"] = bool(out["ok"] and cert.clearance > 0)
+    if not out["ok"]:
+        out["missed"] = (([] if valid else ["collision"]) + report.missed()
+                         + (["certified clearance <= 0"]
+                            if out.get("certified_clearance_m", 1.0) <= 0 else []))
+    return out
