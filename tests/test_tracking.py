@@ -24,7 +24,7 @@ from ffplanner.dynamics import DEMDynamics, passive_inverse_dynamics
 from ffplanner.errors import InputError
 from ffplanner.kinematics import end_effector, sm_body_frames
 from ffplanner.planner.checks import goal_report
-from ffplanner.plotting import plan_trajectory, scenario_from_plan
+from ffplanner.rollout import plan_view, read_plan
 from ffplanner.scenario import Goal, load_scenario
 from ffplanner.tracking.controllers import ComputedTorquePD, make_controller, passive_torques
 from ffplanner.tracking.ddp import end_effector_jacobian
@@ -34,6 +34,16 @@ from ffplanner.tracking.simulate import simulate_trial, trial_outcome
 from ffplanner.tracking.trials import run_trials, summarize, trial_perturbation
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def plan_trajectory(plan):
+    """Times [s] and every state of a plan's own re-simulation (its integrator and step)."""
+    view = plan_view(plan)
+    return view.times, view.states
+
+
+def scenario_from_plan(plan):
+    return read_plan(plan).scenario
 CONTROLLERS = ("open-loop", "pd", "ddp")
 
 

@@ -16,20 +16,17 @@ their rates [rad/s]; torques are the actuated joints' [N m]; times in seconds.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from ..dynamics import mass_matrix, passive_inverse_dynamics
 from ..errors import InputError
-from ..integrators import BatchPropagator
-from ..planner.result import Control, PlanResult, load_plan_json
+from ..planner.result import Control, PlanResult
+from ..rollout import PlanFile, PlanLike, read_plan, rollout
 from ..scenario import Scenario
 
-__all__ = ["Reference", "make_reference", "plan_dict", "HarmonicPath", "min_jerk",
+__all__ = ["Reference", "make_reference", "HarmonicPath", "min_jerk",
            "rest_to_rest_plan", "DEFAULT_PERIOD", "DEFAULT_DT", "DEFAULT_SETTLE"]
 
 DEFAULT_PERIOD = 0.01  # s, controller period
@@ -48,15 +45,6 @@ def _multiple(value: float, unit: float, what: str, field_name: str) -> int:
     return int(k)
 
 
-def plan_dict(plan: Mapping[str, Any] | PlanResult | str | Path) -> dict[str, Any]:
-    """A plan as a dict: a plan file path, a :class:`PlanResult` or a dict already."""
-    if isinstance(plan, (str, Path)):
-        return load_plan_json(plan)
-    if isinstance(plan, PlanResult):
-        return plan.to_dict(include_trees=False)
-    return dict(plan)
-
-
 @dataclass
 class Reference:
     """A plan on the simulation grid, nominal model, with the settle window appended.
@@ -69,7 +57,7 @@ class Reference:
     """
 
     scenario: Scenario  # the nominal scenario of the plan
-    plan: dict[str, Any]
+    plan: PlanFile
     dt: float  # s, simulation step
     period: float  # s, controller period
     settle: float  # s, settle window (0 for fly-through goals)
@@ -110,53 +98,26 @@ class Reference:
         return float(np.max(np.abs(self.u[: self.plan_steps]) / self.torque_limits))
 
 
-def _plan_controls(plan: dict[str, Any], source: str) -> list[Control]:
-    controls = []
-    for i, c in enumerate(plan.get("controls") or []):
-        try:
-            tau = np.asarray(c["tau"], dtype=float)
-            steps = int(c["steps"])
-        except (KeyError, TypeError, ValueError):
-            raise InputError("each control needs tau (list) and steps (int)", source=source,
-                             field=f"controls[{i}]") from None
-        if steps < 0 or not np.all(np.isfinite(tau)):
-            raise InputError("steps must be >= 0 and tau finite", source=source,
-                             field=f"controls[{i}]")
-        controls.append(Control(tau=tau, steps=steps))
-    return controls
-
-
-def make_reference(plan: Mapping[str, Any] | PlanResult | str | Path,
-                   settle: float | None = None, period: float = DEFAULT_PERIOD,
-                   dt: float | None = None) -> Reference:
-    """The :class:`Reference` of a solved plan.
+def make_reference(plan: PlanLike, settle: float | None = None,
+                   period: float = DEFAULT_PERIOD, dt: float | None = None) -> Reference:
+    """The :class:`Reference` of a solved plan (a plan file, its parsed JSON, a PlanResult).
 
     ``dt`` is the simulation step (default: 1 ms, or the plan's step if shorter); the plan's
     step and ``period`` must be whole multiples of it.  ``settle`` [s] (default
     :data:`DEFAULT_SETTLE`) is the window after the plan in which the controller holds the
-    final configuration; goals without ``max_rate`` (fly-through) have none.
+    final configuration; goals without ``max_rate`` (fly-through) have none.  Malformed or
+    failed plans raise InputError naming the file and the field.
     """
-    from ..plotting import scenario_from_plan
-
-    source = str(plan) if isinstance(plan, (str, Path)) else "<plan>"
-    data = plan_dict(plan)
-    if data.get("status") != "solved":
-        raise InputError(f"the plan is {data.get('status')!r}, not 'solved': nothing to "
-                         "execute", source=source, field="status")
-    try:
-        scenario = scenario_from_plan(data)
-        plan_dt = float(data["dt"])
-        x0 = np.asarray(data["start_state"], dtype=float)
-    except KeyError as exc:
-        raise InputError("missing", source=source, field=str(exc.args[0])) from None
+    pf = read_plan(plan)
+    if pf.status != "solved":
+        raise InputError(f"the plan is {pf.status!r}, not 'solved': nothing to execute",
+                         source=pf.source, field="status")
+    if pf.total_steps == 0:
+        raise InputError("the plan has no motion", source=pf.source, field="controls")
+    scenario = pf.scenario
     n1 = scenario.model.n_bodies
-    if x0.shape != (2 * n1,) or not np.all(np.isfinite(x0)):
-        raise InputError(f"must be {2 * n1} finite numbers", source=source, field="start_state")
-    controls = _plan_controls(data, source)
-    if not any(c.steps for c in controls):
-        raise InputError("the plan has no motion", source=source, field="controls")
-    sim_dt = min(DEFAULT_DT, plan_dt) if dt is None else float(dt)
-    ratio = _multiple(plan_dt, sim_dt, "the plan's step", "dt")
+    sim_dt = min(DEFAULT_DT, pf.dt) if dt is None else float(dt)
+    ratio = _multiple(pf.dt, sim_dt, "the plan's step", "dt")
     per_tick = _multiple(period, sim_dt, "the controller period", "period")
     if settle is None:
         settle = DEFAULT_SETTLE
@@ -166,22 +127,13 @@ def make_reference(plan: Mapping[str, Any] | PlanResult | str | Path,
         settle = 0.0  # a fly-through goal is judged when the plan ends
     settle_steps = round(settle / sim_dt)
 
-    prop = BatchPropagator(scenario.dem, dt=sim_dt, method="rk4")
-    xs, us, x = [x0[None]], [], x0
-    for c in controls:
-        k = c.steps * ratio
-        if k == 0:
-            continue
-        traj = prop.propagate(x, c.tau[None], k)[0]
-        xs.append(traj)
-        us.append(np.broadcast_to(c.tau, (k, n1 - 1)))
-        x = traj[-1]
-    plan_steps = sum(len(u) for u in us)
-    rest = np.concatenate([x[:n1], np.zeros(n1)])
-    xs.append(np.broadcast_to(rest, (settle_steps, 2 * n1)))
-    us.append(np.zeros((settle_steps, n1 - 1)))
-    X = np.concatenate(xs, axis=0)
-    U = np.ascontiguousarray(np.concatenate(us, axis=0))
+    steps = pf.steps * ratio
+    X = rollout(scenario.dem, pf.start_state, pf.taus, steps, sim_dt, "rk4")
+    plan_steps = len(X) - 1
+    rest = np.concatenate([X[-1, :n1], np.zeros(n1)])
+    X = np.concatenate([X, np.broadcast_to(rest, (settle_steps, 2 * n1))], axis=0)
+    U = np.concatenate([np.repeat(pf.taus.reshape(-1, n1 - 1), steps, axis=0),
+                        np.zeros((settle_steps, n1 - 1))], axis=0)
     J = len(U)
     starts = np.arange(0, J, per_tick)
     segments = []
@@ -192,9 +144,9 @@ def make_reference(plan: Mapping[str, Any] | PlanResult | str | Path,
             if j == b or np.any(U[j] != U[j - 1]):
                 segments.append((int(cut), int(j), k))
                 cut = j
-    return Reference(scenario=scenario, plan=data, dt=sim_dt, period=per_tick * sim_dt,
-                     settle=settle_steps * sim_dt, plan_steps=plan_steps, x=X, u=U,
-                     tick_starts=starts, segments=segments)
+    return Reference(scenario=scenario, plan=pf, dt=sim_dt, period=per_tick * sim_dt,
+                     settle=settle_steps * sim_dt, plan_steps=plan_steps, x=X,
+                     u=np.ascontiguousarray(U), tick_starts=starts, segments=segments)
 
 
 # ----------------------------------------------------------------------------- plans from paths

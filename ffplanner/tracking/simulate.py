@@ -17,9 +17,7 @@ if asked).  Goals at rest are judged at the end of the settle window, fly-throug
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -29,6 +27,7 @@ from ..integrators import BatchPropagator
 from ..kinematics import end_effector
 from ..planner.checks import GoalReport, goal_report
 from ..planner.result import Control, PlanResult
+from ..rollout import PlanLike
 from ..scenario import Scenario
 from .controllers import Controller, make_controller
 from .perturbation import Perturbation, true_scenario
@@ -158,7 +157,7 @@ def simulate_trial(controller: Controller, perturbation: Perturbation | None = N
                  saturated_share=saturated / len(controls), settle=ref.settle)
 
 
-def execute(plan: Mapping[str, Any] | PlanResult | str | Path,
+def execute(plan: PlanLike,
             perturbation: Perturbation | None = None,
             controller: str | Controller = "open-loop", *, settle: float | None = None,
             period: float = DEFAULT_PERIOD, dt: float | None = None,
