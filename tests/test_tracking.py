@@ -27,7 +27,11 @@ from ffplanner.planner.checks import goal_report
 from ffplanner.rollout import plan_view, read_plan
 from ffplanner.scenario import Goal, load_scenario
 from ffplanner.tracking.controllers import ComputedTorquePD, make_controller, passive_torques
-from ffplanner.tracking.ddp import end_effector_jacobian
+from ffplanner.tracking.jacobians import (
+    dynamic_conditioning,
+    end_effector_jacobian,
+    generalized_jacobian,
+)
 from ffplanner.tracking.perturbation import Perturbation, perturbed_model, true_scenario
 from ffplanner.tracking.reference import HarmonicPath, make_reference, rest_to_rest_plan
 from ffplanner.tracking.simulate import simulate_trial, trial_outcome
@@ -285,6 +289,30 @@ def test_end_effector_jacobian_is_the_derivative(v):
     fd = np.column_stack([(end_effector(sc.dem, q + eps * e) - end_effector(sc.dem, q - eps * e))
                           / (2 * eps) for e in np.eye(3)])
     np.testing.assert_allclose(end_effector_jacobian(sc.dem, q), fd, atol=1e-8)
+
+
+def test_the_generalized_jacobian_moves_the_end_effector(reference):
+    """Along a motion from rest (zero momentum) the end-effector velocity is the generalized
+    Jacobian times the joint rates, the base reacting."""
+    dem, dt = reference.scenario.dem, reference.dt
+    X = reference.x[: reference.plan_steps + 1]
+    ee = end_effector(dem, X[:, :3])
+    for j in (300, 1000, 1700):
+        v = (ee[j + 1] - ee[j - 1]) / (2 * dt)
+        np.testing.assert_allclose(generalized_jacobian(dem, X[j, :3]) @ X[j, 4:], v,
+                                   rtol=1e-4, atol=1e-9)
+    smallest, cond = dynamic_conditioning(dem, X[-1, :3])
+    assert 0 < smallest and cond >= 1
+
+
+def test_a_plan_at_5_ms_is_simulated_at_1_ms():
+    """The plan's own RK4 at 5 ms and the trial's at 1 ms agree to 1e-9 (open loop)."""
+    plan = short_plan(dt=0.005)
+    _, X = plan_trajectory(plan)
+    ref = make_reference(plan, settle=0.0)
+    assert ref.dt == 0.001 and ref.plan_steps == 5 * (len(X) - 1)
+    trial = simulate_trial(make_controller("open-loop", ref))
+    assert np.abs(trial.trajectory[-1] - X[-1]).max() < 1e-9
 
 
 # ----------------------------------------------------------------------------- command line

@@ -28,12 +28,13 @@ import crocoddyl
 import numpy as np
 
 from ..dem import DEMParameters
-from ..dynamics import DEMDynamics
-from ..kinematics import absolute_angles, end_effector
-from .controllers import Controller, inverse_inertia
+from ..kinematics import end_effector
+from ..momentum import attitude_gradient
+from .controllers import Controller
+from .jacobians import end_effector_jacobian
 from .reference import Reference
 
-__all__ = ["DDPWeights", "DDPController", "ddp_gains", "end_effector_jacobian"]
+__all__ = ["DDPWeights", "DDPController", "ddp_gains", "EndEffectorResidual"]
 
 
 @dataclass(frozen=True)
@@ -50,15 +51,6 @@ class DDPWeights:
     end_effector: float = 0.001  # terminal: end-effector position
     rate: float = 0.002  # terminal: every DEM rate
     attitude: float = 0.01  # terminal: base attitude (only if the goal asks for one)
-
-
-def end_effector_jacobian(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
-    """d p_ee / d q (2, n+1) [m/rad] of the DEM end-effector (inertial frame)."""
-    phi = absolute_angles(q)
-    # p = sum_i W_i e(phi_i) and phi_i = q_1 + .. + q_i: column j sums the links i >= j
-    tail_x = np.cumsum((dem.W * np.cos(phi))[::-1])[::-1]
-    tail_y = np.cumsum((dem.W * np.sin(phi))[::-1])[::-1]
-    return np.stack([-tail_y, tail_x])
 
 
 class EndEffectorResidual(crocoddyl.ResidualModelAbstract):
@@ -162,7 +154,7 @@ class DDPController(Controller):
         self.weights = DDPWeights(**scales) if weights is None else weights
         self.K = ddp_gains(reference, self.weights)
         self._xr = reference.x[reference.tick_starts]
-        self._dyn = DEMDynamics(reference.scenario.dem)
+        self._dem = reference.scenario.dem
         self._n1 = reference.scenario.model.n_bodies
 
     def correction(self, k: int, x: np.ndarray) -> np.ndarray:
@@ -170,8 +162,7 @@ class DDPController(Controller):
         x = np.array(x, dtype=float)
         # the base rate the nominal model allows (zero angular momentum) instead of the
         # measured one: see the class doc
-        M = np.linalg.inv(inverse_inertia(self._dyn, x[:n1]))
-        x[n1] = -(M[0, 1:] @ x[n1 + 1:]) / M[0, 0]
+        x[n1] = attitude_gradient(self._dem, x[1:n1]) @ x[n1 + 1:]
         return -(self.K[k] @ (x - self._xr[k]))
 
     def describe(self) -> dict[str, Any]:

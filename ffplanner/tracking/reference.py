@@ -20,8 +20,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..dynamics import mass_matrix, passive_inverse_dynamics
+from ..dynamics import passive_inverse_dynamics
 from ..errors import InputError
+from ..momentum import base_rate
 from ..planner.result import Control, PlanResult
 from ..rollout import PlanFile, PlanLike, read_plan, rollout
 from ..scenario import Scenario
@@ -183,14 +184,6 @@ class HarmonicPath:
         return q, dq, ddq
 
 
-def base_rate(scenario: Scenario, qa: np.ndarray, dqa: np.ndarray) -> np.ndarray:
-    """Base attitude rate [rad/s] with zero angular momentum about the CoM:
-    ``dtheta_1 = -(M_1a dq_a) / M_11`` (the DEM inertia does not depend on theta_1)."""
-    q = np.concatenate([np.zeros((len(qa), 1)), qa], axis=1)
-    M = mass_matrix(scenario.dem, q)
-    return -np.einsum("kj,kj->k", M[:, 0, 1:], dqa) / M[:, 0, 0]
-
-
 def rest_to_rest_plan(scenario: Scenario, path: HarmonicPath, duration: float,
                       dt: float = DEFAULT_DT, period: float = DEFAULT_PERIOD) -> PlanResult:
     """A rest-to-rest plan along ``path`` in ``duration`` seconds, without the planner.
@@ -217,7 +210,7 @@ def rest_to_rest_plan(scenario: Scenario, path: HarmonicPath, duration: float,
     dqa = dqa_s * (ds / duration)[:, None]
     ddqa = ddqa_s * (ds / duration)[:, None] ** 2 + dqa_s * (dds / duration**2)[:, None]
     q = np.concatenate([np.zeros((count, 1)), qa], axis=1)
-    dq = np.concatenate([base_rate(scenario, qa, dqa)[:, None], dqa], axis=1)
+    dq = np.concatenate([base_rate(scenario.dem, q, dqa)[:, None], dqa], axis=1)
     tau, _ = passive_inverse_dynamics(scenario.dem, q, dq, ddqa)
     share = np.abs(tau) / scenario.model.torque_limits
     if share.max() > 1.0:
