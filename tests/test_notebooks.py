@@ -51,7 +51,8 @@ def _number(pattern: str, text: str) -> float:
 
 def test_notebooks_are_stripped_and_present():
     names = sorted(p.name for p in NOTEBOOKS.glob("*.ipynb"))
-    assert names == ["01_dem_equivalence.ipynb", "02_plan_uarm_e.ipynb", "03_benchmark.ipynb"]
+    assert names == ["01_dem_equivalence.ipynb", "02_plan_uarm_e.ipynb", "03_benchmark.ipynb",
+                     "05_tracking.ipynb"]
 
 
 def test_01_dem_equivalence():
@@ -86,3 +87,16 @@ def test_03_benchmark_full(monkeypatch):
     out = _stdout(_execute("03_benchmark.ipynb"))
     assert "5 seeds" in out
     assert re.search(r"solved \d/5", out)
+
+
+def test_05_tracking(monkeypatch):
+    monkeypatch.setenv("FFPLANNER_NB_TRIALS", "3")  # inherited by the kernel
+    monkeypatch.setenv("PYTHONPATH", str(NOTEBOOKS.parent))  # this checkout's ffplanner
+    nb = _execute("05_tracking.ipynb")
+    out = _stdout(nb)
+    assert "status: solved" in out and "3 trials per controller" in out
+    for name in ("open-loop", "pd", "ddp"):
+        assert _number(rf"{name}: zero perturbation: max \|x\(T\) - plan\| = (\S+),", out) < 1e-9
+    assert _number(r"re-simulated: max \|difference\| = (\S+)", out) == 0.0
+    assert re.search(r"ddp\s+\d/3", out)  # the campaign's table
+    assert _count_outputs(nb, "image/png") >= 1  # the funnel
