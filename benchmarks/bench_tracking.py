@@ -82,7 +82,7 @@ def run(args: argparse.Namespace) -> tuple[str, dict]:
                         f"({100 * s['success_share']:.0f} %) | {s['collisions']} "
                         f"| {1000 * s['median_final_error']:.2f} "
                         f"| {1000 * s['max_final_error']:.2f} "
-                        f"| {1000 * s['min_clearance_m']:.1f} | {s['max_final_rate']:.4f} "
+                        f"| {1000 * s['min_clearance_m']:.2f} | {s['max_final_rate']:.4f} "
                         f"| {s['peak_torque_share']:.2f} |")
         funnels = results
     elapsed = time.perf_counter() - t0
@@ -96,11 +96,16 @@ def run(args: argparse.Namespace) -> tuple[str, dict]:
             f"{args.torque_noise:g} N m; RK4 at 1 ms, controller period "
             f"{1000 * ref.period:g} ms, settle {ref.settle:g} s; "
             f"{elapsed:.0f} s for {len(args.errors) * len(CONTROLLERS) * args.trials} "
-            f"trials.\n\n{describe(ref, origin)}\n\n")
+            f"trials."
+            + (" A check run: issue 12's table is `--trials 100`." if args.trials < 100 else "")
+            + f"\n\n{describe(ref, origin)}\n\n")
     figure = ""
     if args.figure is not None:
-        figure = (f"\n\n![funnel]({Path(args.figure).name}) `{args.figure}`: the "
-                  f"end-effector paths at {100 * args.errors[-1]:g} % error.")
+        figure = (f"\n\n![funnel]({args.figure}) `{args.figure}`: the end-effector paths "
+                  f"at {100 * args.errors[-1]:g} % error (top) and where they end (bottom; "
+                  "green: success).  The PD's end points spread along an arc about the "
+                  "CoM: joint feedback brings the joints to the planned angles but cannot "
+                  "undo the base's different turn (docs/tracking.md).")
     return head + "\n".join(rows) + figure + f"\n{END}\n", {"ref": ref, "funnels": funnels}
 
 

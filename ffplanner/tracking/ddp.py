@@ -5,8 +5,8 @@ over the tick) on the NOMINAL DEM as a Pinocchio model, its first joint passive
 (``ActuationModelFloatingBase`` with the DEM's first revolute joint named ``root_joint``:
 ``tau = [0, u]``).  Its costs are quadratic around the reference (``x_r``, ``u_r``):
 
-* running, per second: joint-angle and joint-rate deviations (actuated joints, and the
-  base rate), torque deviations;
+* running, per second: deviations of the joint angles and rates, of the base attitude and
+  rate, of the torques and of the end-effector position;
 * terminal: the end-effector's deviation from where the reference ends, every DEM rate
   (arrive at rest), and the base attitude if the goal asks for one.
 
@@ -58,7 +58,7 @@ class EndEffectorResidual(crocoddyl.ResidualModelAbstract):
 
     Crocoddyl's own frame residuals crash with the Pinocchio 4.1 Python models here (a
     binary mismatch of the wheels: ``ResidualModelFrameTranslation`` segfaults in ``calc``),
-    so the end-effector term is this Python residual; it is used at the terminal node only.
+    so the end-effector terms are this Python residual.
     """
 
     def __init__(self, state: crocoddyl.StateMultibody, dem: DEMParameters, ref: np.ndarray,

@@ -57,15 +57,15 @@ class Reference:
     inside a tick: ``(first step, end step, tick)``.
     """
 
-    scenario: Scenario  # the nominal scenario of the plan
-    plan: PlanFile
+    scenario: Scenario = field(repr=False)  # the nominal scenario of the plan
+    plan: PlanFile = field(repr=False)
     dt: float  # s, simulation step
     period: float  # s, controller period
     settle: float  # s, settle window (0 for fly-through goals)
     plan_steps: int
-    x: np.ndarray  # (J + 1, 2(n+1))
-    u: np.ndarray  # (J, n)
-    tick_starts: np.ndarray  # (ticks,)
+    x: np.ndarray = field(repr=False)  # (J + 1, 2(n+1))
+    u: np.ndarray = field(repr=False)  # (J, n)
+    tick_starts: np.ndarray = field(repr=False)  # (ticks,)
     segments: list[tuple[int, int, int]] = field(repr=False)
 
     @property

@@ -139,6 +139,6 @@ def format_table(summaries: dict[str, dict[str, Any]], unit: str = "m") -> str:
         rows.append(f"{name:<11}{s['succeeded']:>4d}/{s['trials']:<4d}{s['collisions']:>11d}"
                     f"{s['median_final_error'] * scale:>12.2f}"
                     f"{s['max_final_error'] * scale:>10.2f}"
-                    f"{s['min_clearance_m'] * 1000:>11.1f}{s['max_final_rate']:>10.4f}"
+                    f"{s['min_clearance_m'] * 1000:>11.2f}{s['max_final_rate']:>10.4f}"
                     f"{s['peak_torque_share']:>10.2f}")
     return "\n".join(rows)
