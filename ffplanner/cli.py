@@ -396,6 +396,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .tasks.command import add_tasks_command
     add_tasks_command(sub)
+
+    from .tracking.cli import add_track_command
+    add_track_command(sub)
     return p
 
 
