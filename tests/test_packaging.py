@@ -22,3 +22,15 @@ def test_every_subpackage_is_listed():
     assert not missing, f"sub-packages missing from pyproject [tool.setuptools] packages: {missing}"
     assert cfg["package-dir"]["ffplanner._data"] == "models"
     assert {"ffplanner._data", "ffplanner._data.scenarios"} <= listed
+
+
+def test_the_planner_does_not_load_coal_until_it_is_used():
+    """Coal is a cross-check: importing the planner must not load it."""
+    import subprocess
+
+    code = ("import sys, ffplanner.planner, ffplanner.collision as c; "
+            "assert 'coal' not in sys.modules, 'coal loaded by the planner import'; "
+            "c.coal_collide; assert 'coal' in sys.modules")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=str(ROOT))
+    assert out.returncode == 0, out.stderr

@@ -4,7 +4,8 @@ Polygons are float64 ``(N, 2)`` arrays, ``N >= 3``, counter-clockwise, in metres
 Touching (distance exactly 0) counts as collision everywhere in this package.
 
 * :mod:`.sat` -- exact Separating Axis Theorem test (reference + numba batched paths).
-* :mod:`.coal_backend` -- Coal GJK/EPA cross-check, distances and a broad-phase obstacle set.
+* :mod:`.coal_backend` -- Coal GJK/EPA cross-check, distances and a broad-phase obstacle set
+  (imported lazily: Coal loads only when one of its names is used).
 * :mod:`.world` -- the arm's world check with SAT (:class:`SATWorld`, the planner's).
 * :mod:`.coal_world` -- the same check through Coal (:class:`CoalWorld`) and through
   Pinocchio's GeometryModel of the SM URDF (:class:`PinocchioCollisionWorld`); imported
@@ -16,16 +17,6 @@ Touching (distance exactly 0) counts as collision everywhere in this package.
 
 from typing import Any
 
-from ffplanner.collision.coal_backend import (
-    COAL_TOUCH_BAND,
-    PRISM_HALF_HEIGHT,
-    CoalBody,
-    CoalPolygonSet,
-    coal_collide,
-    coal_distance,
-    polygon_to_convex,
-    pose_to_transform,
-)
 from ffplanner.collision.sat import (
     any_collision_grouped,
     ensure_ccw,
@@ -39,6 +30,10 @@ from ffplanner.collision.sat import (
 from ffplanner.collision.world import SATWorld, body_polygons, min_clearance
 
 _LAZY = {
+    # Coal is loaded only when used (importing it takes about 0.3-2 s)
+    **dict.fromkeys(("COAL_TOUCH_BAND", "PRISM_HALF_HEIGHT", "CoalBody", "CoalPolygonSet",
+                     "coal_collide", "coal_distance", "polygon_to_convex",
+                     "pose_to_transform"), "coal_backend"),
     **dict.fromkeys(("BROAD_PHASE_MIN_OBSTACLES", "CoalWorld", "PinocchioCollisionWorld",
                      "sm_configurations"), "coal_world"),
     **dict.fromkeys(("ClearanceCertificate", "certified_clearance", "certify_clearance",
@@ -48,7 +43,8 @@ _LAZY = {
 
 
 def __getattr__(name: str) -> Any:
-    """Lazy access to the Coal / Pinocchio world checkers and the certificate (PEP 562)."""
+    """Lazy access to Coal, the Coal / Pinocchio world checkers and the certificate
+    (PEP 562)."""
     if name in _LAZY:
         import importlib
 
