@@ -687,7 +687,9 @@ class KinodynamicRRT:
             missed = "; ".join(self.closest.missed()) or "all goal conditions met"
             return PlanResult(status="failed",
                               message=f"no path within {budget}; closest forward node: "
-                                      f"{missed}", **common)
+                                      f"{missed}; the goal is reachable ({len(goals)} "
+                                      "collision-free goal configurations, at rest, root "
+                                      "the backward tree)", **common)
         controls, sim = found
         checks = sim.checks(self.true_world)
         checks["certified_clearance_m"] = sim.continuous["certified_clearance_m"]
