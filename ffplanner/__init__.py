@@ -7,8 +7,13 @@ Model / data separation as in Pinocchio, swappable planning parts as in OMPL:
 * :mod:`ffplanner.dynamics`, :mod:`ffplanner.integrators` — DEM dynamics and propagation;
 * :mod:`ffplanner.urdf`, :mod:`ffplanner.pinocchio_models` — URDFs and Pinocchio models;
 * :mod:`ffplanner.collision` — the paper's SAT and Coal, cross-checked;
-* :mod:`ffplanner.refine` — trajectory optimisation of plans (Crocoddyl).
+* :mod:`ffplanner.tracking` — plans executed by controllers on perturbed robots
+  (:func:`execute`, imported lazily);
+* :mod:`ffplanner.refine` — trajectory optimisation of plans with Crocoddyl (callable:
+  ``ffplanner.refine(plan, ...)``, imported lazily).
 """
+
+from typing import Any
 
 from .dem import DEMParameters, compute_dem
 from .errors import InputError
@@ -16,12 +21,17 @@ from .model import ArmModel, Body, load_model
 
 __version__ = "0.1.0"
 
-__all__ = ["ArmModel", "Body", "DEMParameters", "InputError", "compute_dem", "load_model"]
+__all__ = ["ArmModel", "Body", "DEMParameters", "InputError", "compute_dem", "execute",
+           "load_model"]
 
 
-def __getattr__(name: str):
-    """``ffplanner.refine`` (callable: ``ffplanner.refine(plan, ...)``) loads on first use."""
-    if name == "refine":
+def __getattr__(name: str) -> Any:
+    """``ffplanner.execute`` without importing the tracking package up front (PEP 562)."""
+    if name == "execute":
+        from .tracking.simulate import execute
+
+        return execute
+    if name == "refine":  # the package, callable as ffplanner.refine(plan, ...)
         import importlib
 
         return importlib.import_module(".refine", __name__)

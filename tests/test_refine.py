@@ -18,11 +18,11 @@ from ffplanner.integrators import BatchPropagator
 from ffplanner.planner import plan
 from ffplanner.planner.checks import goal_report, resimulate
 from ffplanner.planner.result import Control, PlanResult
-from ffplanner.plotting import scenario_from_plan
 from ffplanner.refine.clearance import ClearanceTerms
 from ffplanner.refine.problem import ProblemSpec, build_problem, terminal_residuals
 from ffplanner.refine.stats import effort, max_torque_jump
 from ffplanner.refine.warmstart import Guess
+from ffplanner.rollout import plan_view, read_plan
 from ffplanner.scenario import load_scenario, scenario_from_dict
 
 STATS_KEYS = {"solver", "iterations", "time_s", "effort_before", "effort_after",
@@ -67,7 +67,7 @@ def fly_files(tmp_path_factory, fly_scenario):
 
 def _independent_check(data: dict) -> None:
     """Re-simulate a plan file with the planner's checks (not the refiner's certificate)."""
-    sc = scenario_from_plan(data)
+    sc = read_plan(data).scenario
     controls = [Control(np.array(c["tau"]), c["steps"]) for c in data["controls"]]
     world = SATWorld(sc.model, sc.dem, sc.obstacle_polygons)
     sim = resimulate(sc, world, controls, data["dt"], data["integrator"],
@@ -272,7 +272,6 @@ def test_plan_refine_fly_through(fly_files):
 
 def test_original_plan_replays_the_input(rest_files):
     from ffplanner.refine import original_plan
-    from ffplanner.viewer import plan_view
 
     src, out = rest_files
     before = json.loads(src.read_text())

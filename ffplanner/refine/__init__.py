@@ -8,7 +8,8 @@ Modules: :mod:`.clearance` (signed distances and their gradients), :mod:`.kernel
 compiled step and running cost), :mod:`.problem` (the Crocoddyl problem), :mod:`.solver`
 (warm start, coarse-to-fine solves, tightening), :mod:`.certify` (the certificate),
 :mod:`.stats` (effort, duration, torque jumps), :mod:`.api` (:func:`refine`),
-:mod:`.figure` (the before / after figure), :mod:`.cli` (``ffplanner refine``).
+:mod:`.figure` (the before / after figure), :mod:`.plans` (the plan before refinement),
+:mod:`.cli` (``ffplanner refine``).
 Crocoddyl and the compiled kernels load on first use (the command line stays quick).
 """
 
@@ -21,7 +22,7 @@ from typing import Any
 
 __all__ = ["refine", "RefinementFailed", "RefineOptions", "original_plan", "refinement_figure"]
 
-_LAZY = {"refine": "api", "RefinementFailed": "api", "original_plan": "api",
+_LAZY = {"refine": "api", "RefinementFailed": "api", "original_plan": "plans",
          "RefineOptions": "solver", "refinement_figure": "figure"}
 
 

@@ -32,7 +32,7 @@ from .solver import SOLVER_NAME, Attempts, RefineOptions, Solution, solve_durati
 from .stats import comparison, torque_profile
 from .warmstart import Guess
 
-__all__ = ["refine", "RefinementFailed", "original_plan"]
+__all__ = ["refine", "RefinementFailed"]
 
 log = logging.getLogger(__name__)
 
@@ -156,14 +156,3 @@ def _result(inp: RefineInput, opts: RefineOptions, sol: Solution, attempts: Atte
                       seed=data.get("seed"), message=f"refined ({opts.objective})",
                       trees=trees, refined_from=refined_from)
 
-
-def original_plan(refined: dict[str, Any]) -> dict[str, Any]:
-    """The plan a refined plan was made from, as a plan dict (for the viewer or plots)."""
-    src = refined.get("refined_from")
-    if not isinstance(src, dict):
-        raise ValueError("not a refined plan (no 'refined_from')")
-    out = {k: v for k, v in refined.items() if k not in ("refined_from", "states")}
-    out.update(dt=src["dt"], integrator=src["integrator"], controls=src["controls"],
-               checks=src.get("checks", {}), stats=src.get("stats", {}),
-               message="the plan before refinement", states=[])
-    return out

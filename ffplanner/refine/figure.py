@@ -1,7 +1,7 @@
 """The before / after figure of a refined plan (``ffplanner plot`` draws it as refine.png).
 
 Four panels, from the plan dict alone (both motions are re-simulated from their controls,
-:func:`ffplanner.plotting.plan_trajectory`): the actuated torques over time [N m] with the
+:func:`ffplanner.rollout.plan_view`): the actuated torques over time [N m] with the
 limits; the joint angles over time [rad]; the end-effector paths in the inertial frame [m]
 with the obstacles and the goal region; the joint-space paths (theta_2, theta_3, ...).
 The plan before refinement is thin and light, the refined one bold.
@@ -9,7 +9,8 @@ The plan before refinement is thin and light, the refined one bold.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -18,10 +19,11 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 
 from ..kinematics import end_effector
-from ..plotting import DPI, goal_region, plan_trajectory, scenario_from_plan
-from .api import original_plan
+from ..plotting import DPI, goal_region
+from ..rollout import plan_view
+from .plans import original_plan, refined_plan
 
-__all__ = ["refinement_figure"]
+__all__ = ["refinement_figure", "refinement_png"]
 
 BEFORE = dict(lw=0.9, alpha=0.55)
 AFTER = dict(lw=1.8)
@@ -45,11 +47,12 @@ def refinement_figure(plan: Mapping[str, Any], fig: Figure | None = None) -> Fig
     if fig is None:
         fig = Figure(figsize=(12.0, 9.0), dpi=DPI)
         FigureCanvasAgg(fig)
-    before = original_plan(dict(plan))
-    sc = scenario_from_plan(plan)
+    before = original_plan(plan)
+    view0, view1 = plan_view(before), plan_view(plan)
+    sc = view1.scenario
     n1 = sc.model.n_bodies
-    t0, X0 = plan_trajectory(before, sc)
-    t1, X1 = plan_trajectory(plan, sc)
+    t0, X0 = view0.times, view0.states
+    t1, X1 = view1.times, view1.states
     (a_tau, a_q), (a_ee, a_js) = fig.subplots(2, 2)
 
     _stairs(a_tau, before, BEFORE, "before")
@@ -110,3 +113,12 @@ def refinement_figure(plan: Mapping[str, Any], fig: Figure | None = None) -> Fig
             fontsize=11)
     fig.tight_layout()
     return fig
+
+
+def refinement_png(plan: Any, view: Any, path: Path,
+                   save: Callable[[Figure, Path], Path]) -> list[Path]:
+    """``ffplanner plot``'s hook: ``[path]`` with the figure of a refined plan saved by
+    ``save``, or ``[]`` when the plan (or its file, ``view.source``) has no
+    ``refined_from``."""
+    data = refined_plan(plan, getattr(view, "source", None))
+    return [] if data is None else [save(refinement_figure(data), path)]

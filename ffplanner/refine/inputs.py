@@ -88,7 +88,7 @@ def _same_model(a: Scenario, b: Scenario) -> bool:
 def read_plan(plan: PlanLike, scenario: Scenario | str | Path | None = None) -> RefineInput:
     """Read and check a solved plan; ``scenario`` (default: the plan's own) must be for
     the plan's model and start state."""
-    from ..viewer import plan_view
+    from ..rollout import plan_view
 
     data, src = _plan_dict(plan)
     view = plan_view(data, source=src)  # validates every field the motion needs
