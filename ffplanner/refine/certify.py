@@ -7,8 +7,11 @@ plan's integrator
 * stays within the joint limits and the joint-rate bound and is collision-free at every step
   against the obstacles grown by the planner's ``clearance`` (self-collision included),
 * keeps every torque within its limit,
-* passes the DOP853 re-simulation (:func:`~ffplanner.planner.checks.continuous_check`), and
-* has a positive continuous-time clearance certificate (``certified_clearance_m``).
+* passes the DOP853 re-simulation in the true world with a positive continuous-time
+  clearance certificate (:func:`~ffplanner.planner.checks.continuous_check`, which runs
+  :func:`ffplanner.collision.certificate.certify_clearance`: ``certified_clearance_m``),
+
+the very checks a solved plan of the planner passes (``KinodynamicRRT.verify``).
 
 ``kinds`` says what failed, so the driver knows what to tighten: ``goal``, ``collision``
 (including a non-positive clearance certificate), ``limits`` (joint limits or rate bound),
@@ -17,8 +20,6 @@ plan's integrator
 
 from __future__ import annotations
 
-import math
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,9 +28,8 @@ from ..collision.world import SATWorld, inflate_polygon
 from ..planner.checks import continuous_check, goal_report, resimulate
 from ..planner.result import Control
 from ..scenario import Scenario
-from .clearance import ClearanceTerms
 
-__all__ = ["Certificate", "certify", "certified_clearance_bound"]
+__all__ = ["Certificate", "certify"]
 
 
 @dataclass
@@ -42,40 +42,6 @@ class Certificate:
     kinds: set[str] = field(default_factory=set)
     states: np.ndarray | None = None  # state after each control
     trajectory: np.ndarray | None = None  # every step, the start included
-
-
-def _lever(terms: ClearanceTerms) -> float:
-    """An upper bound L [m/rad] on |d p / d q_j| for any point p of any body (see
-    :mod:`ffplanner.refine.clearance`): |dp/dt| <= L sum_j |dq_j|."""
-    a_max = np.maximum(np.abs(terms.W), np.abs(terms.W - terms.lengths))
-    radius = max(float(np.hypot(*terms.shapes[i, : terms.shape_n[i]].T).max())
-                 for i in range(len(terms.shape_n)))
-    return float(a_max.sum() + radius)
-
-
-def certified_clearance_bound(scenario: Scenario, obstacles: Sequence[np.ndarray],
-                              trajectory: np.ndarray, dt: float) -> float:
-    """A lower bound [m] on the clearance (obstacles and non-adjacent bodies) over the
-    continuous motion through the samples ``trajectory`` (K, 2(n+1)) taken every ``dt``.
-
-    Between two samples a body point moves at most ``L |dq|_1`` per second (``L`` from
-    :func:`_lever`; twice that for a pair of bodies), with the rate taken as the larger of
-    the two samples' plus 10 %: the distance of each pair is at least the mean of its two
-    sampled values minus ``v dt / 2``.
-    """
-    n1 = scenario.model.n_bodies
-    terms = ClearanceTerms(scenario.model, scenario.dem, obstacles)
-    if terms.n_terms == 0:
-        return math.inf
-    D = np.array([terms.distances(x[:n1]) for x in trajectory])  # (K, P)
-    speed = np.abs(trajectory[:, n1:]).sum(axis=1)
-    v = 1.1 * _lever(terms) * np.maximum(speed[:-1], speed[1:])  # (K-1,) m/s
-    factor = np.ones(terms.n_terms)
-    factor[terms.n_obstacle_pairs:] = 2.0  # both bodies move
-    if len(D) == 1:
-        return float(D.min())
-    low = 0.5 * (D[:-1] + D[1:]) - 0.5 * dt * v[:, None] * factor
-    return float(min(low.min(), D.min()))
 
 
 def _step_failure(scenario: Scenario, world: SATWorld, x: np.ndarray, max_speed: float
@@ -117,19 +83,18 @@ def certify(scenario: Scenario, controls: list[Control], dt: float, integrator: 
         kinds.add("torque")
         reasons.append(f"{len(over)} controls beyond the torque limits")
     if continuous and not kinds:
-        cont = continuous_check(scenario, world, controls, dt)
+        # as the planner: DOP853 in the true world, with the continuous-time clearance
+        # certificate (ffplanner.collision.certificate) of that motion
+        cont = continuous_check(scenario, true_world, controls, dt)
         checks["continuous"] = cont
+        if "certified_clearance_m" in cont:
+            checks["certified_clearance_m"] = cont["certified_clearance_m"]
         if not cont["ok"]:
+            if not cont["collision_free"] or cont.get("certified_clearance_m", 1.0) <= 0:
+                kinds.add("collision")
+            if not cont["reached_goal"]:
+                kinds.add("goal")
             kinds.add("continuous")
-            reasons.append("the DOP853 re-simulation "
-                           + ("collides" if not cont["collision_free"] else "misses the goal"))
-    if not kinds:
-        # SWAP: ffplanner.collision.certificate.certified_clearance(world, trajectory, dt,
-        # taus) when it lands on main (this local bound stands in for it)
-        cert = certified_clearance_bound(scenario, obstacles, sim.trajectory, dt)
-        checks["certified_clearance_m"] = cert
-        if not cert > 0:
-            kinds.add("collision")
-            reasons.append(f"clearance certificate {cert:.4g} m is not positive")
+            reasons.append("the DOP853 re-simulation: " + "; ".join(cont.get("missed", [])))
     return Certificate(ok=not kinds, checks=checks, reasons=reasons, kinds=kinds,
                        states=sim.states, trajectory=sim.trajectory)

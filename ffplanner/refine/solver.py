@@ -185,9 +185,9 @@ def _base_spec(inp: RefineInput, opts: RefineOptions, nodes: int, k: int,
 def _tighten(spec: ProblemSpec, cert: Certificate, inp: RefineInput) -> ProblemSpec:
     """The penalties of the failed conditions tightened."""
     changes: dict = {}
-    if "goal" in cert.kinds or "continuous" in cert.kinds:
+    if "goal" in cert.kinds:
         changes["w_goal"] = spec.w_goal * 10
-    if "collision" in cert.kinds or "continuous" in cert.kinds:
+    if "collision" in cert.kinds:
         extra = 2 * (spec.margin - inp.clearance)
         changes.update(margin=inp.clearance + extra, self_margin=2 * spec.self_margin,
                        w_clearance=spec.w_clearance * 10, band=spec.band + extra)
