@@ -130,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
         *table(results), "",
         "Ratios and times are medians over the plans refined into a certified plan "
         "(times over every solved plan); refinement time includes the certificate "
-        "(re-simulation, DOP853, clearance bound).", END])
+        "(re-simulation, DOP853, clearance certificate).", END])
     return emit(text, args.write, BEGIN, END)
 
 
