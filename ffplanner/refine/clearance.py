@@ -100,7 +100,12 @@ def _signed_distance(A, na, B, nb, wit):  # pragma: no cover - compiled
                     wit[5] = my
     if best <= 0.0:
         return best  # overlapping (or touching): minus the penetration depth
-    # apart: the closest vertex-edge pair, both ways
+    return _closest_pair(A, na, B, nb, wit)
+
+
+@numba.njit(cache=True, nogil=True)
+def _closest_pair(A, na, B, nb, wit):  # pragma: no cover - compiled
+    """Distance of disjoint convex polygons: the closest vertex-edge pair, both ways."""
     d2 = np.inf
     for which in range(2):
         P = A if which == 0 else B
