@@ -196,8 +196,8 @@ def test_expand_node_marks_tried_sets_and_never_retries_until_exhausted(paper):
     assert all(len(np.unique(row)) == p.opts.k for row in table)
     tried: set[int] = set()
     expansions = 0
-    while not np.all(tree.tried[0]):
-        before = tree.tried[0].copy()
+    while tree.n_tried[0] < p.n_inputs:
+        before = tree.tried_indices(0)
         size = tree.size
         k = p.expand_node(tree, 0, target)
         expansions += 1
@@ -206,9 +206,10 @@ def test_expand_node_marks_tried_sets_and_never_retries_until_exhausted(paper):
         idx = input_indices(_columns_of(p, tree, 0, taus), p.opts.k)
         assert len(set(idx.tolist())) == len(idx)
         assert not (set(idx.tolist()) & tried)  # never an input set tried before
-        assert not before[idx].any()
+        assert not np.isin(idx, before).any()
         tried |= set(idx.tolist())
-        np.testing.assert_array_equal(np.flatnonzero(tree.tried[0]), sorted(tried))
+        np.testing.assert_array_equal(tree.tried_indices(0), sorted(tried))
+        assert tree.n_tried[0] == len(tried) and tree.is_tried(0, idx).all()
         if expansions == 1:
             assert len(idx) == p.opts.m**p.n  # a fresh node integrates all m**n sets
         # Select Best Set / Add to Tree: the new node is the valid candidate closest to
@@ -248,7 +249,8 @@ def test_tree_grows_and_walks_to_the_root():
     np.testing.assert_array_equal(t.states[:9, 0], np.arange(9.0))
     assert t.path_to_root(8) == list(range(8, -1, -1))
     assert list(t.depth[:9]) == list(range(9))
-    assert t.alive[:9].all() and not t.tried[:9].any() and np.all(t.cvf[:9] == 0)
+    assert t.alive[:9].all() and not t.n_tried[:9].any() and np.all(t.cvf[:9] == 0)
+    assert all(t.tried_indices(i).size == 0 for i in range(9))
 
 
 def test_add_cvf_adds_c_over_N_powers_up_the_ancestors_capped_at_one():
@@ -309,13 +311,14 @@ def test_node_with_all_tried_inputs_failed_dies(paper, monkeypatch, share):
     while tree.alive[0]:
         assert p.expand_node(tree, 0, target) == -1
         rounds += 1
-        n_tried = int(tree.tried[0].sum())
+        n_tried = int(tree.n_tried[0])
+        assert n_tried == tree.tried_indices(0).size
         assert tree.n_failed[0] == n_tried  # Update Info: every tried set failed
         assert tree.cvf[0] == 1.0  # c = N on the first expansion
         assert tree.alive[0] == (n_tried < share * p.n_inputs)
         assert rounds <= p.n_inputs
     assert tree.size == 1  # nothing was added
-    assert int(tree.tried[0].sum()) >= share * p.n_inputs
+    assert int(tree.n_tried[0]) >= share * p.n_inputs
     assert p.nearest(tree, target) == -1
 
 
@@ -344,8 +347,8 @@ def test_node_heading_into_an_obstacle_dies(paper):
     while tree.alive[0]:
         assert p.expand_node(tree, 0, target) == -1
     assert tree.size == 1 and tree.cvf[0] == 1.0
-    assert tree.n_failed[0] == tree.tried[0].sum() >= p.opts.cvf_exhausted_share * p.n_inputs
-    assert not tree.tried[0].all()  # given up before every input was tried
+    assert tree.n_failed[0] == tree.n_tried[0] >= p.opts.cvf_exhausted_share * p.n_inputs
+    assert tree.n_tried[0] < p.n_inputs  # given up before every input was tried
 
 
 # ----------------------------------------------------------------------------- metric

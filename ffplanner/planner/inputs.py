@@ -1,10 +1,23 @@
-"""Discrete torque inputs (the paper's Table 1 and eq. 3) and the Input Sampler."""
+"""Discrete torque inputs (the paper's Table 1 and eq. 3) and the Input Sampler.
+
+Per actuated joint, Table 1 holds ``k`` torques; an input set takes one column per joint,
+so there are ``k**n`` sets, numbered by eq. (3) (a Python int: 5**6 = 15625 for six
+joints).  The Input Sampler draws ``m`` columns per joint; their ``m**n`` combinations
+are all integrated when there are at most ``max_sets`` of them (two joints, m = 3: nine),
+otherwise ``max_sets`` of the combinations are drawn at random, so an expansion costs the
+same for any n.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["input_table", "input_index", "input_indices", "sample_input_sets"]
+__all__ = ["input_table", "input_index", "input_indices", "sample_input_sets", "draw_untried",
+           "ENUMERATE_LIMIT"]
+
+#: Up to this many input sets (k**n) the untried ones are enumerated when a node's
+#: sampled sets were all tried before; above, they are drawn by rejection.
+ENUMERATE_LIMIT = 1 << 20
 
 
 def input_table(tau: np.ndarray, delta: np.ndarray, limits: np.ndarray, k: int) -> np.ndarray:
@@ -27,13 +40,49 @@ def input_index(columns: np.ndarray, k: int) -> int:
 
 
 def input_indices(columns: np.ndarray, k: int) -> np.ndarray:
-    """Eq. (3) for many sets: ``columns`` (B, n) -> (B,) 0-based indices."""
+    """Eq. (3) for many sets: ``columns`` (B, n) -> (B,) 0-based int64 indices."""
     columns = np.asarray(columns)
-    return np.ravel_multi_index(tuple(columns.T), (k,) * columns.shape[1])
+    return np.ravel_multi_index(tuple(columns.T), (k,) * columns.shape[1]).astype(np.int64)
 
 
-def sample_input_sets(rng: np.random.Generator, n: int, k: int, m: int) -> np.ndarray:
-    """The Input Sampler: ``m`` of the ``k`` columns per joint -> all m**n sets (B, n)."""
+def sample_input_sets(rng: np.random.Generator, n: int, k: int, m: int,
+                      max_sets: int | None = None) -> np.ndarray:
+    """The Input Sampler: ``m`` of the ``k`` columns per joint, then all ``m**n`` of
+    their combinations, or ``max_sets`` of them drawn without replacement when
+    ``m**n > max_sets``.  Returns distinct column sets (B, n), B = min(m**n, max_sets),
+    in the order of the full grid (eq. 3 order)."""
     picks = [np.sort(rng.choice(k, size=m, replace=False)) for _ in range(n)]
-    grids = np.meshgrid(*picks, indexing="ij")
-    return np.stack([g.ravel() for g in grids], axis=1)
+    total = m**n
+    if max_sets is None or total <= max_sets:
+        grids = np.meshgrid(*picks, indexing="ij")
+        return np.stack([g.ravel() for g in grids], axis=1)
+    cells = np.sort(rng.choice(total, size=max_sets, replace=False))
+    pos = np.unravel_index(cells, (m,) * n)
+    return np.stack([picks[j][pos[j]] for j in range(n)], axis=1)
+
+
+def draw_untried(rng: np.random.Generator, tried: np.ndarray, n_inputs: int, size: int
+                 ) -> np.ndarray:
+    """Up to ``size`` distinct eq.-3 indices (int64) in ``[0, n_inputs)`` not in ``tried``,
+    drawn at random; empty when every set was tried.
+
+    Index spaces up to :data:`ENUMERATE_LIMIT` are enumerated (``rng.choice`` over the
+    untried indices in increasing order); larger ones are sampled by rejection, which
+    stops after a few rounds with what it found (the tried share of such a space is tiny).
+    """
+    tried = np.asarray(tried, dtype=np.int64)
+    if tried.size >= n_inputs:
+        return np.zeros(0, dtype=np.int64)
+    if n_inputs <= ENUMERATE_LIMIT:
+        untried = np.setdiff1d(np.arange(n_inputs, dtype=np.int64), tried, assume_unique=True)
+        return rng.choice(untried, size=min(size, untried.size), replace=False)
+    found = np.zeros(0, dtype=np.int64)
+    for _ in range(16):
+        draw = rng.integers(0, n_inputs, size=2 * size, dtype=np.int64)
+        draw = draw[~np.isin(draw, tried)]
+        _, first = np.unique(draw, return_index=True)
+        draw = draw[np.sort(first)]
+        found = np.concatenate([found, draw[~np.isin(draw, found)]])
+        if found.size >= size:
+            break
+    return found[:size]

@@ -21,8 +21,9 @@ class PlannerOptions:
 
     Inputs follow the paper's Table 1: per actuated joint ``k`` torques evenly spread over
     ``[tau - delta_torque, tau + delta_torque]`` around the node's torque (clipped to the
-    limits); the Input Sampler draws ``m < k`` of them per joint, so ``m**n`` sets are
-    integrated per expansion, each for ``steps`` steps of ``dt`` seconds.
+    limits); the Input Sampler draws ``m < k`` of them per joint, and ``m**n`` sets (at
+    most ``max_input_sets``, drawn at random among them) are integrated per expansion,
+    each for ``steps`` steps of ``dt`` seconds.
     """
 
     algorithm: str = "birrt"  # "birrt" (Algorithm 2) or "rrt" (Algorithm 1)
@@ -33,6 +34,8 @@ class PlannerOptions:
     steps: int = 80  # integration steps per edge (edge duration = steps * dt = 0.4 s)
     k: int = 5  # discrete torques per joint (Table 1 columns)
     m: int = 3  # torques sampled per joint per expansion (m < k)
+    max_input_sets: int = 9  # input sets integrated per expansion: all m**n when at most
+    #                          this many, else this many of them drawn at random
     delta_torque: float = 0.3  # Delta_i as a fraction of each joint's torque limit
     goal_bias: float = 0.15  # p: probability of aiming at the other end
     connect_bias: float = 0.2  # probability of aiming at the other tree's newest node
@@ -166,7 +169,8 @@ class PlannerOptions:
         if not 1 <= self.m < self.k:
             bad("m", "must satisfy 1 <= m < k")
         for fld in ("arrive_every", "arrive_tries", "arrive_iterations",
-                    "steps", "max_nodes", "reset_iterations", "goal_roots", "goal_dive",
+                    "steps", "max_nodes", "max_input_sets", "reset_iterations", "goal_roots",
+                    "goal_dive",
                     "reset_min_growth", "goal_tail_controls",
                     "connect_tries",
                     "repair_controls", "steer_knots", "bridge_segments", "bridge_iterations",

@@ -6,10 +6,11 @@ Blocks of Fig. 5 and where they live:
 * IK Solver — :func:`ffplanner.kinematics.solve_ik` (goal roots, at rest, collision-free);
 * Random Sampler — :meth:`KinodynamicRRT.sample_state`;
 * Closest Neighbor — :meth:`KinodynamicRRT.nearest` (CVF rejection, dead nodes skipped);
-* Input Sampler — :func:`~ffplanner.planner.inputs.sample_input_sets` over Table 1;
+* Input Sampler — :func:`~ffplanner.planner.inputs.sample_input_sets` over Table 1
+  (all m**n sets, or ``max_input_sets`` of them drawn at random);
 * Model Integration — :class:`~ffplanner.integrators.BatchPropagator` (all sets at once);
 * Build SM / Collision Detection — :class:`~ffplanner.collision.world.SATWorld`;
-* Update Info — :meth:`Tree.add_cvf` and the tried-input bit vectors;
+* Update Info — :meth:`Tree.add_cvf` and the tried inputs (:meth:`Tree.mark_tried`);
 * Select Best Set / Add to Tree — :meth:`KinodynamicRRT.extend`;
 * Check Connection — :meth:`KinodynamicRRT.try_connect` (rho < delta, re-simulate, repair);
 * Build Path — :meth:`KinodynamicRRT.build_controls`;
@@ -38,7 +39,7 @@ from ..kinematics import end_effector, solve_ik
 from ..scenario import Scenario
 from .arrive import ArrivalSteer
 from .checks import continuous_check, goal_report, resimulate, wrap_angle
-from .inputs import input_indices, input_table, sample_input_sets
+from .inputs import draw_untried, input_indices, input_table, sample_input_sets
 from .lsq import least_squares_batched as _least_squares
 from .metric import make_metric
 from .options import PlannerOptions
@@ -102,7 +103,10 @@ class KinodynamicRRT:
                                   options.attitude_weight)
         self.limits = self.model.torque_limits
         self.delta = options.delta_torque * self.limits
-        self.n_inputs = options.k**self.n
+        self.n_inputs = options.k**self.n  # eq. 3 index space (a Python int)
+        if self.n_inputs >= 2**63:
+            raise InputError(f"k**n = {options.k}**{self.n} input sets overflow the int64 "
+                             "indices of eq. 3", source="planner options", field="k")
         self.lo = np.concatenate(([-math.pi], self.model.joint_lower))
         self.hi = np.concatenate(([math.pi], self.model.joint_upper))
         g = scenario.goal
@@ -219,15 +223,14 @@ class KinodynamicRRT:
         """Input Sampler, Model Integration, Collision Detection, Update Info, Select Best
         Set and Add to Tree for node ``i``; returns the new node or -1."""
         opts = self.opts
-        cols = sample_input_sets(self.rng, self.n, opts.k, opts.m)
+        cols = sample_input_sets(self.rng, self.n, opts.k, opts.m, opts.max_input_sets)
         idx = input_indices(cols, opts.k)
-        fresh = ~tree.tried[i, idx]
+        fresh = ~tree.is_tried(i, idx)
         if not fresh.any():
-            untried = np.flatnonzero(~tree.tried[i])
-            if untried.size == 0:
+            idx = draw_untried(self.rng, tree.tried_indices(i), self.n_inputs, len(cols))
+            if idx.size == 0:
                 tree.alive[i] = False
                 return -1
-            idx = self.rng.choice(untried, size=min(len(cols), untried.size), replace=False)
             cols = np.stack(np.unravel_index(idx, (opts.k,) * self.n), axis=1)
         else:
             cols, idx = cols[fresh], idx[fresh]
@@ -239,11 +242,11 @@ class KinodynamicRRT:
         ok = self.world.valid_paths(traj[..., : self.n1])
         ok &= np.all(np.abs(traj[..., self.n1:]) <= opts.max_speed, axis=(1, 2))
         # Update Info: tried inputs and the CVF
-        tree.tried[i, idx] = True
+        tree.mark_tried(i, idx)
         c = int((~ok).sum())
         tree.add_cvf(i, c, len(ok))
         tree.n_failed[i] += c
-        n_tried = int(tree.tried[i].sum())
+        n_tried = int(tree.n_tried[i])
         if (n_tried >= opts.cvf_exhausted_share * self.n_inputs
                 and tree.n_failed[i] >= n_tried):
             tree.alive[i] = False
