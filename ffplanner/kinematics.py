@@ -157,6 +157,37 @@ def ik_last_two(dem: DEMParameters, q_free: np.ndarray, goal: np.ndarray, elbow:
     return np.column_stack([q_free, _wrap(phi_a - prev), t_last]), np.abs(c) <= 1.0
 
 
+def _reachable_free_angles(dem: DEMParameters, goal: np.ndarray, rng: np.random.Generator,
+                           k: int, base: np.ndarray) -> np.ndarray:
+    """``k`` draws of the first ``n-1`` relative angles (base attitude ``base`` (k,) given)
+    after which the last two links can reach ``goal``: each next link's absolute angle is
+    drawn uniformly over the arcs that keep the goal within the annulus the links after it
+    can reach (NaN rows where none is left).  Joint limits are not looked at."""
+    W = dem.W
+    nf = len(W) - 2
+    phi = np.empty((k, nf))
+    phi[:, 0] = base
+    p = np.zeros((k, 2))
+    for i in range(nf):
+        rest = W[i + 1:]
+        r_hi, r_lo = rest.sum(), max(0.0, 2 * rest.max() - rest.sum())
+        if i > 0:
+            v = goal - p
+            D = np.maximum(np.hypot(v[:, 0], v[:, 1]), 1e-300)
+            # |goal - p - W_i e(phi)|^2 = D^2 + W_i^2 - 2 W_i D cos(phi - alpha)
+            c_min = (D * D + W[i] ** 2 - r_hi**2) / (2 * W[i] * D)
+            c_max = (D * D + W[i] ** 2 - r_lo**2) / (2 * W[i] * D)
+            empty = ~((c_min <= 1.0) & (c_max >= -1.0))  # (NaN rows stay NaN)
+            b_lo = np.where(empty, 0.0, np.arccos(np.clip(c_max, -1.0, 1.0)))
+            b_hi = np.where(empty, 0.0, np.arccos(np.clip(c_min, -1.0, 1.0)))
+            beta = rng.uniform(b_lo, b_hi) * rng.choice([-1.0, 1.0], size=k)
+            phi[:, i] = np.where(empty, np.nan, np.arctan2(v[:, 1], v[:, 0]) + beta)
+        p = p + W[i] * np.column_stack([np.cos(phi[:, i]), np.sin(phi[:, i])])
+    q = np.diff(phi, axis=1, prepend=0.0)
+    q[:, 1:] = _wrap(q[:, 1:])
+    return q
+
+
 def solve_ik(
     model: ArmModel,
     dem: DEMParameters,
@@ -171,11 +202,13 @@ def solve_ik(
     """Joint solutions for an end-effector goal [m, inertial frame], within joint limits.
 
     The redundant degrees of freedom (the base attitude and, for arms of more than two
-    links, the first relative angles) are sampled at random from ``rng``; the last two
-    DEM links are then solved in closed form (both elbow branches).  ``accept`` may reject
-    a solution (e.g. one in collision).  ``base_attitude = (theta, half_width)`` draws the
-    base attitude from ``[theta - half_width, theta + half_width]`` instead of the whole
-    circle (a goal that asks for a final attitude).  Returns ``(count, n+1)`` relative
+    links, the first relative angles) are sampled at random from ``rng`` (with three links
+    or more, each next angle among those that keep the goal within reach of the links
+    after it); the last two DEM links are then solved in closed form (both elbow
+    branches).  ``accept`` may reject a solution (e.g. one in collision).
+    ``base_attitude = (theta, half_width)`` draws the base attitude from
+    ``[theta - half_width, theta + half_width]`` instead of the whole circle (a goal that
+    asks for a final attitude).  Returns ``(count, n+1)`` relative
     angles [rad].
 
     Raises :class:`InputError` if the goal is outside the workspace or no solution within
@@ -199,10 +232,17 @@ def solve_ik(
     while tries < max_tries and len(found) < count:
         k = min(batch, max_tries - tries)
         tries += k
-        free = rng.uniform(lo[: n1 - 2], hi[: n1 - 2], size=(k, n1 - 2))
-        if base_attitude is not None and n1 > 2:
-            th, half = base_attitude
-            free[:, 0] = th + rng.uniform(-half, half, size=k)
+        if n1 > 3:  # three links or more: the free joints keep the goal reachable
+            if base_attitude is None:
+                base = rng.uniform(-np.pi, np.pi, size=k)
+            else:
+                base = base_attitude[0] + rng.uniform(-base_attitude[1], base_attitude[1], k)
+            free = _reachable_free_angles(dem, goal, rng, k, base)
+        else:  # (two links: the draws of the original sampler, plans unchanged)
+            free = rng.uniform(lo[: n1 - 2], hi[: n1 - 2], size=(k, n1 - 2))
+            if base_attitude is not None and n1 > 2:
+                th, half = base_attitude
+                free[:, 0] = th + rng.uniform(-half, half, size=k)
         elbow_sign = rng.choice([-1.0, 1.0], size=k)
         for sign_flip in (1.0, -1.0):
             qs, ok = ik_last_two(dem, free, goal, elbow_sign * sign_flip)

@@ -42,9 +42,11 @@ __all__ = [
 ]
 
 #: Built-in model names and their files in ``models/``.
-BUILTIN_MODELS = {"uarm-e": "uarm_e.yaml", "uarm_e": "uarm_e.yaml"}
+BUILTIN_MODELS = {"uarm-e": "uarm_e.yaml", "uarm_e": "uarm_e.yaml",
+                  "uarm-e-3dof": "uarm_e_3dof.yaml", "uarm_e_3dof": "uarm_e_3dof.yaml",
+                  "uarm-e-4dof": "uarm_e_4dof.yaml", "uarm_e_4dof": "uarm_e_4dof.yaml"}
 #: One name per built-in model (the aliases left out), for messages and help.
-MODEL_NAMES = ("uarm-e",)
+MODEL_NAMES = ("uarm-e", "uarm-e-3dof", "uarm-e-4dof")
 
 
 def models_dir() -> Path:
@@ -60,7 +62,8 @@ def models_dir() -> Path:
 
 
 def builtin_model_path(name: str) -> Path | None:
-    """The file of a built-in model name such as ``uarm-e``, or None."""
+    """The file of a built-in model name such as ``uarm-e`` (two joints), ``uarm-e-3dof``
+    or ``uarm-e-4dof``, or None."""
     fname = BUILTIN_MODELS.get(name.lower())
     return models_dir() / fname if fname else None
 
