@@ -236,7 +236,7 @@ def test_new_writes_a_commented_copy_that_loads_anywhere(capsys, tmp_path, origi
         assert field in text, field
     assert "DESIGN.md" not in text
     copy, original = load_scenario(path), load_scenario(origin)
-    assert copy.name == "mine" and copy.model_ref == "uarm-e"
+    assert copy.name == "mine" and copy.model_ref == original.model_ref
     assert copy.model.to_dict() == original.model.to_dict()
     assert copy.goal.to_dict() == original.goal.to_dict()
     np.testing.assert_array_equal(copy.start_state, original.start_state)
