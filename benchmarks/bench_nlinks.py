@@ -2,12 +2,12 @@
 
     python benchmarks/bench_nlinks.py [--nodes 2000] [--runs 3] [--write BENCHMARKS.md]
 
-For each arm (random chains of :func:`ffplanner.chains.random_chain` for n = 1..6, one box
-in the workspace, start straight at rest; and the built-in UARM-E tasks with 2, 3 and 4
-joints) a forward tree is grown with the planner's own blocks -- workspace targets as the
-planner draws them, Closest Neighbor, Input Sampler, Model Integration, Collision Detection,
-Update Info, Add to Tree (:meth:`KinodynamicRRT.extend`) -- until ``--nodes`` nodes, three
-times (seeds 0, 1, 2), and the medians are reported:
+For each arm (random chains of :func:`ffplanner.chains.random_chain` for n = 1..6 with the
+paper task's box and a start bent like the paper task's, at rest; and the built-in UARM-E
+tasks with 2, 3 and 4 joints) a forward tree is grown with the planner's own blocks --
+workspace targets as the planner draws them, Closest Neighbor, Input Sampler, Model
+Integration, Collision Detection, Update Info, Add to Tree (:meth:`KinodynamicRRT.extend`)
+-- until ``--nodes`` nodes, three times (seeds 0, 1, 2), and the medians are reported:
 
 * **bytes/node**: the tree's storage for its nodes (every per-node array, used rows) plus
   the used part of the tried-input log, over the nodes; *allocated* counts the spare
@@ -41,6 +41,7 @@ from _report import emit  # noqa: E402
 from bench_propagation import machine_line  # noqa: E402
 
 from ffplanner.chains import random_chain  # noqa: E402
+from ffplanner.collision import SATWorld  # noqa: E402
 from ffplanner.dem import compute_dem  # noqa: E402
 from ffplanner.kinematics import end_effector  # noqa: E402
 from ffplanner.planner import KinodynamicRRT, PlannerOptions, plan  # noqa: E402
@@ -54,16 +55,18 @@ TASKS = {2: "paper_task", 3: "uarm_e_3dof_task", 4: "uarm_e_4dof_task"}
 
 
 def chain_scenario(n: int) -> Scenario:
-    """Random chain n (seed n), straight at rest, one box off the arm's reach line."""
+    """Random chain n (seed n) at rest, bent as the paper task's start (1.1 rad at the
+    first joint, 0.8 rad over the others), and the paper task's box."""
     model = random_chain(n, np.random.default_rng(n))
-    dem = compute_dem(model)
-    reach = dem.reach
-    q0 = np.zeros(n + 1)
-    goal = end_effector(dem, np.r_[2.0, np.full(n, 0.3)])
-    return scenario_from_dict({
+    q0 = np.r_[0.0, 1.1, np.full(n - 1, 0.8 / max(n - 1, 1))]
+    goal = end_effector(compute_dem(model), np.r_[2.0, np.full(n, 0.3)])
+    sc = scenario_from_dict({
         "model": model.to_dict(), "start": {"q": q0.tolist()},
         "goal": {"end_effector": goal.tolist(), "tolerance": 0.01},
-        "obstacles": [{"box": {"center": [0.5 * reach, 0.45 * reach], "size": [0.08, 0.06]}}]})
+        "obstacles": [{"box": {"center": [0.235, 0.367], "size": [0.087, 0.052]}}]})
+    if not SATWorld(sc.model, sc.dem, sc.obstacle_polygons).is_valid(q0):
+        raise RuntimeError(f"random chain n = {n}: the start collides")
+    return sc
 
 
 def grow(sc: Scenario, seed: int, nodes: int, **options) -> dict:
@@ -142,12 +145,13 @@ def section(rows: list[dict], tasks: list[dict], args, command: str, run_s: floa
              "(a bool per input set per node).  *us/node*: wall time over the nodes added; "
              f"*all m^n*: one run of {args.old_nodes} nodes integrating every one of the m^n "
              "sampled sets per expansion (the former scheme).", "",
-             "| arm | n | k^n | m^n | sets / expansion | bytes/node | log | allocated | "
+             "| arm | n | k^n | m^n | sets / expansion | nodes | bytes/node | log | allocated | "
              "k^n bitmap | us/node | us/node, all m^n | expansions/node |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         lines.append(f"| {r['arm']} | {r['n']} | {r['k_n']} | {r['m_n']} | {r['sets']} | "
-                     f"{r['bytes']:.0f} | {r['log_bytes']:.0f} | {r['alloc_bytes']:.0f} | "
+                     f"{r['nodes']:.0f} | {r['bytes']:.0f} | {r['log_bytes']:.0f} | "
+                     f"{r['alloc_bytes']:.0f} | "
                      f"{r['bitmap_bytes']:.0f} | {r['us_per_node']:.0f} | {r['old_us']:.0f} | "
                      f"{r['expansions']:.2f} |")
     if tasks:

@@ -3,9 +3,11 @@
 :func:`random_chain` draws a UARM-E-like arm: a square base, an arm of 0.35..0.6 m split
 into ``n`` links at random, about 5 kg per metre of arm (the Table 2 links' density),
 inertias 0.1..0.3 m (L + R)^2 about the CoM, the CoM at 40..60 % of each link.  Torque
-limits are not drawn: each is set so that its joint's largest acceleration (free-floating,
-arm straight, at rest) falls in ``accel`` rad/s^2 (the two-joint UARM-E's are 6.3 and
-11.5), so any chain suits the planner's defaults (edges of 0.4 s, rates under 2 rad/s).
+limits are not drawn: each is set so that its joint alone at its limit (free-floating, arm
+straight, at rest) accelerates at ``accel`` rad/s^2, by default 3..6, half the two-joint
+UARM-E's 6.3 and 11.5: with more and lighter links the joints' accelerations add up, and
+with 6..12 chains of four links or more race to the rate bound and the joint limits under
+the planner's defaults (edges of 0.4 s, rates under 2 rad/s); with 3..6 they do not.
 The model is built through :func:`ffplanner.model.model_from_dict` (validated as a file).
 """
 
@@ -45,7 +47,7 @@ def random_chain_dict(n: int, rng: np.random.Generator) -> dict[str, Any]:
 
 
 def random_chain(n: int, rng: np.random.Generator,
-                 accel: tuple[float, float] = (6.0, 12.0)) -> ArmModel:
+                 accel: tuple[float, float] = (3.0, 6.0)) -> ArmModel:
     """A random chain with ``n`` actuated joints whose torque limits [N m] give
     accelerations in ``accel`` [rad/s^2] (see the module docstring)."""
     data = random_chain_dict(n, rng)

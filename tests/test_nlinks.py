@@ -71,7 +71,7 @@ def case(request):
 
 def test_random_chains_have_the_asked_accelerations(case):
     """Each joint alone at its torque limit (the others and the base free, arm straight,
-    at rest) accelerates at 6..12 rad/s^2: the DEM's forward dynamics says so."""
+    at rest) accelerates at 3..6 rad/s^2: the DEM's forward dynamics says so."""
     model, dem, _ = case
     n = model.n_actuated
     assert 0.35 <= sum(b.length for b in model.bodies[1:]) <= 0.6
@@ -79,7 +79,7 @@ def test_random_chains_have_the_asked_accelerations(case):
         tau = np.zeros(n)
         tau[j] = model.torque_limits[j]
         ddq = DEMDynamics(dem).forward_dynamics(np.zeros(n + 1), np.zeros(n + 1), tau)
-        assert 6.0 * 0.99 <= ddq[j + 1] <= 12.0 * 1.01
+        assert 3.0 * 0.99 <= ddq[j + 1] <= 6.0 * 1.01
 
 
 # ----------------------------------------------------------------------------- DEM, eq. (1)
