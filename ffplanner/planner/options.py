@@ -62,8 +62,8 @@ class PlannerOptions:
     #   path then retraces the backward tree onto its root; rarely converges with 3
     #   segments, so off: the final repair takes the end onto every goal condition)
     time_limit: float = 0.0  # s: wall-clock limit of the search (0: none)
-    # arrival at rest (goals with max_rate): the steering function of planner/arrive.py
-    arrive_radius: float = 0.15  # m (rad for q goals): steer to rest from forward nodes
+    arrive_radius: float = 0.15  # m (rad for q goals): arrival at rest (goals with max_rate,
+    #   planner/arrive.py): steer to rest from forward nodes
     #                              whose end-effector is this close to the goal
     arrive_stop: float = 0.03  # m (rad for q goals): a forward edge that passes this
     #                            close to a goal at rest ends there (an arrival starts)
