@@ -235,3 +235,16 @@ def test_a_failed_search_says_which_condition_it_missed():
     assert r.status == "failed"
     assert "within 30 nodes" in r.message and "closest forward node" in r.message
     assert "final rate" in r.message or "goal error" in r.message
+
+
+def test_torque_headroom_keeps_the_plan_within_the_reduced_limits():
+    """``torque_headroom`` reserves a share of every torque limit for feedback: every
+    control of the plan, the arrival's included, stays within (1 - headroom) x the limit."""
+    r = plan("paper_task", seed=4, options={"torque_headroom": 0.3, "time_limit": 120.0})
+    assert r.solved, r.message
+    sc = load_scenario("paper_task")
+    taus = np.abs(np.array([c.tau for c in r.controls]))
+    assert np.all(taus <= 0.7 * sc.model.torque_limits + 1e-12)
+    assert taus.max() > 0.5 * 0.7 * sc.model.torque_limits.min()  # it does use them
+    with pytest.raises(InputError, match="torque_headroom"):
+        PlannerOptions.from_dict({"torque_headroom": 1.0})

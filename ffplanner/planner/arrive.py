@@ -89,7 +89,7 @@ class ArrivalSteer:
         self.opts = opts
         self.n1 = scenario.model.n_bodies
         self.n = self.n1 - 1
-        self.limits = scenario.model.torque_limits
+        self.limits = scenario.model.torque_limits * (1.0 - opts.torque_headroom)
         self.lo = scenario.model.joint_lower
         self.hi = scenario.model.joint_upper
         self.max_speed = max_speed

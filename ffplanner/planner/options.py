@@ -62,6 +62,8 @@ class PlannerOptions:
     #   path then retraces the backward tree onto its root; rarely converges with 3
     #   segments, so off: the final repair takes the end onto every goal condition)
     time_limit: float = 0.0  # s: wall-clock limit of the search (0: none)
+    torque_headroom: float = 0.0  # share of every torque limit kept free for feedback:
+    #   the plan's torques stay within (1 - torque_headroom) x the limits (tracking, docs)
     arrive_radius: float = 0.15  # m (rad for q goals): arrival at rest (goals with max_rate,
     #   planner/arrive.py): steer to rest from forward nodes
     #                              whose end-effector is this close to the goal
@@ -160,6 +162,8 @@ class PlannerOptions:
                 bad(fld, "must be finite and > 0")
         if not math.isfinite(self.clearance) or self.clearance < 0:
             bad("clearance", "must be finite and >= 0")
+        if not 0 <= self.torque_headroom < 1:
+            bad("torque_headroom", "must be in [0, 1)")
         if not math.isfinite(self.time_limit) or self.time_limit < 0:
             bad("time_limit", "must be finite and >= 0 (0: no limit)")
         if self.reset_patience < 0:

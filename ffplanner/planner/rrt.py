@@ -101,7 +101,9 @@ class KinodynamicRRT:
         self.prop = BatchPropagator(self.dem, dt=options.dt, method=options.integrator)
         self.metric = make_metric(options.metric, self.dem, options.velocity_weight,
                                   options.attitude_weight)
-        self.limits = self.model.torque_limits
+        #: the torque limits the planner uses: the model's, less the headroom kept for
+        #: feedback (``torque_headroom``; a tracking controller may use the rest)
+        self.limits = self.model.torque_limits * (1.0 - options.torque_headroom)
         self.delta = options.delta_torque * self.limits
         self.n_inputs = options.k**self.n  # eq. 3 index space (a Python int)
         if self.n_inputs >= 2**63:
