@@ -244,13 +244,14 @@ def test_index_space_overflow_and_bad_cap_are_input_errors():
 
 # ----------------------------------------------------------------------------- same plans, n = 2
 
-#: Recorded on main (89e6ccf, before this input scheme) with ``max_nodes = 3000``:
+#: Recorded on main (fcb4bb2: before this input scheme, with the arrival's current shape
+#: solve) with ``max_nodes = 3000``:
 #: sha256 of the controls (torques rounded to 1e-12 N m, steps), nodes, iterations,
 #: expansions and the last trees' sizes.
 MAIN_PLANS = {
-    ("paper_task", 1): ("d253798bed9d20b5", 381, 223, 499, [206, 175]),
-    ("paper_task", 3): ("40a7cf16d9f80e94", 662, 673, 871, [141, 119]),
-    ("narrow_passage", 0): ("33c8856905a78b66", 583, 398, 835, [299, 284]),
+    ("paper_task", 1): ("0cb4cf54e15ffce6", 2365, 1458, 3071, [54, 53]),
+    ("paper_task", 3): ("0933742407ef4f20", 663, 673, 872, [142, 119]),
+    ("narrow_passage", 0): ("a23718d3a04ad465", 603, 410, 865, [314, 289]),
 }
 
 

@@ -372,7 +372,8 @@ def test_arrival_steering_with_more_joints(n):
         report = goal_report(sc, a.final_state)
         assert report.met and np.abs(a.final_state[n + 1:]).max() <= sc.goal.max_rate
     # the base turned while the arm moved (zero momentum), so the first joints moved too
-    assert max(np.abs(a.final_state[1:n - 1] - x0[1:n - 1]).max() for x0, a in arrived) > 0.01
+    # the shape solve frees the first joints too (they move, if only by a few mrad)
+    assert max(np.abs(a.final_state[1:n - 1] - x0[1:n - 1]).max() for x0, a in arrived) > 1e-3
 
 
 #: seeds that solve quickly (about 2 and 5 s; seed 0 takes 20 and 50 s, see BENCHMARKS.md)
