@@ -29,6 +29,7 @@ from typing import Any, TextIO
 from .bench_table import format_table
 from .errors import InputError
 from .planner import PlannerOptions, plan
+from .planner.presets import preset_options
 from .scenario import Scenario, load_scenario
 
 __all__ = ["PLANNERS", "PAPER", "BENCH_FORMAT", "planner_options", "run_campaign",
@@ -41,9 +42,13 @@ BENCH_FORMAT = "ffplanner.bench/1"
 #: planner name -> planner options (on top of the scenario's ``planner:`` block)
 PLANNERS: dict[str, dict[str, Any]] = {
     "birrt": {},
-    "birrt-paper": {"metric": "paper"},
     "rrt": {"algorithm": "rrt"},
-    "rrt-paper": {"algorithm": "rrt", "metric": "paper"},
+    # the paper's algorithm as written (the ``paper`` preset, docs/paper-preset.md)
+    "birrt-paper": preset_options("paper"),
+    "rrt-paper": {**preset_options("paper"), "algorithm": "rrt"},
+    # ours with only the paper's metric eq. 4-5 swapped in (every extra of ours kept)
+    "birrt-papermetric": {"metric": "paper"},
+    "rrt-papermetric": {"algorithm": "rrt", "metric": "paper"},
     # OMPL's control planners (ffplanner.baselines): a time budget per trial, not nodes
     "ompl-RRT": {"ompl": "RRT"},
     "ompl-KPIECE1": {"ompl": "KPIECE1"},
@@ -67,10 +72,12 @@ PAPER: dict[str, Any] = {
 
 _COLUMNS = ("scenario", "planner", "seed", "status", "nodes", "iterations", "restarts",
             "time_s", "controls", "motion_s", "goal_error_m", "options", "cpu_s",
-            "final_max_rate", "attitude_error_rad", "certified_clearance_m")
+            "final_max_rate", "attitude_error_rad", "certified_clearance_m",
+            "steps_propagated", "callback_share")
 #: columns added after the first results databases (added to an older file on opening)
 _LATER_COLUMNS = {"cpu_s": "REAL", "final_max_rate": "REAL", "attitude_error_rad": "REAL",
-                  "certified_clearance_m": "REAL"}
+                  "certified_clearance_m": "REAL", "steps_propagated": "INT",
+                  "callback_share": "REAL"}
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS trials (
@@ -89,6 +96,8 @@ CREATE TABLE IF NOT EXISTS trials (
     final_max_rate REAL,
     attitude_error_rad REAL,
     certified_clearance_m REAL,
+    steps_propagated INT,
+    callback_share REAL,
     options TEXT,
     PRIMARY KEY (scenario, planner, seed)
 )
@@ -190,6 +199,11 @@ def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: 
         "final_max_rate": _maybe_float(checks.get("final_max_rate")),
         "attitude_error_rad": _maybe_float(checks.get("base_attitude_error_rad")),
         "certified_clearance_m": _maybe_float(checks.get("certified_clearance_m")),
+        # the common unit of work: integration steps of one state (ours and OMPL's)
+        "steps_propagated": (None if result.stats.get("steps_propagated") is None
+                             else int(result.stats["steps_propagated"])),
+        # OMPL trials: the share of the search's wall time spent in our Python callbacks
+        "callback_share": _maybe_float(result.stats.get("callback_share")),
     }
 
 
@@ -378,10 +392,15 @@ def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[s
         for name in planners:
             stored = store.existing(scenario.name, name, seeds)
             for seed, row in stored.items():
-                results[(name, seed)] = row
                 if json.loads(row["options"] or "{}") != options[name]:
-                    log.warning("%s seed %d: stored with other options %s (kept)", name, seed,
-                                row["options"])
+                    # never mix: a planner name that changed meaning (birrt-paper is the
+                    # paper's algorithm since the papermetric rename) or another budget
+                    raise InputError(
+                        f"planner {name} seed {seed} of {scenario.name} is stored with other "
+                        f"options ({row['options']}) than this run's "
+                        f"({json.dumps(options[name], sort_keys=True)}); use another --db",
+                        source=str(db), field="--planner")
+                results[(name, seed)] = row
         pending = [(name, seed) for seed in seeds for name in planners
                    if (name, seed) not in results]
         if results:
@@ -485,6 +504,10 @@ def campaign_stats(trials: Iterable[dict[str, Any]], within: Sequence[float] = (
             "collided": sum(r["status"] == "collided" for r in rows),
             "missed": sum(r["status"] == "missed" for r in rows),
             "cpu_s_median": _median([r["cpu_s"] for r in rows if r.get("cpu_s") is not None]),
+            "steps_propagated_median": _median([r["steps_propagated"] for r in rows
+                                                if r.get("steps_propagated") is not None]),
+            "callback_share_median": _median([r["callback_share"] for r in rows
+                                              if r.get("callback_share") is not None]),
             **_arrival_stats(solved),
         }
     return out

@@ -12,8 +12,8 @@ from __future__ import annotations
 import textwrap
 from typing import Any
 
-__all__ = ["format_table", "outcome_table", "effort_table", "arrival_table", "table_notes",
-           "WIDTH"]
+__all__ = ["format_table", "outcome_table", "effort_table", "arrival_table", "work_table",
+           "table_notes", "WIDTH"]
 
 #: the terminal width the tables are made for (characters)
 WIDTH = 100
@@ -24,7 +24,9 @@ _LEGEND = ("≤B s: trials solved within B seconds of planning; "
            "(median); time s: planning time over all trials (median, 90th percentile); rate: the "
            "largest DEM rate at the end [rad/s]; goal / att: final goal and base attitude "
            "errors; cert: the certified continuous-time clearance; cpu s: CPU time per trial "
-           "(median).")
+           "(median); Msteps: integration steps of one state propagated by the search per trial "
+           "(median, millions), the unit of work common to ours and OMPL's; callbacks: the "
+           "share of an OMPL search's wall time spent in our Python callbacks (median).")
 
 
 def _fmt(value: Any, digits: int = 0) -> str:
@@ -119,6 +121,21 @@ def arrival_table(stats: dict[str, dict[str, Any]]) -> str:
     return _markdown(header, body, right=set(range(1, len(header))))
 
 
+def work_table(stats: dict[str, dict[str, Any]]) -> str:
+    """The work per trial (medians over all trials): wall and CPU time [s], integration
+    steps propagated [millions] and, for OMPL, the share of time in Python callbacks."""
+    header = ["planner", "time s", "cpu s", "Msteps", "callbacks"]
+
+    def share(v: Any) -> str:
+        return "—" if v is None else f"{100 * v:.0f} %"
+
+    body = [[str(s["planner"]), _fmt(s.get("time_s_median"), 2), _fmt(s.get("cpu_s_median"), 2),
+             "—" if s.get("steps_propagated_median") is None
+             else f"{s['steps_propagated_median'] / 1e6:.2f}",
+             share(s.get("callback_share_median"))] for s in stats.values()]
+    return _markdown(header, body, right=set(range(1, len(header))))
+
+
 def table_notes(stats: dict[str, dict[str, Any]]) -> list[str]:
     """Notes under the tables: what a fixed-base row's outcomes mean, and why it has no path
     figures when none of its trials solved the task."""
@@ -147,7 +164,7 @@ def table_notes(stats: dict[str, dict[str, Any]]) -> list[str]:
 def format_table(stats: dict[str, dict[str, Any]], include_paper: bool = True) -> str:
     """The campaign's tables (the paper's own row first), legend and notes, as Markdown."""
     parts = [outcome_table(stats, include_paper), "", effort_table(stats, include_paper), "",
-             arrival_table(stats), "", *textwrap.wrap(_LEGEND, WIDTH)]
+             arrival_table(stats), "", work_table(stats), "", *textwrap.wrap(_LEGEND, WIDTH)]
     for note in table_notes(stats):
         parts += ["", *textwrap.wrap(note, WIDTH)]
     return "\n".join(parts)

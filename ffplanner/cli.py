@@ -77,7 +77,7 @@ def _run_options(args: argparse.Namespace, scenario):
     from .cli_support import planner_overrides
 
     flags = {key: getattr(args, key, None) for key in _OPTION_FLAGS}
-    return planner_overrides(scenario, args.set, flags)
+    return planner_overrides(scenario, args.set, flags, preset=getattr(args, "preset", None))
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
@@ -280,6 +280,8 @@ def _add_check_and_new(sub, scenarios: str) -> None:
     c.add_argument("scenario", help=f"scenario YAML or built-in name ({scenarios})")
     c.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="planner options as for `plan` (checked too)")
+    c.add_argument("--preset", metavar="NAME", help="a named set of planner options, as for "
+                   "`plan`")
     c.add_argument("--seed", type=nonneg_int, default=0,
                    help="seed of the inverse kinematics that roots the goal tree")
     c.set_defaults(func=_cmd_check)
@@ -340,6 +342,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="wall-clock limit of the search [s] (default: none)")
     pl.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="any planner option, e.g. --set k=7 (repeatable)")
+    pl.add_argument("--preset", metavar="NAME",
+                    help="a named set of planner options under --set and the flags: paper "
+                    "(the paper's algorithm as written, docs/paper-preset.md)")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     pl.set_defaults(func=_cmd_plan)
 

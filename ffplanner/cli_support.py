@@ -44,9 +44,11 @@ def _parse_value(text: str) -> Any:
         return text
 
 
-def planner_overrides(scenario, set_items: list[str] | None, flags: dict[str, Any]):
-    """The options of one run: the scenario's ``planner:`` block, then ``--set KEY=VALUE``,
-    then the dedicated flags (``flags``: option name -> value, None = not given).
+def planner_overrides(scenario, set_items: list[str] | None, flags: dict[str, Any],
+                      preset: str | None = None):
+    """The options of one run: the scenario's ``planner:`` block, then the ``preset``'s
+    options (:mod:`ffplanner.planner.presets`), then ``--set KEY=VALUE``, then the dedicated
+    flags (``flags``: option name -> value, None = not given).
 
     Each layer is validated on its own so an error blames its origin: the scenario file,
     ``--set`` (an unknown key gets a "did you mean"), or the command line.  Returns
@@ -61,6 +63,11 @@ def planner_overrides(scenario, set_items: list[str] | None, flags: dict[str, An
         if key not in names:
             raise _unknown_option(str(key), names, block)
     PlannerOptions.from_dict(scenario.planner, source=block)
+    base: dict[str, Any] = {}
+    if preset is not None:
+        from .planner.presets import preset_options
+
+        base = preset_options(preset)
     sets: dict[str, Any] = {}
     for item in set_items or []:
         if "=" not in item:
@@ -69,8 +76,8 @@ def planner_overrides(scenario, set_items: list[str] | None, flags: dict[str, An
         if key not in names:
             raise _unknown_option(key, names, "--set")
         sets[key] = _parse_value(value)
-    PlannerOptions.from_dict({**scenario.planner, **sets}, source="--set")
-    overrides = {**sets, **{k: v for k, v in flags.items() if v is not None}}
+    PlannerOptions.from_dict({**scenario.planner, **base, **sets}, source="--set")
+    overrides = {**base, **sets, **{k: v for k, v in flags.items() if v is not None}}
     opts = PlannerOptions.from_dict({**scenario.planner, **overrides}, source="command line")
     return overrides, opts
 

@@ -12,7 +12,7 @@ time (the paper's dt' = -dt for the goal tree).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numba
 import numpy as np
@@ -113,12 +113,15 @@ class BatchPropagator:
     """Compiled batched integration of the DEM.
 
     ``dt`` [s] is the step (negative integrates backward in time), ``method`` "rk4" or
-    "euler".  Torques are those of the actuated joints [N m].
+    "euler".  Torques are those of the actuated joints [N m].  ``steps_propagated`` counts
+    the integration steps taken so far, one per state and step (a call with B torque rows
+    and S steps adds B * S): the unit of work of the planner benchmarks.
     """
 
     dem: DEMParameters
     dt: float = 0.001
     method: str = "rk4"
+    steps_propagated: int = field(default=0, init=False, compare=False)
 
     def __post_init__(self) -> None:
         self._code = _check_method(self.method)
@@ -150,6 +153,7 @@ class BatchPropagator:
         full = np.zeros((B, n1))
         full[:, 1:] = taus
         out = np.empty((B, steps, 2 * n1))
+        self.steps_propagated += B * int(steps)
         _propagate(X0, full, self._W, self._lc, self._m, self._I,
                    float(self.dt if dt is None else dt), int(steps), self._code, out)
         return out

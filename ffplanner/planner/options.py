@@ -42,9 +42,11 @@ class PlannerOptions:
     reset_patience: int = 500  # restart when the forward tree's best goal distance has not
     #                            improved for this many iterations (0: never)
     reset_min_growth: int = 50  # restart if the forward tree grew fewer nodes per
-    #                             reset_iterations (a stalled tree: every node too fast or dead)
+    #                             reset_iterations (a stalled tree: every node too fast or
+    #                             dead; 0: never)
     connect_delta: float = 0.1  # delta: try a connection when rho < delta
-    connect_tries: int = 3  # connection attempts per node as the other tree's target
+    connect_tries: int = 3  # connection attempts per node as the other tree's target (0: no
+    #                         limit, the paper's)
     goal_roots: int = 4  # IK goal states (at rest) rooting the backward tree
     cvf_exhausted_share: float = 0.5  # tried share after which an all-failed node is dead
     sample_speed: float = 0.4  # rad/s: sampled joint rates in +-sample_speed
@@ -53,17 +55,26 @@ class PlannerOptions:
     max_speed: float = 2.0  # rad/s: joint-rate bound (a state constraint)
     clearance: float = 0.0  # m: plan with the obstacles grown by this margin (0: touching
     #                         is the only collision); checks report the true clearance
+    bridge: bool = True  # a connection first bridges the actuated-joint gap exactly (false:
+    #                      the halves are joined as they are, the paper's Build Path)
+    repair: bool = True  # a joined path that misses the goal gets its last controls re-steered
+    #                      onto it (false: it is rejected)
     bridge_segments: int = 3  # tight connection: constant-torque segments of `steps` each
     bridge_iterations: int = 12  # Jacobian evaluations of the bridge's least squares
     bridge_attitude: bool = False  # the bridge matches the base attitude too (the joined
     #   path then retraces the backward tree onto its root; rarely converges with 3
     #   segments, so off: the final repair takes the end onto every goal condition)
     time_limit: float = 0.0  # s: wall-clock limit of the search (0: none)
-    # arrival at rest (goals with max_rate): the steering function of planner/arrive.py
+    arrive: bool = True  # arrival at rest (goals with max_rate): steer forward nodes near the
+    #   goal onto it at rest (the steering function of planner/arrive.py; false: goals at
+    #   rest are reached only by a connection or by a node that meets them)
     arrive_radius: float = 0.15  # m (rad for q goals): steer to rest from forward nodes
     #                              whose end-effector is this close to the goal
     arrive_stop: float = 0.03  # m (rad for q goals): a forward edge that passes this
     #                            close to a goal at rest ends there (an arrival starts)
+    goal_stop: bool = True  # a forward edge that passes through the goal region (within
+    #   arrive_stop of a goal at rest) ends there, at the step it entered (false: goals are
+    #   checked at edge ends only, the paper's)
     arrive_every: int = 20  # forward nodes between two arrival attempts (closer nodes
     #                         than every one tried before are always tried)
     arrive_tries: int = 2  # path shapes per attempt (the first with the smallest bend)
@@ -76,7 +87,8 @@ class PlannerOptions:
     arrive_bump: float = 1.0  # rad: largest random path bend of the later tries
     arrive_bump_weight: float = 0.05  # weight of the bend in the shape's least squares
     arrive_iterations: int = 12  # Jacobian evaluations of the shape's least squares
-    goal_dive: int = 10  # greedy edges towards the goal after a goal-biased expansion
+    goal_dive: int = 10  # greedy edges towards the goal after a goal-biased expansion (0:
+    #                      none)
     goal_steer_radius: float = 0.05  # m (rad for joint goals): steer onto the goal from here
     goal_steer: str = "none"  # local steering onto the goal from forward nodes within
     #   goal_steer_radius: "none", "tail" (new controls from the node), "repair" (re-steer the
@@ -159,16 +171,17 @@ class PlannerOptions:
             bad("clearance", "must be finite and >= 0")
         if not math.isfinite(self.time_limit) or self.time_limit < 0:
             bad("time_limit", "must be finite and >= 0 (0: no limit)")
-        if self.reset_patience < 0:
-            bad("reset_patience", "must be >= 0 (0: never)")
+        for fld, zero in (("reset_patience", "never"), ("reset_min_growth", "never"),
+                          ("goal_dive", "none"), ("connect_tries", "no limit")):
+            if getattr(self, fld) < 0:
+                bad(fld, f"must be >= 0 (0: {zero})")
         if self.k < 2:
             bad("k", "must be >= 2")
         if not 1 <= self.m < self.k:
             bad("m", "must satisfy 1 <= m < k")
         for fld in ("arrive_every", "arrive_tries", "arrive_iterations",
-                    "steps", "max_nodes", "reset_iterations", "goal_roots", "goal_dive",
-                    "reset_min_growth", "goal_tail_controls",
-                    "connect_tries",
+                    "steps", "max_nodes", "reset_iterations", "goal_roots",
+                    "goal_tail_controls",
                     "repair_controls", "steer_knots", "bridge_segments", "bridge_iterations",
                     "repair_iterations"):
             if getattr(self, fld) < 1:

@@ -115,7 +115,7 @@ class KinodynamicRRT:
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
                       "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0, "demoted": 0,
-                      "tree_nodes": [0, 0]}
+                      "tree_nodes": [0, 0], "steps_propagated": 0}
 
     # ------------------------------------------------------------------ set-up checks
     def _why(self, q: np.ndarray) -> str:
@@ -249,7 +249,7 @@ class KinodynamicRRT:
             tree.alive[i] = False
         if not ok.any():
             return -1
-        if tree.direction > 0:
+        if tree.direction > 0 and opts.goal_stop:
             # a forward edge that passes through the goal region ends there; for goals at
             # rest (never reached in passing), one that passes within ``arrive_stop`` of
             # the goal ends there, to start an arrival
@@ -476,10 +476,11 @@ class KinodynamicRRT:
         return out
 
     def try_connect(self, fwd: Tree, i: int, bwd: Tree, j: int):
-        """Check Connection: bridge the actuated-joint gap, join the halves, re-simulate,
-        and repair the end if it misses the goal."""
+        """Check Connection: bridge the actuated-joint gap (``bridge``), join the halves,
+        re-simulate, and repair the end if it misses the goal (``repair``)."""
+        opts = self.opts
         self.stats["connection_attempts"] += 1
-        bridge = self.bridge(fwd.states[i], bwd.states[j], fwd.taus[i])
+        bridge = self.bridge(fwd.states[i], bwd.states[j], fwd.taus[i]) if opts.bridge else []
         if bridge is None:
             self.stats["connection_failures"] += 1
             return None
@@ -488,7 +489,7 @@ class KinodynamicRRT:
         if sim is not None:
             return controls, sim
         n_fwd = int(fwd.depth[i]) + len(bridge)
-        repaired = self.repair(controls, n_fwd)
+        repaired = self.repair(controls, n_fwd) if opts.repair else None
         if repaired is not None:
             sim = self.verify(repaired)
             if sim is not None:
@@ -537,7 +538,7 @@ class KinodynamicRRT:
                 self.best_goal = err
                 if err < self.closest.goal_error:
                     self.closest = report
-            if self.rest and err <= opts.arrive_radius:
+            if self.rest and opts.arrive and err <= opts.arrive_radius:
                 found = self.try_arrive(fwd, k, err)
                 if found is not None:
                     return found
@@ -548,7 +549,8 @@ class KinodynamicRRT:
         gap = float(np.hypot(*(other.ee[j] - tree.ee[k])))
         self.best_gap = min(self.best_gap, gap)
         rho = float(self.metric.distance(other.feats[j:j + 1], tree.feats[k])[0])
-        if rho < opts.connect_delta and other.connect_tries[j] < opts.connect_tries:
+        if rho < opts.connect_delta and (not opts.connect_tries
+                                         or other.connect_tries[j] < opts.connect_tries):
             other.connect_tries[j] += 1  # a node that keeps failing as a target is skipped
             a, b = (k, j) if tree is fwd else (j, k)
             return self.try_connect(fwd, a, bwd, b)
@@ -671,6 +673,10 @@ class KinodynamicRRT:
                                   fwd.size)
                         break
         self.stats["tree_nodes"] = [int(fwd.size), int(bwd.size) if bwd is not None else 0]
+        # integration steps of the search (expansions, bridges, repairs, arrivals; not the
+        # verification's re-simulations): the unit of work shared with the OMPL baselines
+        self.stats["steps_propagated"] = (self.prop.steps_propagated
+                                          + self.arrival.prop.steps_propagated)
         if self.rest:
             self.stats["arrive_failures"] = dict(sorted(self.arrival.failures.items()))
         elapsed = time.perf_counter() - t0
