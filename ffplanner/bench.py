@@ -49,17 +49,22 @@ PLANNERS: dict[str, dict[str, Any]] = {
     # ours with only the paper's metric eq. 4-5 swapped in (every extra of ours kept)
     "birrt-papermetric": {"metric": "paper"},
     "rrt-papermetric": {"algorithm": "rrt", "metric": "paper"},
-    # OMPL's control planners (ffplanner.baselines): a time budget per trial, not nodes
-    "ompl-RRT": {"ompl": "RRT"},
-    "ompl-KPIECE1": {"ompl": "KPIECE1"},
-    "ompl-EST": {"ompl": "EST"},
+    # OMPL's control planners (ffplanner.baselines): a time budget per trial, not nodes;
+    # "fair": SO(2) attitude, goal samples from our IK, goals checked along edges
+    # (docs/ompl-fair.md); "basic": the first baseline (no goal samples, edge ends only)
+    "ompl-RRT": {"ompl": "RRT", "setup": "fair"},
+    "ompl-KPIECE1": {"ompl": "KPIECE1", "setup": "fair"},
+    "ompl-EST": {"ompl": "EST", "setup": "fair"},
+    "ompl-RRT-basic": {"ompl": "RRT", "setup": "basic"},
+    "ompl-KPIECE1-basic": {"ompl": "KPIECE1", "setup": "basic"},
+    "ompl-EST-basic": {"ompl": "EST", "setup": "basic"},
     # the fixed-base baseline (issue 5): OMPL geometric RRTConnect with the base attitude
     # held fixed, executed on the free-floating arm (statuses collided / missed too)
     "fixed-base": {"fixed_base": "RRTConnect"},
 }
 
 #: option keys of the baselines (not planner options of ours)
-_BASELINE_KEYS = ("ompl", "fixed_base", "time_budget")
+_BASELINE_KEYS = ("ompl", "setup", "fixed_base", "time_budget")
 
 #: the paper's own figures (Section 5): 100 runs, 25,000-node budget, time not reported
 PAPER: dict[str, Any] = {
@@ -122,13 +127,16 @@ def planner_options(name: str, max_nodes: int, time_budget: float = 10.0,
 
 
 def _run_ompl_trial(scenario: Scenario, options: dict[str, Any], seed: int):
-    """An OMPL trial: the scenario's dt, steps, max_speed and integrator, OMPL's search."""
+    """An OMPL trial: the scenario's dt, steps, max_speed, integrator and (fair setup) goal
+    bias and metric weights, OMPL's search."""
     from .baselines import solve_ompl
 
     opts = PlannerOptions.from_dict(scenario.planner, source=scenario.source)
     return solve_ompl(scenario, options["ompl"], seed=seed, time_budget=options["time_budget"],
                       dt=opts.dt, steps=opts.steps, max_speed=opts.max_speed,
-                      integrator=opts.integrator)
+                      integrator=opts.integrator, setup=options.get("setup", "basic"),
+                      goal_bias=opts.goal_bias, velocity_weight=opts.velocity_weight,
+                      attitude_weight=opts.attitude_weight)
 
 
 def _run_fixed_base_trial(scenario: Scenario, options: dict[str, Any], seed: int):

@@ -6,7 +6,6 @@ import json
 import re
 import signal
 import sqlite3
-import statistics
 import subprocess
 import sys
 import time
@@ -31,6 +30,12 @@ def _rows(db: Path) -> list[dict]:
             "SELECT * FROM trials ORDER BY planner, seed").fetchall()]
     finally:
         conn.close()
+
+
+def _middle(values: list[float]) -> float:
+    """The median, by sorting (independent of the statistics module the code uses)."""
+    v = sorted(values)
+    return (v[(len(v) - 1) // 2] + v[len(v) // 2]) / 2
 
 
 def _count(db: Path) -> int:
@@ -58,7 +63,9 @@ def serial(tmp_path_factory):
 
 def test_registry():
     assert PLANNERS["birrt"] == {}
-    assert PLANNERS["rrt-paper"] == {"algorithm": "rrt", "metric": "paper"}
+    assert PLANNERS["rrt-papermetric"] == {"algorithm": "rrt", "metric": "paper"}
+    assert PLANNERS["rrt-paper"]["algorithm"] == "rrt"
+    assert PLANNERS["birrt-paper"]["integrator"] == "euler"  # the paper's algorithm
 
 
 def test_campaign_statistics(serial):
@@ -74,12 +81,17 @@ def test_campaign_statistics(serial):
         mine = [r for r in rows if r["planner"] == name]
         solved = [r for r in mine if r["status"] == "solved"]
         assert st["trials"] == TRIALS
-        assert 0 <= st["solved"] <= TRIALS and st["solved"] == len(solved)
+        assert st["solved"] == len(solved)
         assert st["success_rate"] == pytest.approx(len(solved) / TRIALS)
         for r in mine:
             assert r["status"] in ("solved", "failed")
             assert 0 < r["nodes"] <= BUDGET
             assert json.loads(r["options"])["max_nodes"] == BUDGET
+            # every node but the roots (start + 4 goal roots per attempt) came from an
+            # expansion of >= 1 input set of 80 steps; OMPL's callback share is not ours
+            roots = 5 * (r["restarts"] + 1)
+            assert r["steps_propagated"] >= 80 * (r["nodes"] - roots)
+            assert r["callback_share"] is None
             if r["status"] == "failed":
                 assert r["controls"] == 0 and r["goal_error_m"] is None
             else:
@@ -87,13 +99,13 @@ def test_campaign_statistics(serial):
                 assert r["goal_error_m"] < 0.011
         if solved:
             nodes = [r["nodes"] for r in solved]
-            assert st["nodes_median"] == statistics.median(nodes)
-            assert st["nodes_mean"] == pytest.approx(statistics.fmean(nodes))
+            assert st["nodes_median"] == _middle(nodes)
+            assert st["nodes_mean"] == pytest.approx(sum(nodes) / len(nodes))
             assert st["nodes_min"] == min(nodes) <= st["nodes_median"] <= max(nodes)
             assert st["nodes_max"] == max(nodes)
-            assert st["path_nodes_median"] == statistics.median(r["controls"] for r in solved)
+            assert st["path_nodes_median"] == _middle([r["controls"] for r in solved])
             assert st["motion_s_median"] == pytest.approx(
-                statistics.median(r["motion_s"] for r in solved))
+                _middle([r["motion_s"] for r in solved]))
         times = [r["time_s"] for r in mine]
         assert min(times) <= st["time_s_median"] <= st["time_s_p90"] <= max(times)
     table = format_table(stats)
@@ -108,16 +120,32 @@ def test_campaign_statistics(serial):
     assert len(no_paper.splitlines()) == 2 + len(PLANNER_NAMES)
 
 
-def test_rerun_adds_nothing(serial):
+def test_rerun_adds_nothing(serial, monkeypatch):
+    import ffplanner.bench as bench
+
     db, trials = serial
     before = _rows(db)
-    t0 = time.perf_counter()
+
+    def no_search(*_a, **_k):
+        raise AssertionError("a stored trial was searched again")
+
+    monkeypatch.setattr(bench, "plan", no_search)
     again = run_campaign("paper_task", PLANNER_NAMES, TRIALS, db_path=db, max_nodes=BUDGET,
                          progress=False)
-    assert time.perf_counter() - t0 < 2.0  # nothing was searched
     assert _rows(db) == before
     assert [(t["planner"], t["seed"], t["status"], t["nodes"]) for t in again] == [
         (t["planner"], t["seed"], t["status"], t["nodes"]) for t in trials]
+
+
+def test_stored_trials_with_other_options_are_an_error(serial):
+    """A planner name that changed meaning, or another budget, is never mixed in."""
+    db, _ = serial
+    before = _rows(db)
+    with pytest.raises(InputError, match="--planner: planner birrt seed 0 of paper_task is "
+                                         "stored with other options"):
+        run_campaign("paper_task", ["birrt"], 1, db_path=db, max_nodes=BUDGET + 1,
+                     progress=False)
+    assert _rows(db) == before
 
 
 def test_workers_match_serial(serial, tmp_path):
@@ -202,8 +230,7 @@ def test_bad_input_subprocess(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.strip().splitlines() == [
         "ffplanner: error: --planner: unknown planner 'bogus' "
-        "(known: birrt, birrt-paper, rrt, rrt-paper, ompl-RRT, ompl-KPIECE1, ompl-EST, "
-        "fixed-base)"]
+        f"(known: {', '.join(PLANNERS)})"]
     assert not db.exists()
 
 

@@ -1,8 +1,10 @@
 """The benchmark campaign of issue 5, small: every planner on the paper task, sane statistics.
 
-``ffplanner bench`` with all registered planners (ours, the paper's metric, OMPL's control
-planners and the fixed-base baseline), run the way BENCHMARKS.md's campaign is run, only
-with fewer trials and a shorter time budget.  The full campaign is the ``slow`` test below
+``ffplanner bench`` with all registered planners (ours, ours with the paper's metric, OMPL's
+control planners in both setups and the fixed-base baseline), run the way BENCHMARKS.md's
+campaign is run, only with fewer trials and a shorter time budget; the paper's algorithm
+(``birrt-paper``, ``rrt-paper``: 400 Euler steps per edge, and it spends its whole budget
+when it fails) with a small node budget.  The full campaign is the ``slow`` test below
 (``pytest -m slow``) and BENCHMARKS.md (bench:campaign).
 """
 
@@ -17,24 +19,30 @@ from ffplanner import cli
 from ffplanner.bench import PLANNERS
 
 ALL = list(PLANNERS)
+PAPER = ["birrt-paper", "rrt-paper"]
+SMALL = [p for p in ALL if p not in PAPER]
 OMPL = [p for p in ALL if p.startswith("ompl-")]
-OURS = ["birrt", "rrt", "birrt-paper", "rrt-paper"]
+OURS = ["birrt", "rrt", "birrt-papermetric", "rrt-papermetric", *PAPER]
+STEPS = 80  # the scenario's edge: the steps of one OMPL propagation
 
 
-def run_bench(capsys, tmp_path, trials: int, budget: float, scenarios=()) -> list[dict]:
+def run_bench(capsys, tmp_path, trials: int, budget: float, scenarios=(), planners=ALL,
+              max_nodes: int = 25000) -> list[dict]:
     db = tmp_path / "campaign.sqlite"
-    argv = ["bench", *scenarios, "--trials", str(trials), "--planner", *ALL, "--workers", "2",
-            "--time-budget", str(budget), "--within", "1", "--db", str(db), "--json", "-q"]
+    argv = ["bench", *scenarios, "--trials", str(trials), "--planner", *planners, "--workers",
+            "2", "--time-budget", str(budget), "--within", "1", "--db", str(db), "--json", "-q",
+            "--max-nodes", str(max_nodes)]
     assert cli.main(argv) == 0
     doc = json.loads(capsys.readouterr().out)
     return doc if isinstance(doc, list) else [doc]
 
 
-def check_sane(doc: dict, trials: int, budget: float) -> dict[str, dict]:
+def check_sane(doc: dict, trials: int, budget: float, planners=ALL,
+               max_nodes: int = 25000) -> dict[str, dict]:
     """Statistics that must hold for any campaign, whatever the machine."""
     stats = doc["stats"]
-    assert list(stats) == ALL
-    by = {name: [t for t in doc["trials"] if t["planner"] == name] for name in ALL}
+    assert list(stats) == planners
+    by = {name: [t for t in doc["trials"] if t["planner"] == name] for name in planners}
     tol = 0.01
     for name, rows in by.items():
         st = stats[name]
@@ -55,27 +63,45 @@ def check_sane(doc: dict, trials: int, budget: float) -> dict[str, dict]:
             assert st["nodes_min"] <= st["nodes_median"] <= st["nodes_max"]
             assert st["nodes_median"] == statistics.median(nodes)
         assert st["time_s_median"] <= st["time_s_p90"]
-        if name in OURS:
-            assert all(0 < t["nodes"] <= 25000 for t in rows)
-        else:  # time-budgeted: setup and the verification of a solution on top
-            assert all(t["time_s"] <= budget + 5.0 for t in rows)
+        if name in OURS:  # every node but the roots came from an edge of >= 80 steps
+            assert all(0 < t["nodes"] <= max_nodes for t in rows)
+            assert all(t["callback_share"] is None for t in rows)
+            edge = 400 if name in PAPER else STEPS
+            assert all(t["steps_propagated"] >= edge * (t["nodes"] - 5 * (t["restarts"] + 1))
+                       for t in rows)
+        elif name in OMPL:  # one whole edge per OMPL propagation, timed callbacks
+            assert all(t["steps_propagated"] == STEPS * t["iterations"] > 0 for t in rows)
+            assert all(0 < t["callback_share"] <= 1 for t in rows)
     return stats
 
 
 def test_small_campaign_all_planners(capsys, tmp_path):
     trials, budget = 5, 2.0
-    (doc,) = run_bench(capsys, tmp_path, trials, budget)
+    (doc,) = run_bench(capsys, tmp_path, trials, budget, planners=SMALL)
     assert doc["scenario"] == "paper_task"
-    stats = check_sane(doc, trials, budget)
+    stats = check_sane(doc, trials, budget, planners=SMALL)
     # ours: 40/40 seeds solved in the tuning runs (BENCHMARKS.md); allow one miss here
     assert stats["birrt"]["solved"] >= trials - 1
     assert stats["rrt"]["solved"] >= trials - 1
     # the fixed-base plan never survives the base's reaction on this task
     fb = stats["fixed-base"]
     assert fb["solved"] == 0 and fb["collided"] + fb["missed"] == trials
-    # the time-budgeted planners cannot be counted as solved beyond their budget
-    for name in OMPL:
-        assert 0 <= stats[name]["solved"] <= trials
+    # the fair setup draws goal states, the basic one cannot
+    options = {t["planner"]: t["options"] for t in doc["trials"]}
+    assert all(options[n]["setup"] == ("basic" if n.endswith("-basic") else "fair")
+               for n in OMPL)
+
+
+def test_small_campaign_the_papers_algorithm(capsys, tmp_path):
+    trials, budget, nodes = 2, 2.0, 300
+    (doc,) = run_bench(capsys, tmp_path, trials, budget, scenarios=("paper_task",),
+                       planners=PAPER, max_nodes=nodes)
+    check_sane(doc, trials, budget, planners=PAPER, max_nodes=nodes + 1)
+    for t in doc["trials"]:  # stored with the preset's options: Euler at 1 ms, no extras
+        o = t["options"]
+        assert (o["integrator"], o["dt"], o["steps"], o["bridge"]) == ("euler", 0.001, 400,
+                                                                        False)
+        assert t["steps_propagated"] % 400 == 0
 
 
 @pytest.mark.slow

@@ -11,13 +11,12 @@ import sys
 from pathlib import Path
 
 import pytest
+from ompl import _benchmark_statistics as stats_mod  # OMPL's own parser: a test dependency
 
 from ffplanner import __version__, cli
 from ffplanner.bench import run_campaign
 from ffplanner.bench_log import RUN_PROPERTIES, STATUSES, format_ompl_log, write_ompl_log
 from ffplanner.errors import InputError
-
-stats_mod = pytest.importorskip("ompl._benchmark_statistics")
 
 BUDGET = 1500
 TRIALS = 2

@@ -13,11 +13,15 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from ffplanner.integrators import BatchPropagator
+from ffplanner.kinematics import end_effector
 from ffplanner.model import models_dir
 from ffplanner.planner import plan
 from ffplanner.planner.result import PLAN_FORMAT
+from ffplanner.scenario import load_scenario
 
 PAPER_TASK = """\
 model: uarm-e
@@ -243,8 +247,16 @@ def test_plan_writes_a_solved_plan_and_its_figure(tmp_path, quick_seed):
     assert len(d["states"]) == len(d["controls"])
     for key in ("scenario", "integrator", "dt", "start_state", "stats", "checks"):
         assert key in d
-    assert d["checks"]["resimulated"] is True
-    assert d["checks"]["goal_error_m"] <= d["scenario"]["goal"]["tolerance"]
+    # the file's controls, re-simulated here, end in its last state and inside the goal
+    sc = load_scenario("paper_task")
+    prop = BatchPropagator(sc.dem, dt=d["dt"], method=d["integrator"])
+    x = np.array(d["start_state"])
+    for c in d["controls"]:
+        x = prop.propagate(x, np.array(c["tau"])[None], c["steps"])[0, -1]
+    np.testing.assert_allclose(x, d["states"][-1], rtol=0, atol=1e-9)
+    err = float(np.hypot(*(end_effector(sc.dem, x[:3]) - d["scenario"]["goal"]["end_effector"])))
+    assert err == pytest.approx(d["checks"]["goal_error_m"], abs=1e-9)
+    assert err <= d["scenario"]["goal"]["tolerance"]
     assert d["checks"]["continuous"]["ok"] is True
     # the command line and the API plan the same thing
     assert d["controls"] == [c.to_dict() for c in api_result.controls]

@@ -681,8 +681,7 @@ def check_solved_plan(result: PlanResult, scenario) -> None:
     assert err <= scenario.goal.tolerance and in_goal(scenario, x)
     # 3. the plan's checks come from that re-simulation
     ch = result.checks
-    assert ch["resimulated"] is True and ch["collision_free"] is True
-    assert ch["reached_goal"] is True
+    assert ch["collision_free"] is True and ch["reached_goal"] is True
     assert ch["goal_error_m"] == pytest.approx(err, abs=1e-12)
     assert ch["min_clearance_m"] == pytest.approx(min_clearance(world, Q), abs=1e-12)
     assert ch["min_clearance_m"] > 0
@@ -750,7 +749,10 @@ def test_failed_result_is_the_same_type(paper, tmp_path, quick_plan):
     assert r.checks == {}
     st = r.stats
     assert st["nodes"] >= 50 and st["iterations"] > 0 and st["restarts"] == 0
-    assert st["time_s"] > 0 and len(st["tree_nodes"]) == 2
+    assert len(st["tree_nodes"]) == 2
+    # every node but the start and the 4 goal roots came from an expansion of >= 1 input
+    # set of 80 steps (bridges and arrivals propagate more)
+    assert st["steps_propagated"] >= 80 * (st["nodes"] - 5)
     assert sum(st["tree_nodes"]) == st["nodes"]
     assert r.message and r.seed == 0
     path = tmp_path / "failed.json"

@@ -1,26 +1,37 @@
 """OMPL's kinodynamic (control-based) planners on our problems: RRT, KPIECE1 and EST.
 
-The problem is ours; only the search is OMPL's (ompl >= 2.0.1, nanobind bindings):
+The problem is ours; only the search is OMPL's (ompl >= 2.0.1, nanobind bindings).  Two
+setups (``setup``), the state layouts and goals of :mod:`.ompl_spaces`:
 
-* state space: ``RealVectorStateSpace(2(n+1))`` = ``[q, dq]``; the base attitude theta1
-  within ``[-4 pi, 4 pi]`` (not wrapped: it is a relative angle of a free base and moves
-  little), the actuated joints within their limits, every rate within ``+-max_speed``;
-* control space: ``RealVectorControlSpace(n)`` within the torque limits (continuous
-  torques; ``quantize`` snaps them to ``k`` evenly spread levels to mimic ours);
-* state propagator: our DEM integrated by :class:`~ffplanner.integrators.BatchPropagator`
-  (same integrator and ``dt``); one OMPL control is one of our edges (propagation step
-  ``steps * dt``, control duration 1..1);
-* validity: OMPL checks only the states an edge ends in, so the propagator checks every
-  intermediate step of the edge with :class:`~ffplanner.collision.world.SATWorld` (and the
-  rate bound) and returns a state flagged invalid (rates far out of bounds) when any step
-  fails; the validity checker rejects flagged, out-of-bounds and colliding states;
-* goal: a ``GoalRegion`` whose ``distanceGoal`` is :func:`ffplanner.planner.checks.goal_error`
-  and whose threshold is the scenario's tolerance (the same region as ``in_goal``);
-* budget: ``solve(time_budget)`` seconds of wall-clock time, seeded with ``RNG.setSeed``.
+* ``fair`` (``bench --planner ompl-RRT``, issue 13): the base attitude as SO(2) in a compound
+  state space weighted like our default metric; a ``GoalSampleableRegion`` whose samples
+  are our own IK goal roots (at rest, at the asked attitude), drawn by RRT with our goal
+  bias (``goal_bias``, 0.15) and by EST with its own (0.05: the bindings expose no setter);
+  goals checked along every edge, at every integration step, as our planner's mid-edge
+  goal stop does (an edge that enters the goal region with every tolerance scaled by 0.9
+  ends there: the propagator returns that state and the solution's last control is cut
+  at that step);
+* ``basic`` (``ompl-RRT-basic``, the first baseline): one real vector, theta_1 on
+  [-4 pi, 4 pi] in a plain Euclidean distance, a ``GoalRegion`` OMPL cannot sample, goals
+  checked at edge ends only.
 
-An exact solution's controls are re-simulated forward with
-:func:`ffplanner.planner.checks.resimulate`; the result is ``"solved"`` only if that
-verification passes.
+Both: controls are continuous torques within the limits (``quantize`` snaps them to ``k``
+levels); the state propagator is our DEM integrated by
+:class:`~ffplanner.integrators.BatchPropagator` (same integrator and ``dt`` as ours), one
+OMPL control = one of our edges (``steps * dt`` seconds); it checks every intermediate step
+with :class:`~ffplanner.collision.world.SATWorld` and the rate bound and returns a state
+flagged invalid (rates far out of bounds) when one fails; the goal region holds exactly
+when every goal condition does.  OMPL's directed control sampler draws ONE random control
+per expansion (our planner integrates 9 and keeps the best): the 2.0.x bindings have no
+constructor for ``SimpleDirectedControlSampler(si, k)`` nor a ``DirectedControlSampler`` to
+subclass, so k cannot be raised from Python (docs/ompl-fair.md; the ablation's ``m: 1`` gives
+ours one candidate per expansion instead).  A solution passes the same verification as our
+plans: the forward re-simulation, the DOP853 re-simulation and the clearance certificate.
+
+Work per trial (``stats``): ``steps_propagated`` (integration steps of one state, the unit
+shared with our planner), ``callback_time_s`` and ``callback_share`` (the wall time OMPL
+spent in our Python callbacks — propagation, validity, goal distance and samples,
+projection — over the search's wall time).
 """
 
 from __future__ import annotations
@@ -37,12 +48,18 @@ import numpy as np
 from ..collision.world import SATWorld
 from ..errors import InputError
 from ..integrators import BatchPropagator
-from ..kinematics import end_effector
-from ..planner.checks import goal_error, in_goal, resimulate
+from ..planner.checks import continuous_check, goal_error, goal_met_steps, resimulate
 from ..planner.result import Control, PlanResult
 from ..scenario import Scenario, load_scenario
+from .ompl_spaces import (
+    SETUPS,
+    StateLayout,
+    ee_projection_class,
+    goal_class,
+    scaled_goal_distance,
+)
 
-__all__ = ["OMPL_PLANNERS", "OmplProblem", "solve_ompl"]
+__all__ = ["OMPL_PLANNERS", "SETUPS", "OmplProblem", "solve_ompl"]
 
 log = logging.getLogger("ffplanner.baselines.ompl")
 
@@ -54,6 +71,10 @@ INVALID_RATE = 1.0e6
 
 #: KPIECE1 projection cell size [m] (end-effector plane)
 EE_CELL = 0.05
+
+#: an edge of the fair setup that enters the goal region with every tolerance times this
+#: ends there (our planner's mid-edge stop uses the same margin for fly-through goals)
+GOAL_STOP_MARGIN = 0.9
 
 
 def _import_ompl():
@@ -74,53 +95,48 @@ class OmplProblem:
     alive as long as the setup does.  What OMPL holds refers back to the problem only
     weakly (:func:`weak_callback`), so no reference cycle runs through C++, where Python's
     garbage collector cannot see it: a dropped problem is freed (nanobind reports nothing
-    leaked at exit).
+    leaked at exit).  ``seed`` seeds the draws among the goal samples.
     """
 
     def __init__(self, scenario: Scenario, planner: str = "RRT", dt: float = 0.005,
                  steps: int = 30, max_speed: float = 2.0, integrator: str = "rk4",
-                 quantize: int | None = None):
+                 quantize: int | None = None, setup: str = "fair", goal_bias: float = 0.15,
+                 velocity_weight: float = 0.25, attitude_weight: float = 1.0,
+                 goal_samples: int = 16, seed: int = 0):
         if planner not in OMPL_PLANNERS:
             raise InputError(f"unknown OMPL planner {planner!r} (one of "
                              f"{', '.join(OMPL_PLANNERS)})", field="planner")
+        if setup not in SETUPS:
+            raise InputError(f"unknown OMPL setup {setup!r} (one of {', '.join(SETUPS)})",
+                             field="setup")
         ob, oc, _ = _import_ompl()
-        self.scenario = scenario
-        self.planner_name = planner
-        self.dt = float(dt)
-        self.steps = int(steps)
-        self.max_speed = float(max_speed)
-        self.integrator = integrator
-        self.quantize = quantize
+        self.scenario, self.planner_name, self.setup = scenario, planner, setup
+        self.fair = setup == "fair"
+        self.dt, self.steps = float(dt), int(steps)
+        self.max_speed, self.integrator, self.quantize = float(max_speed), integrator, quantize
         model = scenario.model
-        self.n1 = model.n_bodies
-        self.n = model.n_actuated
+        self.n1, self.n = model.n_bodies, model.n_actuated
         self.limits = np.asarray(model.torque_limits, dtype=float)
         self.world = SATWorld(model, scenario.dem, scenario.obstacle_polygons)
         self.prop = BatchPropagator(scenario.dem, dt=self.dt, method=integrator)
-        g = scenario.goal
-        self.goal_tol = float(g.tolerance if g.end_effector is not None else g.q_tolerance)
-
-        dim = 2 * self.n1
-        self.lo = np.concatenate(([-4 * math.pi], model.joint_lower,
-                                  np.full(self.n1, -self.max_speed)))
-        self.hi = np.concatenate(([4 * math.pi], model.joint_upper,
-                                  np.full(self.n1, self.max_speed)))
-        space = ob.RealVectorStateSpace(dim)
-        bounds = ob.RealVectorBounds(dim)
-        for i in range(dim):
-            bounds.setLow(i, float(self.lo[i]))
-            bounds.setHigh(i, float(self.hi[i]))
-        space.setBounds(bounds)
-        cspace = oc.RealVectorControlSpace(space, self.n)
+        self.goal_tol = float(scenario.goal.position_tolerance)
+        self.callback_time = 0.0
+        self.propagations = 0
+        self.goal_samples = 0
+        self.layout = StateLayout(ob, setup, self.n1, model.joint_lower, model.joint_upper,
+                                  self.max_speed, velocity_weight, attitude_weight)
+        self.lo, self.hi = self.layout.lo, self.layout.hi
+        space = self.space = self.layout.space
+        cspace = self.cspace = oc.RealVectorControlSpace(space, self.n)
         cbounds = ob.RealVectorBounds(self.n)
         for i in range(self.n):
             cbounds.setLow(i, -float(self.limits[i]))
             cbounds.setHigh(i, float(self.limits[i]))
         cspace.setBounds(cbounds)
-        self.space, self.cspace = space, cspace
         self.projection = None
-        if planner == "KPIECE1":
-            self.projection = _ee_projection_class(ob)(space, weakref.proxy(self))
+        # KPIECE1's grid, and EST's in the compound space (which has no default projection)
+        if planner == "KPIECE1" or (planner == "EST" and self.fair):
+            self.projection = ee_projection_class(ob)(space, weakref.proxy(self))
             space.registerDefaultProjection(self.projection)
 
         ss = oc.SimpleSetup(cspace)
@@ -132,21 +148,28 @@ class OmplProblem:
         self.ss, self.si = ss, si
 
         start = si.allocState()
-        self._write(start, scenario.start_state)
+        self.layout.write(start, scenario.start_state)
         ss.addStartState(start)
-        self.goal = _goal_class(ob)(si, weakref.proxy(self))
+        if self.fair:  # our goal roots: IK solutions at rest, collision-free
+            from ..planner import KinodynamicRRT, PlannerOptions
+
+            rng = np.random.default_rng(seed)
+            roots = KinodynamicRRT(scenario, PlannerOptions(goal_roots=goal_samples), rng)
+            self.goal_pool = roots.goal_states()
+            self.goal_rng = rng
+        self.goal = goal_class(ob, sampleable=self.fair)(si, weakref.proxy(self))
         ss.setGoal(self.goal)
         self.planner = {"RRT": oc.RRT, "KPIECE1": oc.KPIECE1, "EST": oc.EST}[planner](si)
+        if self.fair and planner == "RRT":
+            self.planner.setGoalBias(float(goal_bias))
         ss.setPlanner(self.planner)
-        self.propagations = 0
 
     # ------------------------------------------------------------ state <-> numpy
     def _read(self, state: Any) -> np.ndarray:
-        return np.array([state[i] for i in range(2 * self.n1)], dtype=float)
+        return self.layout.read(state)
 
     def _write(self, state: Any, x: np.ndarray) -> None:
-        for i, v in enumerate(x):
-            state[i] = float(v)
+        self.layout.write(state, x)
 
     # ------------------------------------------------------------ callbacks
     def torques(self, control: Any) -> np.ndarray:
@@ -159,48 +182,69 @@ class OmplProblem:
             tau = tau / levels * 2 * self.limits - self.limits
         return tau
 
-    def edge(self, x: np.ndarray, tau: np.ndarray, duration: float) -> tuple[np.ndarray, bool]:
-        """Integrate ``tau`` from ``x`` for ``duration`` [s]: (end state, every step valid)."""
+    def edge(self, x: np.ndarray, tau: np.ndarray, duration: float
+             ) -> tuple[np.ndarray, bool, int]:
+        """Integrate ``tau`` from ``x`` for ``duration`` [s]: (end state, every step valid,
+        steps taken).  In the fair setup a valid edge that enters the goal region (every
+        tolerance times ``GOAL_STOP_MARGIN``) ends at the first step inside it."""
         steps = max(1, int(round(abs(duration) / self.dt)))
         traj = self.prop.propagate(x, tau[None], steps)[0]
         ok = bool(np.all(np.isfinite(traj)))
         ok = ok and bool(np.all(np.abs(traj[:, self.n1:]) <= self.max_speed))
         ok = ok and bool(self.world.valid_paths(traj[None, :, :self.n1])[0])
-        return traj[-1], ok
+        if ok and self.fair:
+            inside = goal_met_steps(self.scenario, traj, GOAL_STOP_MARGIN)
+            if inside.any():
+                first = int(np.argmax(inside))
+                return traj[first], True, first + 1
+        return traj[-1], ok, steps
 
     def propagate_state(self, state: Any, control: Any, duration: float, result: Any) -> None:
         """OMPL StatePropagator: one edge of our dynamics, flagged invalid if any step is."""
+        t0 = time.perf_counter()
         self.propagations += 1
-        x_end, ok = self.edge(self._read(state), self.torques(control), duration)
+        x_end, ok, _ = self.edge(self._read(state), self.torques(control), duration)
         if not ok:
             x_end = x_end.copy()
             x_end[self.n1:] = INVALID_RATE
         self._write(result, x_end)
+        self.callback_time += time.perf_counter() - t0
 
     def valid_array(self, x: np.ndarray) -> bool:
         """Validity of one state: within the bounds and collision-free."""
-        if not np.all(np.isfinite(x)) or np.any(x < self.lo) or np.any(x > self.hi):
+        if (not np.all(np.isfinite(x)) or np.any(x[1:] < self.lo[1:])
+                or np.any(x[1:] > self.hi[1:])
+                or (not self.fair and not self.lo[0] <= x[0] <= self.hi[0])):
             return False
         return bool(self.world.valid(x[None, :self.n1])[0])
 
     def state_valid(self, state: Any) -> bool:
         """OMPL StateValidityChecker."""
-        return self.valid_array(self._read(state))
+        t0 = time.perf_counter()
+        ok = self.valid_array(self._read(state))
+        self.callback_time += time.perf_counter() - t0
+        return ok
 
     def goal_distance(self, x: np.ndarray) -> float:
-        """Distance to the goal region's centre: end-effector [m] or max joint error [rad]."""
-        return goal_error(self.scenario, x)
+        """Distance to the goal region (<= the position tolerance iff every goal condition
+        holds): :func:`~ffplanner.baselines.ompl_spaces.scaled_goal_distance`."""
+        return scaled_goal_distance(self.scenario, x)
 
     # ------------------------------------------------------------ solution
     def solution(self) -> tuple[list[Control], np.ndarray]:
-        """The controls and states (after each control) of the solution path."""
+        """The controls and OMPL's states (after each control) of the solution path; in
+        the fair setup the last control is cut where its edge entered the goal region."""
         path = self.ss.getSolutionPath()
         controls = [Control(tau=self.torques(path.getControl(i)),
                             steps=max(1, int(round(path.getControlDuration(i) / self.dt))))
                     for i in range(path.getControlCount())]
         states = np.array([self._read(path.getState(i))
-                           for i in range(1, path.getStateCount())]).reshape(-1, 2 * self.n1)
-        return controls, states
+                           for i in range(path.getStateCount())]).reshape(-1, 2 * self.n1)
+        if self.fair and controls:
+            last = controls[-1]
+            _, _, taken = self.edge(states[-2], last.tau, last.steps * self.dt)
+            controls[-1] = Control(tau=last.tau, steps=taken)
+        return controls, states[1:]
 
     def planner_nodes(self) -> int:
         """States in the planner's data structure (-1 if PlannerData is unavailable)."""
@@ -251,50 +295,6 @@ def planner_vertex_count(si, planner) -> int:
         return -1
 
 
-def _goal_class(ob):
-    class EEGoal(ob.GoalRegion):
-        """The scenario's goal region: ``goal_error(state) <= tolerance``."""
-
-        def __init__(self, si, problem: OmplProblem):
-            super().__init__(si)
-            self.problem = problem
-            self.setThreshold(problem.goal_tol)
-
-        def distanceGoal(self, state) -> float:  # noqa: N802 - OMPL's name
-            return self.problem.goal_distance(self.problem._read(state))
-
-    return EEGoal
-
-
-def _ee_projection_class(ob):
-    class EEProjection(ob.ProjectionEvaluator):
-        """KPIECE1's projection: the end-effector position (2-D, inertial frame).
-
-        Why this one: the goal is a disc in the end-effector plane, so the end effector is
-        the low-dimensional summary of progress that matters; KPIECE1 spreads exploration
-        over grid cells of the projection, and cells of the end-effector plane make it
-        cover the workspace (reaching round the obstacles) instead of the 2(n+1)-D state
-        space, whose rates and redundant attitude say little about progress.  It is also
-        what our own planner samples (``sampling: workspace``).  Cells: ``EE_CELL`` m.
-        """
-
-        def __init__(self, space, problem: OmplProblem):
-            super().__init__(space)
-            self.problem = problem
-
-        def getDimension(self) -> int:  # noqa: N802 - OMPL's name
-            return 2
-
-        def project(self, state, projection) -> None:
-            p = self.problem
-            q = np.array([state[i] for i in range(p.n1)], dtype=float)
-            ee = end_effector(p.scenario.dem, q)
-            projection[0] = float(ee[0])
-            projection[1] = float(ee[1])
-
-    return EEProjection
-
-
 def _set_cell_size(projection: Any, size: float) -> None:
     """Scale the (inferred) cell sizes of a 2-D projection to ``size`` per dimension."""
     cells = list(projection.getCellSizes())
@@ -307,56 +307,86 @@ def _set_cell_size(projection: Any, size: float) -> None:
 def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", seed: int = 0,
                time_budget: float = 10.0, dt: float = 0.005, steps: int = 30,
                max_speed: float = 2.0, integrator: str = "rk4", quantize: int | None = None,
-               ompl_log: bool = False) -> PlanResult:
-    """Plan with OMPL's control ``planner`` ("RRT", "KPIECE1" or "EST") in ``time_budget`` s.
+               ompl_log: bool = False, setup: str = "fair", goal_bias: float = 0.15,
+               velocity_weight: float = 0.25, attitude_weight: float = 1.0) -> PlanResult:
+    """Plan with OMPL's control ``planner`` ("RRT", "KPIECE1" or "EST") in ``time_budget`` s
+    of OMPL's search (``setup`` "fair" or "basic", see the module).
 
-    ``seed`` seeds OMPL's generator (``RNG.setSeed(seed + 1)``; OMPL rejects 0): a trial
-    that ends with an exact solution is reproducible, one that runs out of time depends on
-    the machine's speed.  OMPL's own log is silenced unless ``ompl_log``.
+    ``seed`` seeds OMPL's generator (``RNG.setSeed(seed + 1)``; OMPL rejects 0) and the goal
+    samples' draws: a trial that ends with an exact solution is reproducible, one that runs
+    out of time depends on the machine's speed.  ``stats["time_s"]`` is the wall time of
+    the set-up (the goal samples' IK included) and the search, ``stats["cpu_s"]`` its
+    process CPU time.  OMPL's own log is silenced unless ``ompl_log``.
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     if not math.isfinite(time_budget) or time_budget <= 0:
         raise InputError(f"must be finite and > 0 (got {time_budget!r})", field="--time-budget")
     with ompl_session(seed, ompl_log):
+        t0, cpu0 = time.perf_counter(), time.process_time()
         problem = OmplProblem(scenario, planner, dt=dt, steps=steps, max_speed=max_speed,
-                              integrator=integrator, quantize=quantize)
+                              integrator=integrator, quantize=quantize, setup=setup,
+                              goal_bias=goal_bias, velocity_weight=velocity_weight,
+                              attitude_weight=attitude_weight, seed=seed)
         base = {"status": "failed", "scenario": scenario.to_dict(), "integrator": integrator,
                 "dt": dt, "start_state": scenario.start_state,
-                "options": {"ompl": planner, "time_budget": time_budget, "dt": dt,
-                            "steps": steps, "max_speed": max_speed, "integrator": integrator,
-                            "quantize": quantize},
+                "options": {"ompl": planner, "setup": setup, "time_budget": time_budget,
+                            "dt": dt, "steps": steps, "max_speed": max_speed,
+                            "integrator": integrator, "quantize": quantize,
+                            "goal_bias": goal_bias if problem.fair and planner == "RRT"
+                            else None},
                 "seed": seed}
         if not problem.valid_array(scenario.start_state):
             return PlanResult(**base, message="start state is invalid")
-        t0 = time.perf_counter()
         problem.ss.setup()
-        if problem.projection is not None:  # the registered copy is the one KPIECE1 uses
+        if problem.projection is not None:  # the registered copy is the one used
             _set_cell_size(problem.space.getDefaultProjection(), EE_CELL)
+        t_search = time.perf_counter()
         status = problem.ss.solve(float(time_budget))
-        elapsed = time.perf_counter() - t0
-        exact = bool(problem.ss.haveExactSolutionPath())
-        nodes = problem.planner_nodes()
-        stats = {"nodes": nodes, "iterations": problem.propagations, "restarts": 0,
-                 "time_s": elapsed, "ompl_status": str(status), "planner": f"ompl-{planner}"}
-        result = PlanResult(**base, stats=stats)
-        if not exact:
-            result.message = f"no exact solution in {time_budget:g} s ({status})"
-            if problem.ss.haveSolutionPath():
-                _, states = problem.solution()
-                if len(states):
-                    result.checks["best_goal_error"] = problem.goal_distance(states[-1])
-            return result
-        controls, states = problem.solution()
-        result.controls, result.states = controls, states
-        sim = resimulate(scenario, problem.world, controls, dt, integrator, max_speed=max_speed)
-        result.checks = sim.checks(problem.world)
-        if sim.valid and sim.reached and in_goal(scenario, sim.trajectory[-1]):
-            result.status = "solved"
-            result.message = f"solved by OMPL {planner} in {elapsed:.2f} s"
-        else:
-            why = (f"invalid at step {sim.first_invalid_step}" if not sim.valid
-                   else f"misses the goal by {sim.goal_error:.4g}")
-            result.message = f"OMPL {planner} solution fails re-simulation ({why})"
-            log.warning("%s", result.message)
+        search = time.perf_counter() - t_search
+        elapsed, cpu = time.perf_counter() - t0, time.process_time() - cpu0
+        stats = {"nodes": problem.planner_nodes(), "iterations": problem.propagations,
+                 "restarts": 0, "time_s": elapsed, "cpu_s": cpu, "search_time_s": search,
+                 "steps_propagated": problem.prop.steps_propagated,
+                 "callback_time_s": problem.callback_time,
+                 "callback_share": problem.callback_time / search if search > 0 else None,
+                 "goal_samples": problem.goal_samples,
+                 "ompl_status": str(status), "planner": f"ompl-{planner}"}
+        return _verify(problem, PlanResult(**base, stats=stats), time_budget, status)
+
+
+def _verify(problem: OmplProblem, result: PlanResult, time_budget: float, status) -> PlanResult:
+    """``result`` "solved" only if OMPL's exact solution passes our verification: the
+    forward re-simulation (every step, every goal condition), then the DOP853
+    re-simulation and the clearance certificate (as :meth:`KinodynamicRRT.verify`)."""
+    scenario, planner = problem.scenario, problem.planner_name
+    if not problem.ss.haveExactSolutionPath():
+        result.message = f"no exact solution in {time_budget:g} s ({status})"
+        if problem.ss.haveSolutionPath():
+            _, states = problem.solution()
+            if len(states):
+                result.checks["best_goal_error"] = goal_error(scenario, states[-1])
         return result
+    controls, _ = problem.solution()
+    sim = resimulate(scenario, problem.world, controls, problem.dt, problem.integrator,
+                     max_speed=problem.max_speed)
+    result.controls, result.states = controls, sim.states
+    result.checks = sim.checks(problem.world)
+    why = None
+    if not sim.valid:
+        why = f"invalid at step {sim.first_invalid_step}"
+    elif not sim.reached:
+        why = "; ".join(sim.report.missed())
+    else:
+        cont = continuous_check(scenario, problem.world, controls, problem.dt)
+        result.checks["continuous"] = cont
+        result.checks["certified_clearance_m"] = cont.get("certified_clearance_m")
+        if not cont["ok"]:
+            why = "DOP853 check: " + ", ".join(cont.get("missed", []))
+    if why is None:
+        result.status = "solved"
+        result.message = f"solved by OMPL {planner} in {result.stats['time_s']:.2f} s"
+    else:
+        result.message = f"OMPL {planner} solution fails the verification ({why})"
+        log.warning("%s", result.message)
+    return result

@@ -22,8 +22,8 @@ from ..kinematics import end_effector
 from ..scenario import Goal, Scenario
 from .result import Control
 
-__all__ = ["Resimulation", "GoalReport", "goal_report", "goal_error", "in_goal", "resimulate",
-           "continuous_check", "wrap_angle"]
+__all__ = ["Resimulation", "GoalReport", "goal_report", "goal_error", "in_goal", "goal_met_steps",
+           "resimulate", "continuous_check", "wrap_angle"]
 
 
 def wrap_angle(a):
@@ -111,6 +111,27 @@ def goal_report(scenario: Scenario, state: np.ndarray) -> GoalReport:
 def in_goal(scenario: Scenario, state: np.ndarray) -> bool:
     """Every goal condition holds at ``state`` (position, and rest / attitude if asked)."""
     return goal_report(scenario, state).met
+
+
+def goal_met_steps(scenario: Scenario, traj: np.ndarray, margin: float = 1.0) -> np.ndarray:
+    """Which states of ``traj`` (S, 2(n+1)) meet every goal condition with each tolerance
+    scaled by ``margin`` (<= 1 asks for room to spare): (S,) booleans.  With ``margin``
+    1 it is :func:`in_goal` of each row, in one vectorized pass."""
+    g = scenario.goal
+    n1 = scenario.model.n_bodies
+    traj = np.asarray(traj, dtype=float)
+    if g.end_effector is not None:
+        ee = end_effector(scenario.dem, traj[:, :n1])
+        ok = np.hypot(*(ee - g.end_effector).T) <= margin * g.tolerance
+    else:
+        d = traj[:, :n1] - g.q
+        d[:, 0] = wrap_angle(d[:, 0])
+        ok = np.abs(d).max(axis=1) <= margin * g.q_tolerance
+    if g.max_rate is not None:
+        ok &= np.abs(traj[:, n1:2 * n1]).max(axis=1) <= margin * g.max_rate
+    if g.base_attitude is not None:
+        ok &= np.abs(wrap_angle(traj[:, 0] - g.base_attitude)) <= margin * g.attitude_tolerance
+    return ok
 
 
 @dataclass
