@@ -257,3 +257,26 @@ def test_dropped_ompl_problems_are_freed_and_nothing_leaks_at_exit(tmp_path):
     assert p.returncode == 0, p.stderr
     assert p.stdout.splitlines()[-1] == "alive: 0", p.stdout
     assert "leaked" not in p.stderr, p.stderr[-2000:]
+
+
+def test_a_solution_that_fails_the_verification_is_demoted(small, monkeypatch):
+    """As our planner does, OMPL's search goes on after a solution that fails the DOP853
+    check (here the first one, by a spy), and the next solution is verified afresh."""
+    import ffplanner.baselines.ompl_control as oc_mod
+
+    real, calls = oc_mod.continuous_check, []
+
+    def first_fails(*args, **kwargs):
+        out = real(*args, **kwargs)
+        calls.append(out["ok"])
+        return {**out, "ok": False, "missed": ["spy"]} if len(calls) == 1 else out
+
+    monkeypatch.setattr(oc_mod, "continuous_check", first_fails)
+    r = solve_ompl(small, "RRT", seed=1, time_budget=60.0, dt=DT, steps=STEPS,
+                   max_speed=MAX_SPEED)
+    assert r.status == "solved" and r.stats["demoted"] == 1 and len(calls) == 2
+    plain = solve_ompl(small, "RRT", seed=1, time_budget=60.0, dt=DT, steps=STEPS,
+                       max_speed=MAX_SPEED)
+    assert plain.stats["demoted"] == 0
+    assert r.stats["iterations"] > plain.stats["iterations"]  # it searched on, further
+    assert [c.to_dict() for c in r.controls] != [c.to_dict() for c in plain.controls]

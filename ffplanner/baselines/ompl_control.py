@@ -26,7 +26,9 @@ per expansion (our planner integrates 9 and keeps the best): the 2.0.x bindings 
 constructor for ``SimpleDirectedControlSampler(si, k)`` nor a ``DirectedControlSampler`` to
 subclass, so k cannot be raised from Python (docs/ompl-fair.md; the ablation's ``m: 1`` gives
 ours one candidate per expansion instead).  A solution passes the same verification as our
-plans: the forward re-simulation, the DOP853 re-simulation and the clearance certificate.
+plans: the forward re-simulation, the DOP853 re-simulation and the clearance certificate;
+one that fails is demoted as ours are (OMPL's search goes on in the same tree for the time
+left).
 
 Work per trial (``stats``): ``steps_propagated`` (integration steps of one state, the unit
 shared with our planner), ``callback_time_s`` and ``callback_share`` (the wall time OMPL
@@ -241,9 +243,10 @@ class OmplProblem:
         states = np.array([self._read(path.getState(i))
                            for i in range(path.getStateCount())]).reshape(-1, 2 * self.n1)
         if self.fair and controls:
-            last = controls[-1]
+            last, counted = controls[-1], self.prop.steps_propagated
             _, _, taken = self.edge(states[-2], last.tau, last.steps * self.dt)
             controls[-1] = Control(tau=last.tau, steps=taken)
+            self.prop.steps_propagated = counted  # not the search's work
         return controls, states[1:]
 
     def planner_nodes(self) -> int:
@@ -341,32 +344,54 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
         problem.ss.setup()
         if problem.projection is not None:  # the registered copy is the one used
             _set_cell_size(problem.space.getDefaultProjection(), EE_CELL)
-        t_search = time.perf_counter()
-        status = problem.ss.solve(float(time_budget))
-        search = time.perf_counter() - t_search
+        result = PlanResult(**base, stats={})
+        status, search, demoted = _search(problem, result, float(time_budget))
         elapsed, cpu = time.perf_counter() - t0, time.process_time() - cpu0
-        stats = {"nodes": problem.planner_nodes(), "iterations": problem.propagations,
-                 "restarts": 0, "time_s": elapsed, "cpu_s": cpu, "search_time_s": search,
-                 "steps_propagated": problem.prop.steps_propagated,
-                 "callback_time_s": problem.callback_time,
-                 "callback_share": problem.callback_time / search if search > 0 else None,
-                 "goal_samples": problem.goal_samples,
-                 "ompl_status": str(status), "planner": f"ompl-{planner}"}
-        return _verify(problem, PlanResult(**base, stats=stats), time_budget, status)
+        result.stats = {
+            "nodes": problem.planner_nodes(), "iterations": problem.propagations,
+            "restarts": 0, "time_s": elapsed, "cpu_s": cpu, "search_time_s": search,
+            "steps_propagated": problem.prop.steps_propagated, "demoted": demoted,
+            "callback_time_s": problem.callback_time,
+            "callback_share": problem.callback_time / search if search > 0 else None,
+            "goal_samples": problem.goal_samples, "ompl_status": str(status),
+            "planner": f"ompl-{planner}"}
+        if result.solved:
+            result.message = f"solved by OMPL {planner} in {elapsed:.2f} s"
+        elif problem.ss.haveExactSolutionPath():
+            log.warning("%s", result.message)
+        else:
+            result.message = f"no exact solution in {time_budget:g} s ({status})"
+            if problem.ss.haveSolutionPath():
+                _, states = problem.solution()
+                if len(states):
+                    result.checks["best_goal_error"] = goal_error(scenario, states[-1])
+        return result
 
 
-def _verify(problem: OmplProblem, result: PlanResult, time_budget: float, status) -> PlanResult:
-    """``result`` "solved" only if OMPL's exact solution passes our verification: the
+def _search(problem: OmplProblem, result: PlanResult, budget: float):
+    """OMPL's search within ``budget`` seconds; each exact solution is verified (into
+    ``result``), and one that fails is demoted as our planner's are: its solution is
+    cleared and the search goes on in the same tree for the time left.  Returns (OMPL's
+    last status, the search's wall time [s], solutions demoted)."""
+    t0 = time.perf_counter()
+    demoted, left = 0, budget
+    while True:
+        status = problem.ss.solve(left)
+        if not problem.ss.haveExactSolutionPath() or _verify(problem, result):
+            break
+        demoted += 1
+        left = budget - (time.perf_counter() - t0)
+        if left <= 0.0:
+            break
+        problem.ss.getProblemDefinition().clearSolutionPaths()
+    return status, time.perf_counter() - t0, demoted
+
+
+def _verify(problem: OmplProblem, result: PlanResult) -> bool:
+    """Whether OMPL's exact solution passes our verification (into ``result``): the
     forward re-simulation (every step, every goal condition), then the DOP853
     re-simulation and the clearance certificate (as :meth:`KinodynamicRRT.verify`)."""
     scenario, planner = problem.scenario, problem.planner_name
-    if not problem.ss.haveExactSolutionPath():
-        result.message = f"no exact solution in {time_budget:g} s ({status})"
-        if problem.ss.haveSolutionPath():
-            _, states = problem.solution()
-            if len(states):
-                result.checks["best_goal_error"] = goal_error(scenario, states[-1])
-        return result
     controls, _ = problem.solution()
     sim = resimulate(scenario, problem.world, controls, problem.dt, problem.integrator,
                      max_speed=problem.max_speed)
@@ -385,8 +410,9 @@ def _verify(problem: OmplProblem, result: PlanResult, time_budget: float, status
             why = "DOP853 check: " + ", ".join(cont.get("missed", []))
     if why is None:
         result.status = "solved"
-        result.message = f"solved by OMPL {planner} in {result.stats['time_s']:.2f} s"
-    else:
-        result.message = f"OMPL {planner} solution fails the verification ({why})"
-        log.warning("%s", result.message)
-    return result
+        return True
+    result.status = "failed"
+    result.controls, result.states = [], None
+    result.message = f"OMPL {planner} solution fails the verification ({why})"
+    log.debug("%s", result.message)
+    return False
