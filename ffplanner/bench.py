@@ -47,17 +47,17 @@ PLANNERS: dict[str, dict[str, Any]] = {
     "birrt-paper": preset_options("paper"),
     "rrt-paper": {**preset_options("paper"), "algorithm": "rrt"},
     # ours with only the paper's metric eq. 4-5 swapped in (every extra of ours kept)
-    "birrt-papermetric": {"metric": "paper"},
-    "rrt-papermetric": {"algorithm": "rrt", "metric": "paper"},
+    "birrt-eq45": {"metric": "paper"},
+    "rrt-eq45": {"algorithm": "rrt", "metric": "paper"},
     # OMPL's control planners (ffplanner.baselines): a time budget per trial, not nodes;
     # "fair": SO(2) attitude, goal samples from our IK, goals checked along edges
     # (docs/ompl-fair.md); "basic": the first baseline (no goal samples, edge ends only)
     "ompl-RRT": {"ompl": "RRT", "setup": "fair"},
     "ompl-KPIECE1": {"ompl": "KPIECE1", "setup": "fair"},
     "ompl-EST": {"ompl": "EST", "setup": "fair"},
-    "ompl-RRT-basic": {"ompl": "RRT", "setup": "basic"},
-    "ompl-KPIECE1-basic": {"ompl": "KPIECE1", "setup": "basic"},
-    "ompl-EST-basic": {"ompl": "EST", "setup": "basic"},
+    "ompl-RRT-v1": {"ompl": "RRT", "setup": "basic"},
+    "ompl-KPIECE1-v1": {"ompl": "KPIECE1", "setup": "basic"},
+    "ompl-EST-v1": {"ompl": "EST", "setup": "basic"},
     # the fixed-base baseline (issue 5): OMPL geometric RRTConnect with the base attitude
     # held fixed, executed on the free-floating arm (statuses collided / missed too)
     "fixed-base": {"fixed_base": "RRTConnect"},
@@ -402,7 +402,7 @@ def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[s
             for seed, row in stored.items():
                 if json.loads(row["options"] or "{}") != options[name]:
                     # never mix: a planner name that changed meaning (birrt-paper is the
-                    # paper's algorithm since the papermetric rename) or another budget
+                    # paper's algorithm since the eq45 rename) or another budget
                     raise InputError(
                         f"planner {name} seed {seed} of {scenario.name} is stored with other "
                         f"options ({row['options']}) than this run's "

@@ -362,8 +362,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--trials", type=int, required=True, help="trials (seeds) per planner")
     b.add_argument("--planner", nargs="+", action="extend", metavar="NAME",
                    help="birrt (default), rrt, birrt-paper, rrt-paper (the paper's algorithm), "
-                   "birrt-papermetric, rrt-papermetric, ompl-RRT, ompl-KPIECE1, ompl-EST (and "
-                   "their -basic setups), fixed-base (repeatable; docs/cli.md)")
+                   "birrt-eq45, rrt-eq45, ompl-RRT, ompl-KPIECE1, ompl-EST (and "
+                   "their -v1 setups), fixed-base (repeatable; docs/cli.md)")
     b.add_argument("--workers", type=int, default=None, help="worker processes (default: 1)")
     b.add_argument("--dask", metavar="ADDRESS",
                    help="run the trials on the Dask cluster of this scheduler address, e.g. "

@@ -63,7 +63,7 @@ def serial(tmp_path_factory):
 
 def test_registry():
     assert PLANNERS["birrt"] == {}
-    assert PLANNERS["rrt-papermetric"] == {"algorithm": "rrt", "metric": "paper"}
+    assert PLANNERS["rrt-eq45"] == {"algorithm": "rrt", "metric": "paper"}
     assert PLANNERS["rrt-paper"]["algorithm"] == "rrt"
     assert PLANNERS["birrt-paper"]["integrator"] == "euler"  # the paper's algorithm
 

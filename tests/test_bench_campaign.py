@@ -22,7 +22,7 @@ ALL = list(PLANNERS)
 PAPER = ["birrt-paper", "rrt-paper"]
 SMALL = [p for p in ALL if p not in PAPER]
 OMPL = [p for p in ALL if p.startswith("ompl-")]
-OURS = ["birrt", "rrt", "birrt-papermetric", "rrt-papermetric", *PAPER]
+OURS = ["birrt", "rrt", "birrt-eq45", "rrt-eq45", *PAPER]
 STEPS = 80  # the scenario's edge: the steps of one OMPL propagation
 
 
@@ -88,7 +88,7 @@ def test_small_campaign_all_planners(capsys, tmp_path):
     assert fb["solved"] == 0 and fb["collided"] + fb["missed"] == trials
     # the fair setup draws goal states, the basic one cannot
     options = {t["planner"]: t["options"] for t in doc["trials"]}
-    assert all(options[n]["setup"] == ("basic" if n.endswith("-basic") else "fair")
+    assert all(options[n]["setup"] == ("basic" if n.endswith("-v1") else "fair")
                for n in OMPL)
 
 

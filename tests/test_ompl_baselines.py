@@ -209,10 +209,10 @@ def test_invalid_edge_is_flagged(scenario, problem):
 
 def test_bench_campaign_writes_rows(tmp_path, small):
     db = tmp_path / "ompl.sqlite"
-    trials = run_campaign(small, ["ompl-RRT", "ompl-RRT-basic"], 2, db_path=db,
+    trials = run_campaign(small, ["ompl-RRT", "ompl-RRT-v1"], 2, db_path=db,
                           time_budget=20.0, progress=False, seed0=1)
     assert [(t["planner"], t["seed"]) for t in trials] == [
-        ("ompl-RRT", 1), ("ompl-RRT", 2), ("ompl-RRT-basic", 1), ("ompl-RRT-basic", 2)]
+        ("ompl-RRT", 1), ("ompl-RRT", 2), ("ompl-RRT-v1", 1), ("ompl-RRT-v1", 2)]
     conn = sqlite3.connect(str(db))
     try:
         rows = conn.execute("SELECT planner, seed, status, steps_propagated, callback_share, "

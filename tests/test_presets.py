@@ -114,8 +114,8 @@ def test_default_counts_steps_of_every_propagation(paper, monkeypatch):
 def test_bench_names(paper):
     assert PLANNERS["birrt-paper"] == PRESETS["paper"]
     assert PLANNERS["rrt-paper"] == {**PRESETS["paper"], "algorithm": "rrt"}
-    assert PLANNERS["birrt-papermetric"] == {"metric": "paper"}
-    assert PLANNERS["rrt-papermetric"] == {"algorithm": "rrt", "metric": "paper"}
+    assert PLANNERS["birrt-eq45"] == {"metric": "paper"}
+    assert PLANNERS["rrt-eq45"] == {"algorithm": "rrt", "metric": "paper"}
 
 
 def _ablation_module():

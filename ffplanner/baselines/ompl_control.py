@@ -11,7 +11,7 @@ setups (``setup``), the state layouts and goals of :mod:`.ompl_spaces`:
   goal stop does (an edge that enters the goal region with every tolerance scaled by 0.9
   ends there: the propagator returns that state and the solution's last control is cut
   at that step);
-* ``basic`` (``ompl-RRT-basic``, the first baseline): one real vector, theta_1 on
+* ``basic`` (``ompl-RRT-v1``, the first baseline): one real vector, theta_1 on
   [-4 pi, 4 pi] in a plain Euclidean distance, a ``GoalRegion`` OMPL cannot sample, goals
   checked at edge ends only.
 
