@@ -8,7 +8,9 @@ Model / data separation as in Pinocchio, swappable planning parts as in OMPL:
 * :mod:`ffplanner.urdf`, :mod:`ffplanner.pinocchio_models` — URDFs and Pinocchio models;
 * :mod:`ffplanner.collision` — the paper's SAT and Coal, cross-checked;
 * :mod:`ffplanner.tracking` — plans executed by controllers on perturbed robots
-  (:func:`execute`, imported lazily).
+  (:func:`execute`, imported lazily);
+* :mod:`ffplanner.refine` — trajectory optimisation of plans with Crocoddyl (callable:
+  ``ffplanner.refine(plan, ...)``, imported lazily).
 """
 
 from typing import Any
@@ -29,4 +31,8 @@ def __getattr__(name: str) -> Any:
         from .tracking.simulate import execute
 
         return execute
+    if name == "refine":  # the package, callable as ffplanner.refine(plan, ...)
+        import importlib
+
+        return importlib.import_module(".refine", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -142,6 +142,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     finally:
         if progress is not None:
             progress.close()
+    status = 0 if result.solved else 1
+    if args.refine and result.solved:
+        from .refine.cli import refine_planned
+
+        result, status = refine_planned(result, scenario, args)
     st = result.stats
     line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
             f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
@@ -174,7 +179,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         write_html(result, html)
         log.info("wrote %s", html)
     log.debug("total %.2f s", time.perf_counter() - t0)
-    return 0 if result.solved else 1
+    return status
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
@@ -352,6 +357,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="a named set of planner options under --set and the flags: paper "
                     "(the paper's algorithm as written, docs/paper-preset.md)")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    from .refine.cli import add_plan_refine_options, add_refine_command
+
+    add_plan_refine_options(pl)
     pl.set_defaults(func=_cmd_plan)
 
     b = sub.add_parser("bench", help="a benchmark campaign of seeded trials, stored in SQLite")
@@ -399,6 +407,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_view_command(sub)
     add_export_command(sub)
+    add_refine_command(sub)
 
     from .tasks.command import add_tasks_command
     add_tasks_command(sub)

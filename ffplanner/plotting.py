@@ -391,7 +391,7 @@ def _save(fig: Figure, path: Path) -> Path:
 
 def save_figures(plan: PlanLike, out_dir: str | Path) -> list[Path]:
     """Write ``trees.png``, ``path.png`` and ``timeseries.png`` into ``out_dir``
-    (one re-simulation for the three)."""
+    (one re-simulation for the three), and ``refine.png`` for a refined plan."""
     view = plan_view(plan)
     out = Path(out_dir)
     files = []
@@ -402,6 +402,10 @@ def save_figures(plan: PlanLike, out_dir: str | Path) -> list[Path]:
     ax.figure.tight_layout()
     files.append(_save(ax.figure, out / "path.png"))
     files.append(_save(plot_time_series(view), out / "timeseries.png"))
+    if view.stats.get("refine"):  # a refined plan: torques and joint paths before and after
+        from .refine.figure import refinement_png
+
+        files += refinement_png(plan, view, out / "refine.png", _save)
     return files
 
 

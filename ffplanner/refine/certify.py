@@ -1,0 +1,100 @@
+"""The certificate a refined plan must hold, exactly as a planned one.
+
+A torque sequence is valid when its forward re-simulation at the plan's ``dt`` with the
+plan's integrator
+
+* meets every goal condition at the final state (:func:`~ffplanner.planner.checks.goal_report`),
+* stays within the joint limits and the joint-rate bound and is collision-free at every step
+  against the obstacles grown by the planner's ``clearance`` (self-collision included),
+* keeps every torque within its limit,
+* passes the DOP853 re-simulation in the true world with a positive continuous-time
+  clearance certificate (:func:`~ffplanner.planner.checks.continuous_check`, which runs
+  :func:`ffplanner.collision.certificate.certify_clearance`: ``certified_clearance_m``),
+
+the very checks a solved plan of the planner passes (``KinodynamicRRT.verify``).
+
+``kinds`` says what failed, so the driver knows what to tighten: ``goal``, ``collision``
+(including a non-positive clearance certificate), ``limits`` (joint limits or rate bound),
+``torque``, ``continuous``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..collision.world import SATWorld, inflate_polygon
+from ..planner.checks import continuous_check, goal_report, resimulate
+from ..planner.result import Control
+from ..scenario import Scenario
+
+__all__ = ["Certificate", "certify"]
+
+
+@dataclass
+class Certificate:
+    """Outcome of :func:`certify`: ``ok`` only if every condition holds."""
+
+    ok: bool
+    checks: dict
+    reasons: list[str] = field(default_factory=list)  # one line per failed condition
+    kinds: set[str] = field(default_factory=set)
+    states: np.ndarray | None = None  # state after each control
+    trajectory: np.ndarray | None = None  # every step, the start included
+
+
+def _step_failure(scenario: Scenario, world: SATWorld, x: np.ndarray, max_speed: float
+                  ) -> tuple[str, str]:
+    n1 = scenario.model.n_bodies
+    if not world.within_limits(x[:n1]):
+        return "limits", "joint limit exceeded"
+    if np.abs(x[n1:]).max() > max_speed:
+        return "limits", f"joint rate {np.abs(x[n1:]).max():.3g} rad/s > {max_speed:g}"
+    return "collision", "collision"
+
+
+def certify(scenario: Scenario, controls: list[Control], dt: float, integrator: str,
+            clearance: float, max_speed: float, start_state: np.ndarray | None = None,
+            continuous: bool = True) -> Certificate:
+    """Check ``controls`` as the planner checks a solved plan (see the module)."""
+    obstacles = [inflate_polygon(o, clearance) for o in scenario.obstacle_polygons]
+    world = SATWorld(scenario.model, scenario.dem, obstacles)
+    true_world = (world if clearance == 0 else
+                  SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons))
+    sim = resimulate(scenario, world, controls, dt, integrator, max_speed, start_state)
+    checks = sim.checks(true_world)
+    report = goal_report(scenario, sim.trajectory[-1])
+    checks.update(report.checks())
+    reasons: list[str] = []
+    kinds: set[str] = set()
+    if not sim.valid:
+        step = sim.first_invalid_step
+        kind, why = _step_failure(scenario, world, sim.trajectory[step], max_speed)
+        kinds.add(kind)
+        reasons.append(f"{why} at t = {step * dt:.3f} s")
+    if not report.met:
+        kinds.add("goal")
+        reasons += report.missed()
+    lim = scenario.model.torque_limits
+    over = [c for c in controls if np.any(np.abs(c.tau) > lim * (1 + 1e-12))]
+    checks["torque_within_limits"] = not over
+    if over:
+        kinds.add("torque")
+        reasons.append(f"{len(over)} controls beyond the torque limits")
+    if continuous and not kinds:
+        # as the planner: DOP853 in the true world, with the continuous-time clearance
+        # certificate (ffplanner.collision.certificate) of that motion
+        cont = continuous_check(scenario, true_world, controls, dt)
+        checks["continuous"] = cont
+        if "certified_clearance_m" in cont:
+            checks["certified_clearance_m"] = cont["certified_clearance_m"]
+        if not cont["ok"]:
+            if not cont["collision_free"] or cont.get("certified_clearance_m", 1.0) <= 0:
+                kinds.add("collision")
+            if not cont["reached_goal"]:
+                kinds.add("goal")
+            kinds.add("continuous")
+            reasons.append("the DOP853 re-simulation: " + "; ".join(cont.get("missed", [])))
+    return Certificate(ok=not kinds, checks=checks, reasons=reasons, kinds=kinds,
+                       states=sim.states, trajectory=sim.trajectory)
