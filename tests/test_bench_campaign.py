@@ -11,7 +11,6 @@ when it fails) with a small node budget.  The full campaign is the ``slow`` test
 from __future__ import annotations
 
 import json
-import statistics
 
 import pytest
 
@@ -61,7 +60,8 @@ def check_sane(doc: dict, trials: int, budget: float, planners=ALL,
         if solved and name != "fixed-base":
             nodes = [t["nodes"] for t in solved]
             assert st["nodes_min"] <= st["nodes_median"] <= st["nodes_max"]
-            assert st["nodes_median"] == statistics.median(nodes)
+            v = sorted(nodes)  # the median, by sorting (not the code's statistics call)
+            assert st["nodes_median"] == (v[(len(v) - 1) // 2] + v[len(v) // 2]) / 2
         assert st["time_s_median"] <= st["time_s_p90"]
         if name in OURS:  # every node but the roots came from an edge of >= 80 steps
             assert all(0 < t["nodes"] <= max_nodes for t in rows)

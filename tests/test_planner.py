@@ -652,7 +652,10 @@ def test_restarts_counts_only_restarts_that_happened(paper, recorded_trees):
 def check_solved_plan(result: PlanResult, scenario) -> None:
     """Everything a solved plan promises, checked without the planner."""
     assert result.status == "solved" and result.solved
-    assert result.integrator in ("rk4", "euler") and result.dt > 0
+    # plans of the default options record the default integration (which the
+    # re-simulations below use)
+    assert (result.integrator, result.dt) == (PlannerOptions().integrator,
+                                              PlannerOptions().dt)
     model, dem = scenario.model, scenario.dem
     n1 = model.n_bodies
     world = SATWorld(model, dem, scenario.obstacle_polygons)
