@@ -19,7 +19,9 @@ from ffplanner.bench import PLANNERS
 
 ALL = list(PLANNERS)
 PAPER = ["birrt-paper", "rrt-paper"]
-SMALL = [p for p in ALL if p not in PAPER]
+#: the small campaign: all but the paper's algorithm (below) and OMPL's first setup (the
+#: ``-v1`` planners; test_ompl_baselines runs it through the campaign)
+SMALL = [p for p in ALL if p not in PAPER and not p.endswith("-v1")]
 OMPL = [p for p in ALL if p.startswith("ompl-")]
 OURS = ["birrt", "rrt", "birrt-eq45", "rrt-eq45", *PAPER]
 STEPS = 80  # the scenario's edge: the steps of one OMPL propagation
@@ -86,10 +88,9 @@ def test_small_campaign_all_planners(capsys, tmp_path):
     # the fixed-base plan never survives the base's reaction on this task
     fb = stats["fixed-base"]
     assert fb["solved"] == 0 and fb["collided"] + fb["missed"] == trials
-    # the fair setup draws goal states, the basic one cannot
+    # OMPL's planners run in the fair setup
     options = {t["planner"]: t["options"] for t in doc["trials"]}
-    assert all(options[n]["setup"] == ("basic" if n.endswith("-v1") else "fair")
-               for n in OMPL)
+    assert [options[n]["setup"] for n in SMALL if n in OMPL] == ["fair"] * 3
 
 
 def test_small_campaign_the_papers_algorithm(capsys, tmp_path):
