@@ -29,6 +29,7 @@ from typing import Any, TextIO
 from .bench_table import format_table
 from .errors import InputError
 from .planner import PlannerOptions, plan
+from .planner.presets import preset_options
 from .scenario import Scenario, load_scenario
 
 __all__ = ["PLANNERS", "PAPER", "BENCH_FORMAT", "planner_options", "run_campaign",
@@ -41,20 +42,29 @@ BENCH_FORMAT = "ffplanner.bench/1"
 #: planner name -> planner options (on top of the scenario's ``planner:`` block)
 PLANNERS: dict[str, dict[str, Any]] = {
     "birrt": {},
-    "birrt-paper": {"metric": "paper"},
     "rrt": {"algorithm": "rrt"},
-    "rrt-paper": {"algorithm": "rrt", "metric": "paper"},
-    # OMPL's control planners (ffplanner.baselines): a time budget per trial, not nodes
-    "ompl-RRT": {"ompl": "RRT"},
-    "ompl-KPIECE1": {"ompl": "KPIECE1"},
-    "ompl-EST": {"ompl": "EST"},
+    # the paper's algorithm as written (the ``paper`` preset, docs/paper-preset.md)
+    "birrt-paper": preset_options("paper"),
+    "rrt-paper": {**preset_options("paper"), "algorithm": "rrt"},
+    # ours with only the paper's metric eq. 4-5 swapped in (every extra of ours kept)
+    "birrt-eq45": {"metric": "paper"},
+    "rrt-eq45": {"algorithm": "rrt", "metric": "paper"},
+    # OMPL's control planners (ffplanner.baselines): a time budget per trial, not nodes;
+    # "fair": SO(2) attitude, goal samples from our IK, goals checked along edges
+    # (docs/ompl-fair.md); "basic": the first baseline (no goal samples, edge ends only)
+    "ompl-RRT": {"ompl": "RRT", "setup": "fair"},
+    "ompl-KPIECE1": {"ompl": "KPIECE1", "setup": "fair"},
+    "ompl-EST": {"ompl": "EST", "setup": "fair"},
+    "ompl-RRT-v1": {"ompl": "RRT", "setup": "basic"},
+    "ompl-KPIECE1-v1": {"ompl": "KPIECE1", "setup": "basic"},
+    "ompl-EST-v1": {"ompl": "EST", "setup": "basic"},
     # the fixed-base baseline (issue 5): OMPL geometric RRTConnect with the base attitude
     # held fixed, executed on the free-floating arm (statuses collided / missed too)
     "fixed-base": {"fixed_base": "RRTConnect"},
 }
 
 #: option keys of the baselines (not planner options of ours)
-_BASELINE_KEYS = ("ompl", "fixed_base", "time_budget")
+_BASELINE_KEYS = ("ompl", "setup", "fixed_base", "time_budget")
 
 #: the paper's own figures (Section 5): 100 runs, 25,000-node budget, time not reported
 PAPER: dict[str, Any] = {
@@ -67,10 +77,12 @@ PAPER: dict[str, Any] = {
 
 _COLUMNS = ("scenario", "planner", "seed", "status", "nodes", "iterations", "restarts",
             "time_s", "controls", "motion_s", "goal_error_m", "options", "cpu_s",
-            "final_max_rate", "attitude_error_rad", "certified_clearance_m")
+            "final_max_rate", "attitude_error_rad", "certified_clearance_m",
+            "steps_propagated", "callback_share")
 #: columns added after the first results databases (added to an older file on opening)
 _LATER_COLUMNS = {"cpu_s": "REAL", "final_max_rate": "REAL", "attitude_error_rad": "REAL",
-                  "certified_clearance_m": "REAL"}
+                  "certified_clearance_m": "REAL", "steps_propagated": "INT",
+                  "callback_share": "REAL"}
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS trials (
@@ -89,6 +101,8 @@ CREATE TABLE IF NOT EXISTS trials (
     final_max_rate REAL,
     attitude_error_rad REAL,
     certified_clearance_m REAL,
+    steps_propagated INT,
+    callback_share REAL,
     options TEXT,
     PRIMARY KEY (scenario, planner, seed)
 )
@@ -113,13 +127,16 @@ def planner_options(name: str, max_nodes: int, time_budget: float = 10.0,
 
 
 def _run_ompl_trial(scenario: Scenario, options: dict[str, Any], seed: int):
-    """An OMPL trial: the scenario's dt, steps, max_speed and integrator, OMPL's search."""
+    """An OMPL trial: the scenario's dt, steps, max_speed, integrator and (fair setup) goal
+    bias and metric weights, OMPL's search."""
     from .baselines import solve_ompl
 
     opts = PlannerOptions.from_dict(scenario.planner, source=scenario.source)
     return solve_ompl(scenario, options["ompl"], seed=seed, time_budget=options["time_budget"],
                       dt=opts.dt, steps=opts.steps, max_speed=opts.max_speed,
-                      integrator=opts.integrator)
+                      integrator=opts.integrator, setup=options.get("setup", "basic"),
+                      goal_bias=opts.goal_bias, velocity_weight=opts.velocity_weight,
+                      attitude_weight=opts.attitude_weight)
 
 
 def _run_fixed_base_trial(scenario: Scenario, options: dict[str, Any], seed: int):
@@ -190,6 +207,11 @@ def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: 
         "final_max_rate": _maybe_float(checks.get("final_max_rate")),
         "attitude_error_rad": _maybe_float(checks.get("base_attitude_error_rad")),
         "certified_clearance_m": _maybe_float(checks.get("certified_clearance_m")),
+        # the common unit of work: integration steps of one state (ours and OMPL's)
+        "steps_propagated": (None if result.stats.get("steps_propagated") is None
+                             else int(result.stats["steps_propagated"])),
+        # OMPL trials: the share of the search's wall time spent in our Python callbacks
+        "callback_share": _maybe_float(result.stats.get("callback_share")),
     }
 
 
@@ -378,10 +400,15 @@ def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[s
         for name in planners:
             stored = store.existing(scenario.name, name, seeds)
             for seed, row in stored.items():
-                results[(name, seed)] = row
                 if json.loads(row["options"] or "{}") != options[name]:
-                    log.warning("%s seed %d: stored with other options %s (kept)", name, seed,
-                                row["options"])
+                    # never mix: a planner name that changed meaning (birrt-paper is the
+                    # paper's algorithm since the eq45 rename) or another budget
+                    raise InputError(
+                        f"planner {name} seed {seed} of {scenario.name} is stored with other "
+                        f"options ({row['options']}) than this run's "
+                        f"({json.dumps(options[name], sort_keys=True)}); use another --db",
+                        source=str(db), field="--planner")
+                results[(name, seed)] = row
         pending = [(name, seed) for seed in seeds for name in planners
                    if (name, seed) not in results]
         if results:
@@ -485,6 +512,10 @@ def campaign_stats(trials: Iterable[dict[str, Any]], within: Sequence[float] = (
             "collided": sum(r["status"] == "collided" for r in rows),
             "missed": sum(r["status"] == "missed" for r in rows),
             "cpu_s_median": _median([r["cpu_s"] for r in rows if r.get("cpu_s") is not None]),
+            "steps_propagated_median": _median([r["steps_propagated"] for r in rows
+                                                if r.get("steps_propagated") is not None]),
+            "callback_share_median": _median([r["callback_share"] for r in rows
+                                              if r.get("callback_share") is not None]),
             **_arrival_stats(solved),
         }
     return out

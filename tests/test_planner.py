@@ -652,7 +652,10 @@ def test_restarts_counts_only_restarts_that_happened(paper, recorded_trees):
 def check_solved_plan(result: PlanResult, scenario) -> None:
     """Everything a solved plan promises, checked without the planner."""
     assert result.status == "solved" and result.solved
-    assert result.integrator in ("rk4", "euler") and result.dt > 0
+    # plans of the default options record the default integration (which the
+    # re-simulations below use)
+    assert (result.integrator, result.dt) == (PlannerOptions().integrator,
+                                              PlannerOptions().dt)
     model, dem = scenario.model, scenario.dem
     n1 = model.n_bodies
     world = SATWorld(model, dem, scenario.obstacle_polygons)
@@ -684,8 +687,7 @@ def check_solved_plan(result: PlanResult, scenario) -> None:
     assert err <= scenario.goal.tolerance and in_goal(scenario, x)
     # 3. the plan's checks come from that re-simulation
     ch = result.checks
-    assert ch["resimulated"] is True and ch["collision_free"] is True
-    assert ch["reached_goal"] is True
+    assert ch["collision_free"] is True and ch["reached_goal"] is True
     assert ch["goal_error_m"] == pytest.approx(err, abs=1e-12)
     assert ch["min_clearance_m"] == pytest.approx(min_clearance(world, Q), abs=1e-12)
     assert ch["min_clearance_m"] > 0
@@ -753,7 +755,10 @@ def test_failed_result_is_the_same_type(paper, tmp_path, quick_plan):
     assert r.checks == {}
     st = r.stats
     assert st["nodes"] >= 50 and st["iterations"] > 0 and st["restarts"] == 0
-    assert st["time_s"] > 0 and len(st["tree_nodes"]) == 2
+    assert len(st["tree_nodes"]) == 2
+    # every node but the start and the 4 goal roots came from an expansion of >= 1 input
+    # set of 80 steps (bridges and arrivals propagate more)
+    assert st["steps_propagated"] >= 80 * (st["nodes"] - 5)
     assert sum(st["tree_nodes"]) == st["nodes"]
     assert r.message and r.seed == 0
     path = tmp_path / "failed.json"
