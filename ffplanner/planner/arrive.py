@@ -46,12 +46,12 @@ from .checks import goal_report, wrap_angle
 from .lsq import levenberg_marquardt_batched
 from .result import Control
 
-__all__ = ["ArrivalSteer", "Arrival"]
+__all__ = ["ArrivalSteer", "Arrival", "bend_profile"]
 
 _S = np.linspace(0.0, 1.0, 97)  # path samples (quadrature of the attitude integral)
 
 
-def _bump(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def bend_profile(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """b(s) = 64 s^3 (1-s)^3 and its first two derivatives (b(1/2) = 1)."""
     u = 1.0 - s
     b = 64.0 * s**3 * u**3
@@ -60,11 +60,11 @@ def _bump(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return b, db, ddb
 
 
-_B = _bump(_S)
+_B = bend_profile(_S)
 #: Gauss-Legendre nodes and weights on [0, 1] for the attitude integral of the shape solve
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
 _GS, _GW = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
-_GB = _bump(_GS)
+_GB = bend_profile(_GS)
 #: inverse of the quintic's end conditions a(1), a'(1), a''(1) in c3, c4, c5
 _QUINTIC_INV = np.linalg.inv(np.array([[1.0, 1.0, 1.0], [3.0, 4.0, 5.0], [6.0, 12.0, 20.0]]))
 
@@ -115,7 +115,7 @@ class ArrivalSteer:
         for final angles ``a1`` and bumps ``w`` of shape (..., n)."""
         c3, c4, c5 = (c[..., None, :] for c in self._coeffs(a0, v0, a1))
         w = np.asarray(w)[..., None, :]
-        b, db, ddb = (x[:, None] for x in (_bump(s) if bump is None else bump))
+        b, db, ddb = (x[:, None] for x in (bend_profile(s) if bump is None else bump))
         S = s[:, None]
         a = a0 + v0 * S + c3 * S**3 + c4 * S**4 + c5 * S**5 + w * b
         da = v0 + 3 * c3 * S**2 + 4 * c4 * S**3 + 5 * c5 * S**4 + w * db

@@ -38,7 +38,7 @@ from ..integrators import BatchPropagator
 from ..kinematics import end_effector
 from ..model import ArmModel
 from ..momentum import attitude_along, base_rate
-from ..planner.arrive import _bump  # b(s) = 64 s^3 (1 - s)^3, b', b''
+from ..planner.arrive import bend_profile  # b(s) = 64 s^3 (1 - s)^3, b', b''
 from ..planner.lsq import least_squares_batched
 from ..planner.result import Control
 
@@ -82,7 +82,7 @@ class JointPath:
     def evaluate(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``q_a``, ``dq_a/ds``, ``d^2q_a/ds^2`` at normalised times ``s``, each (len(s), n)."""
         s = np.asarray(s, dtype=float)
-        b, db, ddb = (v[:, None] for v in _bump(s))
+        b, db, ddb = (v[:, None] for v in bend_profile(s))
         s = s[:, None]
         p = s**3 * (10 - 15 * s + 6 * s**2)
         dp = 30 * s**2 * (1 - s) ** 2
