@@ -43,3 +43,28 @@ def emit(text: str, path: Path | None, begin: str, end: str) -> int:
     if path:
         write_section(path, begin, end, text)
     return 0
+
+
+def read_trials(db: Path) -> list[dict]:
+    """Every stored trial of an ``ffplanner bench`` results database, as dicts."""
+    import sqlite3
+
+    conn = sqlite3.connect(str(db))
+    conn.row_factory = sqlite3.Row
+    try:
+        return [dict(r) for r in conn.execute("SELECT * FROM trials ORDER BY scenario, "
+                                              "planner, seed")]
+    finally:
+        conn.close()
+
+
+def report_main(doc: str, default_db: Path, section, begin: str, end: str,
+                argv: list[str] | None = None) -> int:
+    """The command line of a report script: ``--db FILE`` in, ``--write FILE`` out."""
+    import argparse
+
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("--db", type=Path, default=default_db)
+    p.add_argument("--write", type=Path, help="replace the section in this file")
+    args = p.parse_args(argv)
+    return emit(section(read_trials(args.db)), args.write, begin, end)

@@ -14,13 +14,11 @@ the same command), and the issue's targets measured against the table.
 
 from __future__ import annotations
 
-import argparse
-import sqlite3
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import emit  # noqa: E402
+from _report import report_main  # noqa: E402
 
 from ffplanner.bench import campaign_stats  # noqa: E402
 
@@ -30,21 +28,11 @@ WANTED = {"paper_task": 0.99, "paper_task_attitude": 0.95, "two_obstacles": 0.96
           "narrow_passage": 0.96}
 
 
-def _trials(db: Path) -> list[dict]:
-    conn = sqlite3.connect(str(db))
-    conn.row_factory = sqlite3.Row
-    rows = [dict(r) for r in conn.execute("SELECT * FROM trials ORDER BY scenario, planner, "
-                                          "seed")]
-    conn.close()
-    return rows
-
-
 def _f(v, k: float = 1.0, d: int = 2) -> str:
     return "—" if v is None else f"{v * k:.{d}f}"
 
 
-def section(db: Path) -> str:
-    rows = _trials(db)
+def section(rows: list[dict]) -> str:
     maps = [m for m in WANTED if any(r["scenario"] == m for r in rows)]
     lines = [BEGIN, "## Arrive and stop: rest-to-rest plans with a certified clearance",
              "",
@@ -120,11 +108,8 @@ def section(db: Path) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--db", type=Path, default=Path("benchmarks/results/arrive.sqlite"))
-    p.add_argument("--write", type=Path, help="replace the section in this file")
-    args = p.parse_args(argv)
-    return emit(section(args.db), args.write, BEGIN, END)
+    return report_main(__doc__, Path("benchmarks/results/arrive.sqlite"), section, BEGIN, END,
+                       argv)
 
 
 if __name__ == "__main__":

@@ -13,24 +13,18 @@ tasks solved, the median planning and CPU time, the nodes, and how the plans end
 
 from __future__ import annotations
 
-import argparse
-import sqlite3
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _report import emit  # noqa: E402
+from _report import report_main  # noqa: E402
 
 from ffplanner.bench import campaign_stats  # noqa: E402
 
 BEGIN, END = "<!-- bench:tasks -->", "<!-- /bench:tasks -->"
 
 
-def section(db: Path) -> str:
-    conn = sqlite3.connect(str(db))
-    conn.row_factory = sqlite3.Row
-    rows = [dict(r) for r in conn.execute("SELECT * FROM trials ORDER BY scenario, planner")]
-    conn.close()
+def section(rows: list[dict]) -> str:
     tasks = sorted({r["scenario"] for r in rows if not r["scenario"].endswith("-fly")})
     out = [BEGIN, "## Random tasks nobody tuned for (`ffplanner tasks`)", "",
            "Made by (from the repository root; 2 trials at a time, node budget 25,000 and a "
@@ -63,11 +57,8 @@ def section(db: Path) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--db", type=Path, default=Path("benchmarks/results/tasks.sqlite"))
-    p.add_argument("--write", type=Path, help="replace the section in this file")
-    args = p.parse_args(argv)
-    return emit(section(args.db), args.write, BEGIN, END)
+    return report_main(__doc__, Path("benchmarks/results/tasks.sqlite"), section, BEGIN, END,
+                       argv)
 
 
 if __name__ == "__main__":

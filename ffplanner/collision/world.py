@@ -84,6 +84,30 @@ def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
     return float(min(d1, d2))
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def sm_frames(q, W, lengths, ox, oy, c, s):  # pragma: no cover - compiled
+    """Build SM, compiled: from relative angles ``q`` (n,) [rad], the body frame origins
+    ``(ox, oy)`` [m, inertial frame] and the cos / sin of the absolute angles, into the
+    given arrays (the one compiled copy of :func:`ffplanner.kinematics.sm_body_frames`)."""
+    n = W.shape[0]
+    phi = 0.0
+    ex = 0.0
+    ey = 0.0
+    for i in range(n):
+        phi += q[i]
+        c[i] = math.cos(phi)
+        s[i] = math.sin(phi)
+        ex += W[i] * c[i]
+        ey += W[i] * s[i]
+    px = ex
+    py = ey
+    for i in range(n - 1, -1, -1):
+        px -= lengths[i] * c[i]
+        py -= lengths[i] * s[i]
+        ox[i] = px
+        oy[i] = py
+
+
 @numba.njit(cache=True, nogil=True)
 def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
                   self_pairs, group, out):  # pragma: no cover - compiled
@@ -110,22 +134,7 @@ def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, om
                     ok = False
             if not ok:
                 break
-            phi = 0.0
-            ex = 0.0
-            ey = 0.0
-            for i in range(n):
-                phi += q[i]
-                c[i] = math.cos(phi)
-                s[i] = math.sin(phi)
-                ex += W[i] * c[i]
-                ey += W[i] * s[i]
-            px = ex
-            py = ey
-            for i in range(n - 1, -1, -1):
-                px -= lengths[i] * c[i]
-                py -= lengths[i] * s[i]
-                ox[i] = px
-                oy[i] = py
+            sm_frames(q, W, lengths, ox, oy, c, s)
             for i in range(n):
                 bmin[i, 0] = np.inf
                 bmin[i, 1] = np.inf

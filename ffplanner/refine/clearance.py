@@ -31,6 +31,7 @@ import numba
 import numpy as np
 
 from ..collision.sat import pack_polygons
+from ..collision.world import sm_frames
 from ..dem import DEMParameters
 from ..model import ArmModel
 
@@ -141,22 +142,7 @@ def _closest_pair(A, na, B, nb, wit):  # pragma: no cover - compiled
 def _frames(q, W, lengths, shapes, shape_n, world, ox, oy, c, s):  # pragma: no cover
     """Body polygons in the inertial frame into ``world`` (Build SM, as SATWorld)."""
     n = W.shape[0]
-    phi = 0.0
-    ex = 0.0
-    ey = 0.0
-    for i in range(n):
-        phi += q[i]
-        c[i] = math.cos(phi)
-        s[i] = math.sin(phi)
-        ex += W[i] * c[i]
-        ey += W[i] * s[i]
-    px = ex
-    py = ey
-    for i in range(n - 1, -1, -1):
-        px -= lengths[i] * c[i]
-        py -= lengths[i] * s[i]
-        ox[i] = px
-        oy[i] = py
+    sm_frames(q, W, lengths, ox, oy, c, s)
     for i in range(n):
         for v in range(shape_n[i]):
             x = shapes[i, v, 0]
