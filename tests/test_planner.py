@@ -541,7 +541,7 @@ def test_steer_to_goal_from_a_few_millimetres(paper):
         x0[2] += dq3  # a few mm from the goal point, at rest
         assert 0.001 < goal_error(paper, x0) < 0.006
         R = 3
-        out = p.steer_to_goal(x0, np.zeros((R, p.n)), [p.opts.steps] * R)
+        out = p.steering.steer_to_goal(x0, np.zeros((R, p.n)), [p.opts.steps] * R)
         assert out is not None
         assert [c.steps for c in out] == [p.opts.steps] * R
         taus = np.array([c.tau for c in out])
@@ -565,7 +565,7 @@ def test_bridge_closes_a_reachable_actuated_joint_gap(paper, attitude):
     x_to = x.copy()
     if not attitude:
         x_to[0] += 0.3  # left free by the bridge
-    out = p.bridge(x_from, x_to, np.zeros(p.n))
+    out = p.steering.bridge(x_from, x_to, np.zeros(p.n))
     assert out is not None and len(out) == p.opts.bridge_segments
     assert np.all(np.abs(np.array([c.tau for c in out])) <= p.limits)
     sim = resimulate(paper, p.world, out, p.opts.dt, p.opts.integrator, start_state=x_from)

@@ -20,7 +20,9 @@ from ffplanner.cli_support import planner_overrides
 from ffplanner.errors import InputError
 from ffplanner.planner import KinodynamicRRT, PlannerOptions, plan
 from ffplanner.planner.arrive import ArrivalSteer
+from ffplanner.planner.goal import ScenarioGoal
 from ffplanner.planner.presets import PRESETS, preset_options
+from ffplanner.planner.steering import Steering
 from ffplanner.scenario import fly_through, load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -71,13 +73,15 @@ def _forbid(monkeypatch, *names: str) -> None:
 
     for name in names:
         owner, attr = name.split(".")
-        monkeypatch.setattr({"rrt": KinodynamicRRT, "arrive": ArrivalSteer}[owner], attr, boom)
+        owners = {"rrt": KinodynamicRRT, "arrive": ArrivalSteer, "steering": Steering,
+                  "goal": ScenarioGoal}
+        monkeypatch.setattr(owners[owner], attr, boom)
 
 
 @pytest.mark.parametrize("fly", [False, True])
 def test_paper_preset_runs_none_of_our_extras(paper, monkeypatch, fly):
-    _forbid(monkeypatch, "rrt.bridge", "rrt.repair", "rrt.steer_to_goal", "rrt.try_goal",
-            "rrt.try_arrive", "rrt._goal_hits", "arrive.steer")
+    _forbid(monkeypatch, "steering.bridge", "steering.repair", "steering.steer_to_goal",
+            "rrt.try_goal", "rrt.try_arrive", "goal.hits", "arrive.steer")
     sc = fly_through(paper) if fly else paper
     # a wide delta so that connections are tried within a small budget (the preset's 0.007
     # tries them only when the trees touch)

@@ -10,15 +10,19 @@ import numpy as np
 
 from ..scenario import Scenario, load_scenario
 from .options import PlannerOptions
+from .parts import PlannerParts, default_parts
 from .result import Control, PlanResult
 from .rrt import KinodynamicRRT
 
-__all__ = ["plan", "PlannerOptions", "PlanResult", "Control", "KinodynamicRRT"]
+__all__ = ["plan", "PlannerOptions", "PlanResult", "Control", "KinodynamicRRT", "PlannerParts",
+           "default_parts"]
 
 
 def plan(scenario: Scenario | str | Path | None = None, seed: int = 0,
          options: PlannerOptions | dict[str, Any] | None = None,
-         progress: Callable[[dict], None] | None = None) -> PlanResult:
+         progress: Callable[[dict], None] | None = None,
+         parts: PlannerParts | Callable[[Scenario, PlannerOptions], PlannerParts] | None = None
+         ) -> PlanResult:
     """Plan a torque sequence for ``scenario`` (a Scenario, a file, a built-in name or None
     for the paper task).
 
@@ -28,6 +32,11 @@ def plan(scenario: Scenario | str | Path | None = None, seed: int = 0,
     the forward re-simulation (every goal condition, limits, collisions at every step), the
     independent DOP853 re-simulation (``checks["continuous"]``) and the continuous-time
     clearance certificate (``checks["certified_clearance_m"] > 0``).
+
+    ``parts`` swaps the planner's parts (:mod:`ffplanner.planner.parts`): a
+    :class:`PlannerParts` (e.g. ``dataclasses.replace(default_parts(sc, opts),
+    validity=...)``) or a function ``(scenario, options) -> PlannerParts``; None builds
+    the defaults of the options.
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
@@ -36,7 +45,9 @@ def plan(scenario: Scenario | str | Path | None = None, seed: int = 0,
     else:
         opts = PlannerOptions.from_dict({**scenario.planner, **(options or {})},
                                         source=scenario.source)
-    planner = KinodynamicRRT(scenario, opts, np.random.default_rng(seed))
+    if callable(parts):
+        parts = parts(scenario, opts)
+    planner = KinodynamicRRT(scenario, opts, np.random.default_rng(seed), parts=parts)
     result = planner.solve(progress)
     result.seed = seed
     return result

@@ -82,7 +82,8 @@ class Arrival:
 class ArrivalSteer:
     """The steering function for one scenario (goal, world, limits) and planner options."""
 
-    def __init__(self, scenario: Scenario, world: SATWorld, opts, max_speed: float):
+    def __init__(self, scenario: Scenario, world: SATWorld, opts, max_speed: float,
+                 propagator=None):
         self.sc = scenario
         self.dem = scenario.dem
         self.world = world
@@ -95,7 +96,9 @@ class ArrivalSteer:
         self.max_speed = max_speed
         self.steps = max(1, int(round(opts.arrive_period / opts.dt)))
         self.h = self.steps * opts.dt
-        self.prop = BatchPropagator(self.dem, dt=opts.dt, method=opts.integrator)
+        #: the state propagator (a :class:`~.parts.StatePropagator`; default the DEM's)
+        self.prop = (BatchPropagator(self.dem, dt=opts.dt, method=opts.integrator)
+                     if propagator is None else propagator)
         #: why tries failed: shape, collision, joint limits, torque, tracking
         self.failures: Counter[str] = Counter()
 

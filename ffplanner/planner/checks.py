@@ -22,8 +22,30 @@ from ..kinematics import end_effector
 from ..scenario import Goal, Scenario
 from .result import Control
 
-__all__ = ["Resimulation", "GoalReport", "goal_report", "goal_error", "in_goal", "goal_met_steps",
-           "resimulate", "continuous_check", "wrap_angle"]
+__all__ = ["collision_report", "Resimulation", "GoalReport", "goal_report", "goal_error",
+           "in_goal", "goal_met_steps", "resimulate", "continuous_check", "wrap_angle"]
+
+
+def collision_report(world, q: np.ndarray) -> str:
+    """Why configuration ``q`` is invalid in ``world`` (a validity checker with ``model``,
+    ``obstacles`` and ``self_pairs``, as the SAT and Coal worlds), in words: a joint limit,
+    an obstacle or a self-collision."""
+    from ..collision.sat import sat_collide
+
+    model = world.model
+    lo, hi = model.joint_lower, model.joint_upper
+    for j in range(model.n_actuated):
+        if not lo[j] <= q[j + 1] <= hi[j]:
+            return f"joint {j + 2} angle {q[j + 1]:.4f} outside [{lo[j]}, {hi[j]}]"
+    polys = world.body_polygons(q)
+    for body, p in zip(model.bodies, polys):
+        for i, o in enumerate(world.obstacles):
+            if sat_collide(p, o):
+                return f"body '{body.name}' collides with obstacle {i}"
+    for a, b in world.self_pairs:
+        if sat_collide(polys[a], polys[b]):
+            return f"self-collision of '{model.bodies[a].name}' and '{model.bodies[b].name}'"
+    return "valid"
 
 
 def wrap_angle(a):
@@ -171,12 +193,19 @@ def _step_ok(world: SATWorld, traj: np.ndarray, max_speed: float) -> np.ndarray:
     return ok & np.all(np.abs(traj[:, n1:]) <= max_speed, axis=1)
 
 
-def resimulate(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
+def resimulate(scenario: Scenario, world, controls: list[Control], dt: float,
                integrator: str, max_speed: float = math.inf,
-               start_state: np.ndarray | None = None) -> Resimulation:
-    """Integrate ``controls`` forward from the start with the planner's integrator."""
+               start_state: np.ndarray | None = None, propagator=None,
+               goal=None) -> Resimulation:
+    """Integrate ``controls`` forward from the start with the planner's integrator.
+
+    ``world`` is the validity checker of every step (a :class:`~.parts.ValidityChecker`);
+    ``propagator`` (a :class:`~.parts.StatePropagator`; default the DEM's
+    ``integrator`` at ``dt``) integrates, ``goal`` (a :class:`~.parts.GoalRegion`;
+    default the scenario's) judges the final state."""
     x = scenario.start_state if start_state is None else np.asarray(start_state, dtype=float)
-    prop = BatchPropagator(scenario.dem, dt=dt, method=integrator)
+    prop = (BatchPropagator(scenario.dem, dt=dt, method=integrator) if propagator is None
+            else propagator)
     states = np.empty((len(controls), len(x)))
     pieces = [x[None]]
     for i, c in enumerate(controls):
@@ -187,7 +216,8 @@ def resimulate(scenario: Scenario, world: SATWorld, controls: list[Control], dt:
     trajectory = np.concatenate(pieces, axis=0)
     ok = _step_ok(world, trajectory, max_speed)
     bad = np.flatnonzero(~ok)
-    report = goal_report(scenario, trajectory[-1])
+    report = (goal_report(scenario, trajectory[-1]) if goal is None
+              else goal.report(trajectory[-1]))
     return Resimulation(states=states, trajectory=trajectory, valid=bad.size == 0,
                         first_invalid_step=int(bad[0]) if bad.size else -1,
                         goal_error=report.goal_error, reached=report.met, report=report)

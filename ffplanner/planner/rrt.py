@@ -25,6 +25,7 @@ shooting onto the goal; only a sequence whose re-simulation passes is returned.
 
 from __future__ import annotations
 
+import copy
 import logging
 import math
 import time
@@ -32,58 +33,29 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..collision.world import SATWorld, inflate_polygon
 from ..errors import InputError
-from ..integrators import BatchPropagator
-from ..kinematics import end_effector, solve_ik
+from ..kinematics import end_effector
 from ..scenario import Scenario
 from .arrive import ArrivalSteer
-from .checks import continuous_check, goal_report, resimulate, wrap_angle
+from .checks import collision_report, continuous_check, resimulate
 from .inputs import draw_untried, input_indices, input_table, sample_input_sets
-from .lsq import least_squares_batched as _least_squares
-from .metric import make_metric
 from .options import PlannerOptions
+from .parts import PlannerParts, PointTarget, default_parts
 from .result import Control, PlanResult
+from .samplers import StateSampler, configuration_bounds
+from .steering import Steering
 from .tree import Tree
 
 log = logging.getLogger(__name__)
 
-__all__ = ["KinodynamicRRT", "collision_report"]
-
-
-def collision_report(world: SATWorld, q: np.ndarray) -> str:
-    """Why configuration ``q`` is invalid, in words (joint limit, obstacle or self-collision)."""
-    from ..collision.sat import sat_collide
-
-    model = world.model
-    lo, hi = model.joint_lower, model.joint_upper
-    for j in range(model.n_actuated):
-        if not lo[j] <= q[j + 1] <= hi[j]:
-            return f"joint {j + 2} angle {q[j + 1]:.4f} outside [{lo[j]}, {hi[j]}]"
-    polys = world.body_polygons(q)
-    for body, p in zip(model.bodies, polys):
-        for i, o in enumerate(world.obstacles):
-            if sat_collide(p, o):
-                return f"body '{body.name}' collides with obstacle {i}"
-    for a, b in world.self_pairs:
-        if sat_collide(polys[a], polys[b]):
-            return f"self-collision of '{model.bodies[a].name}' and '{model.bodies[b].name}'"
-    return "valid"
-
-
-class PointTarget:
-    """An end-effector point [m, inertial frame] to aim at (end-effector distance)."""
-
-    __slots__ = ("point",)
-
-    def __init__(self, point: np.ndarray):
-        self.point = np.asarray(point, dtype=float)
+__all__ = ["KinodynamicRRT", "PointTarget", "collision_report"]
 
 
 class KinodynamicRRT:
     """One planning problem: the scenario, the options and a seeded random generator."""
 
-    def __init__(self, scenario: Scenario, options: PlannerOptions, rng: np.random.Generator):
+    def __init__(self, scenario: Scenario, options: PlannerOptions, rng: np.random.Generator,
+                 parts: PlannerParts | None = None):
         self.scenario = scenario
         self.opts = options
         self.rng = rng
@@ -91,16 +63,16 @@ class KinodynamicRRT:
         self.dem = scenario.dem
         self.n1 = self.model.n_bodies
         self.n = self.model.n_actuated
+        #: the parts (:mod:`.parts`): propagator, validity checkers, metric, sampler, goal
+        self.parts = parts = default_parts(scenario, options) if parts is None else parts
         #: the world plans are checked in (obstacles grown by ``clearance``) ...
-        self.world = SATWorld(self.model, self.dem,
-                              [inflate_polygon(o, options.clearance)
-                               for o in scenario.obstacle_polygons])
+        self.world = parts.validity
         #: ... and the true one, for the reported checks
-        self.true_world = (self.world if options.clearance == 0 else
-                           SATWorld(self.model, self.dem, scenario.obstacle_polygons))
-        self.prop = BatchPropagator(self.dem, dt=options.dt, method=options.integrator)
-        self.metric = make_metric(options.metric, self.dem, options.velocity_weight,
-                                  options.attitude_weight)
+        self.true_world = parts.true_validity
+        self.prop = parts.propagator
+        self.metric = parts.metric
+        self.sampler = parts.sampler
+        self.goal = parts.goal
         #: the torque limits the planner uses: the model's, less the headroom kept for
         #: feedback (``torque_headroom``; a tracking controller may use the rest)
         self.limits = self.model.torque_limits * (1.0 - options.torque_headroom)
@@ -109,14 +81,18 @@ class KinodynamicRRT:
         if self.n_inputs >= 2**63:
             raise InputError(f"k**n = {options.k}**{self.n} input sets overflow the int64 "
                              "indices of eq. 3", source="planner options", field="k")
-        self.lo = np.concatenate(([-math.pi], self.model.joint_lower))
-        self.hi = np.concatenate(([math.pi], self.model.joint_upper))
-        g = scenario.goal
-        self.goal_tol = g.position_tolerance
+        self.lo, self.hi = configuration_bounds(scenario)
+        self.goal_tol = self.goal.position_tolerance
         #: the goal asks to arrive at rest: plans end by a connection to the backward
         #: tree (rooted at rest) or by the rest-steering repair, never in passing
-        self.rest = g.at_rest
-        self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed)
+        self.rest = self.goal.at_rest
+        self.steering = Steering(self.prop, self.goal, self.limits, options,
+                                 scenario.start_state)
+        # the arrival and the verification integrate with copies of the propagator (their
+        # own step counters: the verification's steps are not search work)
+        self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed,
+                                    propagator=copy.copy(self.prop))
+        self._verify_prop = copy.copy(self.prop)
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
@@ -137,34 +113,9 @@ class KinodynamicRRT:
                              source=self.scenario.source, field="start.q")
 
     def goal_states(self) -> np.ndarray:
-        """Goal roots at rest: IK solutions (collision-free) or the goal configuration.
-
-        With a ``base_attitude`` goal the IK draws the attitude within 0.8 of its
-        tolerance (a q goal takes the asked attitude as its theta_1)."""
-        g = self.scenario.goal
-        zeros = np.zeros(self.n1)
-        if g.q is not None:
-            q = g.q.copy()
-            if g.base_attitude is not None:
-                q[0] = g.base_attitude
-            if not self.world.is_valid(q):
-                raise InputError(
-                    f"goal configuration is invalid: {self._why(q)}",
-                    source=self.scenario.source, field="goal.q")
-            return np.concatenate([q, zeros])[None]
-        att = (None if g.base_attitude is None
-               else (g.base_attitude, 0.8 * g.attitude_tolerance))
-        try:
-            qs = solve_ik(self.model, self.dem, g.end_effector, self.rng,
-                          count=self.opts.goal_roots, accept=self.world.is_valid,
-                          base_attitude=att)
-        except InputError as exc:
-            fld = "goal.end_effector" if att is None else "goal.base_attitude"
-            raise InputError(str(exc) + ("" if att is None else
-                                         f" with the base attitude {g.base_attitude:g} +- "
-                                         f"{att[1]:g} rad"),
-                             source=self.scenario.source, field=fld) from None
-        return np.hstack([qs, np.zeros_like(qs)])
+        """Goal roots at rest (:meth:`~.parts.GoalRegion.roots`): ``goal_roots`` of them,
+        valid in the planning world."""
+        return self.goal.roots(self.rng, self.opts.goal_roots, self.world, why=self._why)
 
     # ------------------------------------------------------------------ blocks
     def new_tree(self, direction: int) -> Tree:
@@ -179,14 +130,8 @@ class KinodynamicRRT:
         return tree.add(state, tau, parent, feat, ee, self.opts.steps if steps is None else steps)
 
     def sample_state(self) -> np.ndarray:
-        """Random Sampler: a valid random configuration with random rates (after 100
-        invalid draws the last draw is returned: targets need not be valid)."""
-        for _ in range(100):
-            q = self.rng.uniform(self.lo, self.hi)
-            if self.world.is_valid(q):
-                break
-        dq = self.rng.uniform(-self.opts.sample_speed, self.opts.sample_speed, self.n1)
-        return np.concatenate([q, dq])
+        """A random state of the configuration sampler (:class:`~.samplers.StateSampler`)."""
+        return StateSampler(self.world, self.lo, self.hi, self.opts.sample_speed).sample(self.rng)
 
     def target_features(self, state: np.ndarray, tau: np.ndarray | None = None) -> np.ndarray:
         if tau is None:
@@ -258,7 +203,7 @@ class KinodynamicRRT:
             # a forward edge that passes through the goal region ends there; for goals at
             # rest (never reached in passing), one that passes within ``arrive_stop`` of
             # the goal ends there, to start an arrival
-            hit = self._goal_hits(traj[ok], opts.arrive_stop if self.rest else
+            hit = self.goal.hits(traj[ok], opts.arrive_stop if self.rest else
                                   0.9 * self.goal_tol)
             if hit is not None:
                 b, step = hit
@@ -273,145 +218,7 @@ class KinodynamicRRT:
             b = int(np.argmin(self.metric.distance(feats, target)))
         return self.add_node(tree, ends[b], taus[ok][b], i)
 
-    def _goal_hits(self, traj: np.ndarray, radius: float) -> tuple[int, int] | None:
-        """First (candidate, step) of forward trajectories (B, S, 2(n+1)) within
-        ``radius`` of the goal position (m, or rad for joint goals)."""
-        g = self.scenario.goal
-        n1 = self.n1
-        if g.end_effector is not None:
-            ee = end_effector(self.dem, traj[..., :n1])
-            inside = np.hypot(*np.moveaxis(ee - g.end_effector, -1, 0)) <= radius
-        else:
-            d = traj[..., :n1] - g.q
-            d[..., 0] = wrap_angle(d[..., 0])
-            inside = np.abs(d).max(axis=-1) <= radius
-        if not inside.any():
-            return None
-        first = np.where(inside.any(axis=1), inside.argmax(axis=1), inside.shape[1])
-        b = int(np.argmin(first))
-        return b, int(first[b])
-
     # ------------------------------------------------------------------ connection
-    def bridge(self, x_from: np.ndarray, x_to: np.ndarray, tau0: np.ndarray
-               ) -> list[Control] | None:
-        """Tight connection: constant-torque segments taking the actuated joints of
-        ``x_from`` exactly onto those of ``x_to`` (angles and rates), or None.
-
-        With ``bridge_attitude`` the base attitude is matched too (5 conditions for two
-        joints), so that the joined path retraces the backward tree onto its root exactly;
-        otherwise it is left free: the DEM dynamics do not depend on it (a rotation of
-        the whole arm about the CoM is a symmetry), so an attitude offset only rotates the
-        rest of the motion, which the final repair corrects.  The passive rate follows
-        from the conserved angular momentum.  Bounded least squares on the segment torques,
-        the Jacobian by forward differences in one batched integration per segment.
-        """
-        opts = self.opts
-        S, n, n1 = opts.bridge_segments, self.n, self.n1
-        lim = np.tile(self.limits, S)
-        u = np.clip(np.tile(tau0, S), -lim, lim)
-        idx = np.r_[0 if opts.bridge_attitude else 1:n1, n1 + 1:2 * n1]
-
-        def shoot(U: np.ndarray) -> np.ndarray:
-            X = np.broadcast_to(x_from, (U.shape[0], 2 * n1)).copy()
-            for k in range(S):
-                X = self.prop.propagate(X, U[:, k * n:(k + 1) * n], opts.steps)[:, -1]
-            r = X[:, idx] - x_to[idx]
-            if opts.bridge_attitude:
-                r[:, 0] = wrap_angle(r[:, 0])
-            return r
-
-        u, r = _least_squares(shoot, u, lim, opts.bridge_iterations)
-        if np.abs(r).max() > 1e-7:
-            return None
-        return [Control(tau=u[k * n:(k + 1) * n].copy(), steps=opts.steps) for k in range(S)]
-
-    def goal_residual(self, X: np.ndarray) -> np.ndarray:
-        """Goal conditions of states X (B, 2(n+1)) as residuals scaled by their bounds.
-
-        Columns: the position error over its tolerance (end-effector x, y [m / m] or the
-        joint errors [rad / rad]); the rates over ``max_rate`` (goals at rest) or, for
-        fly-through goals, weighted by ``goal_rate_weight`` [s] over the tolerance (of the
-        torques that reach the goal, slower arrivals win); the wrapped base attitude error
-        over its tolerance when one is asked.  A condition holds when its part is <= 1."""
-        g = self.scenario.goal
-        n1 = self.n1
-        if g.end_effector is not None:
-            err = (end_effector(self.dem, X[:, :n1]) - g.end_effector) / g.tolerance
-        else:
-            err = X[:, :n1] - g.q
-            err[:, 0] = wrap_angle(err[:, 0])
-            err = err / g.q_tolerance
-        rates = (X[:, n1:] / g.max_rate if g.max_rate is not None
-                 else self.opts.goal_rate_weight * X[:, n1:] / g.position_tolerance)
-        parts = [err, rates]
-        if g.base_attitude is not None:
-            parts.append(wrap_angle(X[:, :1] - g.base_attitude) / g.attitude_tolerance)
-        return np.hstack(parts)
-
-    def _steered_ok(self, r: np.ndarray, margin: float = 0.5) -> bool:
-        """Every goal condition of a scaled residual row holds within ``margin``."""
-        g = self.scenario.goal
-        n1 = self.n1
-        m = 2 if g.end_effector is not None else n1
-        pos = float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
-        ok = pos <= margin
-        if g.max_rate is not None:
-            ok &= float(np.abs(r[m:m + n1]).max()) <= margin
-        if g.base_attitude is not None:
-            ok &= abs(float(r[-1])) <= margin
-        return bool(ok)
-
-    def steer_to_goal(self, x0: np.ndarray, taus: np.ndarray, steps: list[int]
-                      ) -> list[Control] | None:
-        """Local steering onto the goal from state ``x0``: every goal condition.
-
-        Adjusts the torques ``taus`` (R, n) of R constant-torque segments (``steps`` each),
-        by ``steer_knots`` piecewise-constant offsets per joint, with bounded least squares
-        (scipy's trust-region reflective; the forward-difference Jacobian integrated in one
-        batched call) on :meth:`goal_residual`: the end-effector onto the goal point (joint
-        goals: the goal angles), at rest for goals at rest, at the asked base attitude.
-        Torques stay within limits.  Returns the controls, or None unless every condition
-        holds with half its tolerance.  Collisions are checked by the caller's forward
-        re-simulation.
-        """
-        n, n1 = self.n, self.n1
-        base = np.asarray(taus, dtype=float)
-        R = len(steps)
-        K = min(self.opts.steer_knots, R)
-        group = (np.arange(R) * K) // R  # control k moves with knot group[k]
-        lim = self.limits
-
-        def torques(C: np.ndarray) -> np.ndarray:  # (B, K n) -> (B, R, n)
-            return np.clip(base[None] + C.reshape(-1, K, n)[:, group], -lim, lim)
-
-        def shoot(C: np.ndarray) -> np.ndarray:
-            U = torques(C)
-            X = np.broadcast_to(x0, (C.shape[0], 2 * n1)).copy()
-            for k in range(R):
-                X = self.prop.propagate(X, U[:, k], steps[k])[:, -1]
-            return self.goal_residual(X)
-
-        c, r = _least_squares(shoot, np.zeros(K * n), np.tile(2 * lim, K),
-                              self.opts.repair_iterations)
-        if not self._steered_ok(r):
-            return None
-        U = torques(c[None])[0]
-        return [Control(tau=U[k].copy(), steps=steps[k]) for k in range(R)]
-
-    def repair(self, controls: list[Control], first: int) -> list[Control] | None:
-        """The final repair: re-steer the last controls (from index ``first`` on, at most
-        ``repair_controls`` of them) of a joined sequence onto the goal."""
-        first = max(first, len(controls) - self.opts.repair_controls)
-        if first >= len(controls):
-            return None
-        x0 = self.scenario.start_state
-        for c in controls[:first]:
-            x0 = self.prop.propagate(x0, c.tau[None], c.steps)[0, -1]
-        tail = controls[first:]
-        steered = self.steer_to_goal(x0, np.array([c.tau for c in tail]),
-                                     [c.steps for c in tail])
-        return None if steered is None else controls[:first] + steered
-
     def try_goal(self, fwd: Tree, i: int):
         """Goal steering for a forward node whose end-effector passes near the goal.
 
@@ -424,7 +231,7 @@ class KinodynamicRRT:
         controls = self.forward_controls(fwd, i)
         if opts.goal_steer in ("tail", "both"):
             K = opts.goal_tail_controls
-            tail = self.steer_to_goal(fwd.states[i], np.tile(fwd.taus[i], (K, 1)),
+            tail = self.steering.steer_to_goal(fwd.states[i], np.tile(fwd.taus[i], (K, 1)),
                                       [opts.steps] * K)
             if tail is not None:
                 sim = self.verify(controls + tail)
@@ -433,7 +240,7 @@ class KinodynamicRRT:
                     return controls + tail, sim
             if opts.goal_steer == "tail":
                 return None
-        steered = self.repair(controls, 0)
+        steered = self.steering.repair(controls, 0)
         if steered is None:
             return None
         sim = self.verify(steered)
@@ -485,7 +292,8 @@ class KinodynamicRRT:
         re-simulate, and repair the end if it misses the goal (``repair``)."""
         opts = self.opts
         self.stats["connection_attempts"] += 1
-        bridge = self.bridge(fwd.states[i], bwd.states[j], fwd.taus[i]) if opts.bridge else []
+        bridge = (self.steering.bridge(fwd.states[i], bwd.states[j], fwd.taus[i])
+                  if opts.bridge else [])
         if bridge is None:
             self.stats["connection_failures"] += 1
             return None
@@ -494,7 +302,7 @@ class KinodynamicRRT:
         if sim is not None:
             return controls, sim
         n_fwd = int(fwd.depth[i]) + len(bridge)
-        repaired = self.repair(controls, n_fwd) if opts.repair else None
+        repaired = self.steering.repair(controls, n_fwd) if opts.repair else None
         if repaired is not None:
             sim = self.verify(repaired)
             if sim is not None:
@@ -511,7 +319,7 @@ class KinodynamicRRT:
         the search goes on)."""
         opts = self.opts
         sim = resimulate(self.scenario, self.world, controls, opts.dt, opts.integrator,
-                         opts.max_speed)
+                         opts.max_speed, propagator=self._verify_prop, goal=self.goal)
         if not (sim.valid and sim.reached):
             return None
         cont = continuous_check(self.scenario, self.true_world, controls, opts.dt)
@@ -527,7 +335,7 @@ class KinodynamicRRT:
         """Goal check, goal steering and Check Connection for a new node; a plan or None."""
         opts = self.opts
         if tree is fwd:
-            report = goal_report(self.scenario, fwd.states[k])
+            report = self.goal.report(fwd.states[k])
             err = report.goal_error
             if report.met:
                 controls = self.forward_controls(fwd, k)
@@ -593,12 +401,12 @@ class KinodynamicRRT:
         start = self.scenario.start_state
         zeros = np.zeros(self.n)
         bi = opts.algorithm == "birrt"
-        ee_goal = self.scenario.goal.end_effector is not None
-        self.goal_target = PointTarget(self.scenario.goal.end_effector) if ee_goal else None
+        ee_goal = self.goal.point is not None
+        self.goal_target = PointTarget(self.goal.point) if ee_goal else None
         # end-effector goals aim at the goal point (at rest too: the arrival steering
         # stops the arm); joint goals and the paper's metric at a goal root's state
         aim_point = ee_goal and opts.metric == "default"
-        self.closest = goal_report(self.scenario, start)
+        self.closest = self.goal.report(start)
         deadline = t0 + opts.time_limit if opts.time_limit > 0 else math.inf
         out_of_time = False
         last_report = t0
@@ -629,13 +437,10 @@ class KinodynamicRRT:
                     targets = (aim, self.target_features(start, zeros))
                 elif bi and u < opts.goal_bias + opts.connect_bias:
                     targets = (bwd.feats[bwd.size - 1], fwd.feats[fwd.size - 1])
-                elif opts.sampling == "workspace":
-                    r = self.dem.reach * math.sqrt(self.rng.random())
-                    a = self.rng.uniform(-math.pi, math.pi)
-                    f = PointTarget(np.array([r * math.cos(a), r * math.sin(a)]))
-                    targets = (f, f)
                 else:
-                    f = self.target_features(self.sample_state())
+                    f = self.sampler.sample(self.rng)
+                    if not isinstance(f, PointTarget):
+                        f = self.target_features(f)
                     targets = (f, f)
                 for tree, target in zip((fwd, bwd) if bi else (fwd,), targets):
                     k = self.extend(tree, target)
