@@ -276,7 +276,11 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
 
         taus = np.repeat(np.array([c.tau for c in controls], dtype=float).reshape(
             len(controls), -1), [int(c.steps) for c in controls], axis=0)
-        cert = certify_clearance(world, traj, dt, taus)
+        # the certificate bounds the true geometry: the SAT world of the checker's
+        # obstacles (a user's checker may add constraints, checked at the samples above)
+        geometry = (world if isinstance(world, SATWorld)
+                    else SATWorld(world.model, world.dem, list(world.obstacles)))
+        cert = certify_clearance(geometry, traj, dt, taus)
         out["certified_clearance_m"] = float(cert.clearance)
         out["certified_weakest_pair"] = cert.weakest_pair
         out["certified_weakest_time_s"] = float(cert.weakest_interval * dt)

@@ -65,7 +65,11 @@ class StatePropagator(Protocol):
 @runtime_checkable
 class ValidityChecker(Protocol):
     """Build SM + Collision Detection: joint limits, obstacles and self-collision of
-    configurations q (relative DEM angles [rad])."""
+    configurations q (relative DEM angles [rad]).
+
+    Besides the methods, the reports and the clearance certificate read ``model`` (the
+    :class:`~ffplanner.model.ArmModel`), ``dem``, ``obstacles`` (convex polygons [m]) and
+    ``self_pairs`` (the body index pairs checked for self-collision)."""
 
     def valid(self, Q: np.ndarray) -> np.ndarray:
         """(..., n+1) configurations -> (...) booleans."""
