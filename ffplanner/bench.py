@@ -64,7 +64,7 @@ PLANNERS: dict[str, dict[str, Any]] = {
 }
 
 #: option keys of the baselines (not planner options of ours)
-_BASELINE_KEYS = ("ompl", "setup", "fixed_base", "time_budget")
+_BASELINE_KEYS = ("ompl", "setup", "fixed_base", "time_budget", "cpu_limit")
 
 #: the paper's own figures (Section 5): 100 runs, 25,000-node budget, time not reported
 PAPER: dict[str, Any] = {
@@ -110,19 +110,29 @@ CREATE TABLE IF NOT EXISTS trials (
 
 
 def planner_options(name: str, max_nodes: int, time_budget: float = 10.0,
-                    time_limit: float | None = None) -> dict[str, Any]:
+                    time_limit: float | None = None, cpu_limit: float | None = None
+                    ) -> dict[str, Any]:
     """The options of a registered planner with the node budget ``max_nodes`` and, for
     ours, the wall-clock cap ``time_limit`` [s] (None: none).
 
     OMPL planners (``ompl-*`` and ``fixed-base``) get the time budget ``time_budget`` [s]
-    instead; ours ignore it.
+    instead; ours ignore it.  ``cpu_limit`` [s] (None: none) caps the process CPU time of
+    every trial: ours as the planner option ``cpu_limit`` (beside the node budget), OMPL's
+    control planners in place of the wall-clock ``time_budget``; ``fixed-base`` has none.
     """
     if name not in PLANNERS:
         raise InputError(f"unknown planner {name!r} (known: {', '.join(PLANNERS)})",
                          field="--planner")
+    if cpu_limit is not None and "fixed_base" in PLANNERS[name]:
+        raise InputError("has no CPU cap for fixed-base (run it without --cpu-limit)",
+                         field="--cpu-limit")
     if "ompl" in PLANNERS[name] or "fixed_base" in PLANNERS[name]:
-        return {**PLANNERS[name], "time_budget": time_budget}
+        budget = ({"time_budget": time_budget} if cpu_limit is None
+                  else {"cpu_limit": float(cpu_limit)})
+        return {**PLANNERS[name], **budget}
     capped = {} if time_limit is None else {"time_limit": float(time_limit)}
+    if cpu_limit is not None:
+        capped["cpu_limit"] = float(cpu_limit)
     return {**PLANNERS[name], "max_nodes": max_nodes, **capped}
 
 
@@ -132,7 +142,8 @@ def _run_ompl_trial(scenario: Scenario, options: dict[str, Any], seed: int):
     from .baselines import solve_ompl
 
     opts = PlannerOptions.from_dict(scenario.planner, source=scenario.source)
-    return solve_ompl(scenario, options["ompl"], seed=seed, time_budget=options["time_budget"],
+    return solve_ompl(scenario, options["ompl"], seed=seed,
+                      time_budget=options.get("time_budget"), cpu_limit=options.get("cpu_limit"),
                       dt=opts.dt, steps=opts.steps, max_speed=opts.max_speed,
                       integrator=opts.integrator, setup=options.get("setup", "basic"),
                       goal_bias=opts.goal_bias, velocity_weight=opts.velocity_weight,
@@ -333,12 +344,14 @@ class _Progress:
 def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str], trials: int,
                  db_path: str | Path | None = None, workers: int = 1, max_nodes: int = 25000,
                  seed0: int = 0, progress: bool = True, time_budget: float = 10.0,
-                 dask: str | None = None, time_limit: float | None = None
-                 ) -> list[dict[str, Any]]:
+                 dask: str | None = None, time_limit: float | None = None,
+                 cpu_limit: float | None = None) -> list[dict[str, Any]]:
     """Run (or resume) a campaign; return every trial of it, stored ones included.
 
     ``time_budget`` [s] is the budget of each OMPL trial (``ompl-*`` and ``fixed-base``);
     ours use ``max_nodes`` and, when given, the wall-clock cap ``time_limit`` [s].
+    ``cpu_limit`` [s], when given, caps every trial's process CPU time (independent of the
+    machine's load), ours and OMPL's alike (OMPL's then in place of ``time_budget``).
     Trials are ordered by planner (in the order given) then seed.
     ``dask`` is the address of a running Dask scheduler to run the trials on (exclusive with
     ``workers > 1``); the results are the same as a local run's.  Bad input, an unreachable
@@ -352,12 +365,13 @@ def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str]
     if (isinstance(time_budget, bool) or not isinstance(time_budget, (int, float))
             or not math.isfinite(time_budget) or time_budget <= 0):
         raise InputError(f"must be finite and > 0 (got {time_budget!r})", field="--time-budget")
-    if time_limit is not None and (isinstance(time_limit, bool)
-                                   or not isinstance(time_limit, (int, float))
-                                   or not math.isfinite(time_limit) or time_limit <= 0):
-        raise InputError(f"must be finite and > 0 (got {time_limit!r})", field="--time-limit")
+    for flag, cap in (("--time-limit", time_limit), ("--cpu-limit", cpu_limit)):
+        if cap is not None and (isinstance(cap, bool) or not isinstance(cap, (int, float))
+                                or not math.isfinite(cap) or cap <= 0):
+            raise InputError(f"must be finite and > 0 (got {cap!r})", field=flag)
     planners = list(dict.fromkeys(planners)) or ["birrt"]
-    options = {name: planner_options(name, max_nodes, float(time_budget), time_limit)
+    options = {name: planner_options(name, max_nodes, float(time_budget), time_limit,
+                                     cpu_limit)
                for name in planners}
     db = check_db_path(db_path)
     if not isinstance(scenario, Scenario):

@@ -218,7 +218,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                               workers=1 if args.workers is None else args.workers,
                               max_nodes=args.max_nodes, seed0=args.seed0,
                               progress=not args.quiet, time_budget=args.time_budget,
-                              time_limit=args.time_limit,
+                              time_limit=args.time_limit, cpu_limit=args.cpu_limit,
                               dask=args.dask)
         if args.ompl_log is not None:
             _write_bench_log(args, scenario, trials, started, several=len(scenarios) > 1)
@@ -229,7 +229,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         else:
             print(f"{scenario.name}: {args.trials} trials per planner, seeds {args.seed0}.."
                   f"{args.seed0 + args.trials - 1}, budget {args.max_nodes} nodes (ours), "
-                  f"{args.time_budget:g} s (ompl-*, fixed-base)")
+                  + (f"{args.time_budget:g} s (ompl-*, fixed-base)" if args.cpu_limit is None
+                     else f"{args.cpu_limit:g} s of CPU time per trial (all)"))
             print(format_table(stats))
             if len(scenarios) > 1:
                 print()
@@ -388,6 +389,10 @@ def build_parser() -> argparse.ArgumentParser:
                    "ignore it)")
     b.add_argument("--time-limit", dest="time_limit", type=float, metavar="S",
                    help="wall-clock cap of each trial of our planners [s] (default: none)")
+    b.add_argument("--cpu-limit", dest="cpu_limit", type=float, metavar="S",
+                   help="process CPU-time cap of every trial [s], independent of the "
+                   "machine's load: ours beside the node budget, OMPL's in place of "
+                   "--time-budget (not fixed-base; default: none)")
     b.add_argument("--fly-through", dest="fly_through", action="store_true",
                    help="also run each scenario with its goal's max_rate dropped (named "
                    "SCENARIO-fly): the fly-through criterion, side by side in one run")

@@ -308,12 +308,19 @@ def _set_cell_size(projection: Any, size: float) -> None:
 
 
 def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", seed: int = 0,
-               time_budget: float = 10.0, dt: float = 0.005, steps: int = 30,
+               time_budget: float | None = 10.0, dt: float = 0.005, steps: int = 30,
                max_speed: float = 2.0, integrator: str = "rk4", quantize: int | None = None,
                ompl_log: bool = False, setup: str = "fair", goal_bias: float = 0.15,
-               velocity_weight: float = 0.25, attitude_weight: float = 1.0) -> PlanResult:
+               velocity_weight: float = 0.25, attitude_weight: float = 1.0,
+               cpu_limit: float | None = None) -> PlanResult:
     """Plan with OMPL's control ``planner`` ("RRT", "KPIECE1" or "EST") in ``time_budget`` s
     of OMPL's search (``setup`` "fair" or "basic", see the module).
+
+    ``cpu_limit`` [s] caps the trial's process CPU time instead (counted from this call, the
+    set-up and the goal samples' IK included, as our planner's ``cpu_limit`` counts its
+    IK): OMPL's search stops on a ``PlannerTerminationCondition`` that reads
+    ``time.process_time()``, independent of the machine's load.  With both, the first to
+    run out stops the search; ``time_budget=None`` needs a ``cpu_limit``.
 
     ``seed`` seeds OMPL's generator (``RNG.setSeed(seed + 1)``; OMPL rejects 0) and the goal
     samples' draws: a trial that ends with an exact solution is reproducible, one that runs
@@ -323,8 +330,11 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    if not math.isfinite(time_budget) or time_budget <= 0:
-        raise InputError(f"must be finite and > 0 (got {time_budget!r})", field="--time-budget")
+    if time_budget is None and cpu_limit is None:
+        raise InputError("needs a time budget or a CPU limit", field="--time-budget")
+    for flag, cap in (("--time-budget", time_budget), ("--cpu-limit", cpu_limit)):
+        if cap is not None and (not math.isfinite(cap) or cap <= 0):
+            raise InputError(f"must be finite and > 0 (got {cap!r})", field=flag)
     with ompl_session(seed, ompl_log):
         t0, cpu0 = time.perf_counter(), time.process_time()
         problem = OmplProblem(scenario, planner, dt=dt, steps=steps, max_speed=max_speed,
@@ -334,6 +344,7 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
         base = {"status": "failed", "scenario": scenario.to_dict(), "integrator": integrator,
                 "dt": dt, "start_state": scenario.start_state,
                 "options": {"ompl": planner, "setup": setup, "time_budget": time_budget,
+                            "cpu_limit": cpu_limit,
                             "dt": dt, "steps": steps, "max_speed": max_speed,
                             "integrator": integrator, "quantize": quantize,
                             "goal_bias": goal_bias if problem.fair and planner == "RRT"
@@ -345,7 +356,8 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
         if problem.projection is not None:  # the registered copy is the one used
             _set_cell_size(problem.space.getDefaultProjection(), EE_CELL)
         result = PlanResult(**base, stats={})
-        status, search, demoted = _search(problem, result, float(time_budget))
+        cpu_deadline = None if cpu_limit is None else cpu0 + float(cpu_limit)
+        status, search, demoted = _search(problem, result, time_budget, cpu_deadline)
         elapsed, cpu = time.perf_counter() - t0, time.process_time() - cpu0
         result.stats = {
             "nodes": problem.planner_nodes(), "iterations": problem.propagations,
@@ -360,7 +372,10 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
         elif problem.ss.haveExactSolutionPath():
             log.warning("%s", result.message)
         else:
-            result.message = f"no exact solution in {time_budget:g} s ({status})"
+            cap = (f"{time_budget:g} s" if cpu_limit is None
+                   else f"{cpu_limit:g} s of CPU time" if time_budget is None
+                   else f"{time_budget:g} s or {cpu_limit:g} s of CPU time")
+            result.message = f"no exact solution in {cap} ({status})"
             if problem.ss.haveSolutionPath():
                 _, states = problem.solution()
                 if len(states):
@@ -368,23 +383,40 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
         return result
 
 
-def _search(problem: OmplProblem, result: PlanResult, budget: float):
-    """OMPL's search within ``budget`` seconds; each exact solution is verified (into
-    ``result``), and one that fails is demoted as our planner's are: its solution is
-    cleared and the search goes on in the same tree for the time left.  Returns (OMPL's
-    last status, the search's wall time [s], solutions demoted)."""
+def _search(problem: OmplProblem, result: PlanResult, budget: float | None,
+            cpu_deadline: float | None = None):
+    """OMPL's search within ``budget`` wall seconds (None: no wall cap) and until the
+    process CPU time ``time.process_time()`` reaches ``cpu_deadline`` (None: no CPU cap);
+    each exact solution is verified (into ``result``), and one that fails is demoted as our
+    planner's are: its solution is cleared and the search goes on in the same tree for the
+    time left.  Returns (OMPL's last status, the search's wall time [s], solutions
+    demoted)."""
     t0 = time.perf_counter()
-    demoted, left = 0, budget
+    demoted, status = 0, "Timeout"  # a cap spent before the search began
     while True:
-        status = problem.ss.solve(left)
+        left = math.inf if budget is None else budget - (time.perf_counter() - t0)
+        if left <= 0.0 or (cpu_deadline is not None and time.process_time() >= cpu_deadline):
+            break
+        status = problem.ss.solve(_termination(left, cpu_deadline))
         if not problem.ss.haveExactSolutionPath() or _verify(problem, result):
             break
         demoted += 1
-        left = budget - (time.perf_counter() - t0)
-        if left <= 0.0:
-            break
         problem.ss.getProblemDefinition().clearSolutionPaths()
     return status, time.perf_counter() - t0, demoted
+
+
+def _termination(wall_left: float, cpu_deadline: float | None):
+    """OMPL's termination condition: ``wall_left`` seconds of wall time (inf: none) or the
+    process CPU time past ``cpu_deadline`` (None: none), whichever comes first.  The CPU
+    condition is a Python function OMPL calls at every check (no thread of its own)."""
+    ob, _, _ = _import_ompl()
+    if cpu_deadline is None:
+        return ob.timedPlannerTerminationCondition(float(wall_left))
+    cpu = ob.PlannerTerminationCondition(lambda: time.process_time() >= cpu_deadline)
+    if math.isinf(wall_left):
+        return cpu
+    return ob.plannerOrTerminationCondition(
+        ob.timedPlannerTerminationCondition(float(wall_left)), cpu)
 
 
 def _verify(problem: OmplProblem, result: PlanResult) -> bool:

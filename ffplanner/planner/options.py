@@ -68,6 +68,8 @@ class PlannerOptions:
     #   path then retraces the backward tree onto its root; rarely converges with 3
     #   segments, so off: the final repair takes the end onto every goal condition)
     time_limit: float = 0.0  # s: wall-clock limit of the search (0: none)
+    cpu_limit: float = 0.0  # s: limit of the search in this process's CPU time
+    #                         (time.process_time; independent of the machine's load; 0: none)
     torque_headroom: float = 0.0  # share of every torque limit kept free for feedback:
     #   the plan's torques stay within (1 - torque_headroom) x the limits (tracking, docs)
     arrive: bool = True  # arrival at rest (goals with max_rate): steer forward nodes near the
@@ -178,6 +180,8 @@ class PlannerOptions:
             bad("torque_headroom", "must be in [0, 1)")
         if not math.isfinite(self.time_limit) or self.time_limit < 0:
             bad("time_limit", "must be finite and >= 0 (0: no limit)")
+        if not math.isfinite(self.cpu_limit) or self.cpu_limit < 0:
+            bad("cpu_limit", "must be finite and >= 0 (0: no limit)")
         for fld, zero in (("reset_patience", "never"), ("reset_min_growth", "never"),
                           ("goal_dive", "none"), ("connect_tries", "no limit")):
             if getattr(self, fld) < 0:

@@ -600,6 +600,9 @@ class KinodynamicRRT:
         aim_point = ee_goal and opts.metric == "default"
         self.closest = goal_report(self.scenario, start)
         deadline = t0 + opts.time_limit if opts.time_limit > 0 else math.inf
+        # the load-independent cap: this process's CPU time (all its threads)
+        cpu_deadline = (time.process_time() + opts.cpu_limit if opts.cpu_limit > 0
+                        else math.inf)
         out_of_time = False
         last_report = t0
         fwd = bwd = None
@@ -647,7 +650,7 @@ class KinodynamicRRT:
                     if found is not None:
                         break
                 now = time.perf_counter()
-                if found is None and now > deadline:
+                if found is None and (now > deadline or time.process_time() > cpu_deadline):
                     out_of_time = True
                     break
                 if progress is not None and now - last_report >= opts.progress_interval:
@@ -693,8 +696,10 @@ class KinodynamicRRT:
                       start_state=start.copy(), stats=stats, options=opts.to_dict(),
                       trees=trees)
         if found is None:
-            budget = (f"the time limit of {opts.time_limit:g} s" if out_of_time
-                      else f"{opts.max_nodes} nodes")
+            budget = (f"{opts.max_nodes} nodes" if not out_of_time
+                      else f"the time limit of {opts.time_limit:g} s"
+                      if time.perf_counter() > deadline
+                      else f"the CPU limit of {opts.cpu_limit:g} s")
             missed = "; ".join(self.closest.missed()) or "all goal conditions met"
             return PlanResult(status="failed",
                               message=f"no path within {budget}; closest forward node: "
