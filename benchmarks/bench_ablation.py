@@ -148,10 +148,11 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
 
-    from ffplanner.bench import PLANNERS
+    from ffplanner.planners import PlannerEntry, register_planner
 
     names = [f"ablate-{v}" for v in args.variants]
-    PLANNERS.update({f"ablate-{k}": opts for k, (opts, _) in VARIANTS.items()})
+    for k, (opts, why) in VARIANTS.items():
+        register_planner(PlannerEntry(f"ablate-{k}", "ffplanner", opts, why), replace=True)
     with tempfile.TemporaryDirectory() as tmp:
         paper, tasks = scenarios(args, Path(tmp))
         paper_rows, task_rows = run(paper, names, args), run(tasks, names, args)

@@ -7,6 +7,10 @@ Model / data separation as in Pinocchio, swappable planning parts as in OMPL:
 * :mod:`ffplanner.dynamics`, :mod:`ffplanner.integrators` — DEM dynamics and propagation;
 * :mod:`ffplanner.urdf`, :mod:`ffplanner.pinocchio_models` — URDFs and Pinocchio models;
 * :mod:`ffplanner.collision` — the paper's SAT and Coal, cross-checked;
+* :mod:`ffplanner.planner` — the kinodynamic RRT, assembled from named parts
+  (:mod:`ffplanner.planner.parts`); :mod:`ffplanner.planners` — the planner registry
+  (ours, the paper's algorithm, OMPL's), callable as ``ffplanner.solve(scenario,
+  planner="birrt", seed=0)``;
 * :mod:`ffplanner.tracking` — plans executed by controllers on perturbed robots
   (:func:`execute`, imported lazily);
 * :mod:`ffplanner.refine` — trajectory optimisation of plans with Crocoddyl (callable:
@@ -27,6 +31,10 @@ __all__ = ["ArmModel", "Body", "DEMParameters", "InputError", "compute_dem", "ex
 
 def __getattr__(name: str) -> Any:
     """``ffplanner.execute`` without importing the tracking package up front (PEP 562)."""
+    if name == "solve":  # any registered planner by name (ffplanner.planners)
+        from .planners import solve
+
+        return solve
     if name == "execute":
         from .tracking.simulate import execute
 

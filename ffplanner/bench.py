@@ -28,8 +28,13 @@ from typing import Any, TextIO
 
 from .bench_table import format_table
 from .errors import InputError
-from .planner import PlannerOptions, plan
-from .planner.presets import preset_options
+from .planners import (
+    Budget,
+    PlannerEntry,
+    SettingsView,
+    _run_ompl,
+    get_planner,
+)
 from .scenario import Scenario, load_scenario
 
 __all__ = ["PLANNERS", "PAPER", "BENCH_FORMAT", "planner_options", "run_campaign",
@@ -39,32 +44,9 @@ log = logging.getLogger("ffplanner.bench")
 
 BENCH_FORMAT = "ffplanner.bench/1"
 
-#: planner name -> planner options (on top of the scenario's ``planner:`` block)
-PLANNERS: dict[str, dict[str, Any]] = {
-    "birrt": {},
-    "rrt": {"algorithm": "rrt"},
-    # the paper's algorithm as written (the ``paper`` preset, docs/paper-preset.md)
-    "birrt-paper": preset_options("paper"),
-    "rrt-paper": {**preset_options("paper"), "algorithm": "rrt"},
-    # ours with only the paper's metric eq. 4-5 swapped in (every extra of ours kept)
-    "birrt-eq45": {"metric": "paper"},
-    "rrt-eq45": {"algorithm": "rrt", "metric": "paper"},
-    # OMPL's control planners (ffplanner.baselines): a time budget per trial, not nodes;
-    # "fair": SO(2) attitude, goal samples from our IK, goals checked along edges
-    # (docs/ompl-fair.md); "basic": the first baseline (no goal samples, edge ends only)
-    "ompl-RRT": {"ompl": "RRT", "setup": "fair"},
-    "ompl-KPIECE1": {"ompl": "KPIECE1", "setup": "fair"},
-    "ompl-EST": {"ompl": "EST", "setup": "fair"},
-    "ompl-RRT-v1": {"ompl": "RRT", "setup": "basic"},
-    "ompl-KPIECE1-v1": {"ompl": "KPIECE1", "setup": "basic"},
-    "ompl-EST-v1": {"ompl": "EST", "setup": "basic"},
-    # the fixed-base baseline (issue 5): OMPL geometric RRTConnect with the base attitude
-    # held fixed, executed on the free-floating arm (statuses collided / missed too)
-    "fixed-base": {"fixed_base": "RRTConnect"},
-}
-
-#: option keys of the baselines (not planner options of ours)
-_BASELINE_KEYS = ("ompl", "setup", "fixed_base", "time_budget", "cpu_limit")
+#: planner name -> its settings, for every registered planner (:mod:`ffplanner.planners`:
+#: ours on top of the scenario's ``planner:`` block, OMPL's control planners, fixed-base)
+PLANNERS = SettingsView()
 
 #: the paper's own figures (Section 5): 100 runs, 25,000-node budget, time not reported
 PAPER: dict[str, Any] = {
@@ -112,50 +94,20 @@ CREATE TABLE IF NOT EXISTS trials (
 def planner_options(name: str, max_nodes: int, time_budget: float = 10.0,
                     time_limit: float | None = None, cpu_limit: float | None = None
                     ) -> dict[str, Any]:
-    """The options of a registered planner with the node budget ``max_nodes`` and, for
-    ours, the wall-clock cap ``time_limit`` [s] (None: none).
+    """The options of the registered planner ``name`` with the node budget ``max_nodes``
+    and, for ours, the wall-clock cap ``time_limit`` [s] (None: none).
 
     OMPL planners (``ompl-*`` and ``fixed-base``) get the time budget ``time_budget`` [s]
     instead; ours ignore it.  ``cpu_limit`` [s] (None: none) caps the process CPU time of
     every trial: ours as the planner option ``cpu_limit`` (beside the node budget), OMPL's
     control planners in place of the wall-clock ``time_budget``; ``fixed-base`` has none.
     """
-    if name not in PLANNERS:
-        raise InputError(f"unknown planner {name!r} (known: {', '.join(PLANNERS)})",
-                         field="--planner")
-    if cpu_limit is not None and "fixed_base" in PLANNERS[name]:
-        raise InputError("has no CPU cap for fixed-base (run it without --cpu-limit)",
-                         field="--cpu-limit")
-    if "ompl" in PLANNERS[name] or "fixed_base" in PLANNERS[name]:
-        budget = ({"time_budget": time_budget} if cpu_limit is None
-                  else {"cpu_limit": float(cpu_limit)})
-        return {**PLANNERS[name], **budget}
-    capped = {} if time_limit is None else {"time_limit": float(time_limit)}
-    if cpu_limit is not None:
-        capped["cpu_limit"] = float(cpu_limit)
-    return {**PLANNERS[name], "max_nodes": max_nodes, **capped}
+    return get_planner(name).options(Budget(max_nodes=max_nodes, time_limit=time_limit,
+                                            cpu_limit=cpu_limit, time_budget=time_budget))
 
 
-def _run_ompl_trial(scenario: Scenario, options: dict[str, Any], seed: int):
-    """An OMPL trial: the scenario's dt, steps, max_speed, integrator and (fair setup) goal
-    bias and metric weights, OMPL's search."""
-    from .baselines import solve_ompl
-
-    opts = PlannerOptions.from_dict(scenario.planner, source=scenario.source)
-    return solve_ompl(scenario, options["ompl"], seed=seed,
-                      time_budget=options.get("time_budget"), cpu_limit=options.get("cpu_limit"),
-                      dt=opts.dt, steps=opts.steps, max_speed=opts.max_speed,
-                      integrator=opts.integrator, setup=options.get("setup", "basic"),
-                      goal_bias=opts.goal_bias, velocity_weight=opts.velocity_weight,
-                      attitude_weight=opts.attitude_weight)
-
-
-def _run_fixed_base_trial(scenario: Scenario, options: dict[str, Any], seed: int):
-    """A fixed-base trial: RRTConnect with the base held, executed on the free base."""
-    from .baselines.fixed_base import solve_fixed_base
-
-    return solve_fixed_base(scenario, seed=seed, time_budget=options["time_budget"],
-                            planner=options["fixed_base"])
+#: an OMPL trial (kept for the benchmark scripts)
+_run_ompl_trial = _run_ompl
 
 
 def check_db_path(path: str | Path | None, field: str = "--db") -> Path | None:
@@ -182,23 +134,22 @@ def _check_int(value: Any, flag: str) -> int:
     return value
 
 
-def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: int
-               ) -> dict[str, Any]:
-    """One trial (runs in a worker process when ``workers > 1``, on a Dask worker with ``dask``)."""
+def _run_trial(scenario: Scenario, planner: str | PlannerEntry, options: dict[str, Any],
+               seed: int) -> dict[str, Any]:
+    """One trial of ``planner`` (a registry entry, or its name) with ``options``; runs in a
+    worker process when ``workers > 1``, on a Dask worker with ``dask`` (the entry travels
+    with the task, so planners registered at run time work there too)."""
+    entry = get_planner(planner) if isinstance(planner, str) else planner
+    planner = entry.name
     cpu0 = time.process_time()
-    if "ompl" in options:
-        result = _run_ompl_trial(scenario, options, seed)
-    elif "fixed_base" in options:
-        result = _run_fixed_base_trial(scenario, options, seed)
-    else:
-        result = plan(scenario, seed=seed, options=options)
+    result = entry.run(scenario, seed, options)
     cpu = time.process_time() - cpu0
     solved = result.solved
     checks = result.checks if solved else {}
     # a fixed-base motion that misses the goal has a goal error too (how far it misses);
     # a geometric path has no controls, hence no motion time
     with_error = solved or result.status == "missed"
-    timed = solved and "fixed_base" not in options
+    timed = solved and entry.family != "fixed-base"
     return {
         "scenario": scenario.name,
         "planner": planner,
@@ -261,7 +212,8 @@ def _run_dask(client, scenario: Scenario, pending: list[tuple[str, int]],
     from distributed import as_completed as dask_completed
 
     remote = client.scatter(scenario, broadcast=True, hash=False)
-    futures = [client.submit(_run_trial, remote, name, options[name], seed, pure=False)
+    futures = [client.submit(_run_trial, remote, get_planner(name), options[name], seed,
+                             pure=False)
                for name, seed in pending]
     try:
         for fut in dask_completed(futures, loop=client.loop):
@@ -377,19 +329,7 @@ def run_campaign(scenario: Scenario | str | Path | None, planners: Sequence[str]
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     for name, opts in options.items():  # validate every planner before any search
-        ours = {k: v for k, v in opts.items() if k not in _BASELINE_KEYS}
-        PlannerOptions.from_dict({**scenario.planner, **ours},
-                                 source=f"{scenario.source}: planner {name}")
-        if "ompl" in opts or "fixed_base" in opts:
-            try:
-                import ompl  # noqa: F401
-            except ImportError:
-                raise InputError("needs the ompl package (pip install ompl)",
-                                 field="--planner") from None
-        if "fixed_base" in opts:  # start and goal usable with the base held fixed
-            from .baselines.fixed_base import FixedBaseProblem
-
-            FixedBaseProblem(scenario, opts["fixed_base"])
+        get_planner(name).check(scenario, opts)
     if dask is not None and workers != 1:
         raise InputError("cannot be used with --workers (they are mutually exclusive)",
                          field="--dask")
@@ -440,10 +380,11 @@ def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[s
                 _run_dask(client, scenario, pending, options, finish)
             elif workers == 1 or len(pending) <= 1:
                 for name, seed in pending:
-                    finish(_run_trial(scenario, name, options[name], seed))
+                    finish(_run_trial(scenario, get_planner(name), options[name], seed))
             else:
                 with ProcessPoolExecutor(max_workers=min(workers, len(pending))) as pool:
-                    futures = [pool.submit(_run_trial, scenario, name, options[name], seed)
+                    futures = [pool.submit(_run_trial, scenario, get_planner(name), options[name],
+                                           seed)
                                for name, seed in pending]
                     try:
                         for fut in as_completed(futures):

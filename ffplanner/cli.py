@@ -77,7 +77,32 @@ def _run_options(args: argparse.Namespace, scenario):
     from .cli_support import planner_overrides
 
     flags = {key: getattr(args, key, None) for key in _OPTION_FLAGS}
-    return planner_overrides(scenario, args.set, flags, preset=getattr(args, "preset", None))
+    entry = _registered(args)
+    return planner_overrides(scenario, args.set, flags, preset=getattr(args, "preset", None),
+                             settings=None if entry is None else dict(entry.settings))
+
+
+def _registered(args: argparse.Namespace):
+    """The registry entry of ``--planner`` (None: ours with the scenario's options)."""
+    name = getattr(args, "planner", None)
+    if name is None:
+        return None
+    from .planners import get_planner
+
+    return get_planner(name)
+
+
+def _plan_baseline(args: argparse.Namespace, scenario, entry):
+    """``plan --planner`` with an OMPL planner: its own budget (``--time-limit``, default
+    10 s), no options of ours."""
+    from .planners import Budget, solve
+
+    given = [f for f in ("set", "preset", *_OPTION_FLAGS[:-1]) if getattr(args, f, None)]
+    if given:
+        raise InputError(f"{entry.name} is an {entry.family} planner: it takes no planner "
+                         f"options (got --{given[0].replace('_', '-')})", field="--planner")
+    budget = Budget(time_budget=args.time_limit or 10.0)
+    return solve(scenario, planner=entry.name, seed=args.seed, budget=budget)
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
@@ -132,25 +157,33 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     html = _writable(args.html, "--html")
     scenario = load_scenario(args.scenario)
     # validate before any search (bad options: exit 2, nothing written)
-    overrides, opts = _run_options(args, scenario)
+    entry = _registered(args)
     t0 = time.perf_counter()
-    compile_notice(not args.quiet)
-    progress = None if args.quiet else PlanProgress(
-        opts.max_nodes, time_limit=getattr(args, "time_limit", None))
-    try:
-        result = plan(scenario, seed=args.seed, options=overrides, progress=progress)
-    finally:
-        if progress is not None:
-            progress.close()
+    if entry is not None and entry.family != "ffplanner":
+        result = _plan_baseline(args, scenario, entry)
+    else:
+        overrides, opts = _run_options(args, scenario)
+        compile_notice(not args.quiet)
+        progress = None if args.quiet else PlanProgress(
+            opts.max_nodes, time_limit=getattr(args, "time_limit", None))
+        try:
+            result = plan(scenario, seed=args.seed, options=overrides, progress=progress)
+        finally:
+            if progress is not None:
+                progress.close()
     status = 0 if result.solved else 1
     if args.refine and result.solved:
         from .refine.cli import refine_planned
 
         result, status = refine_planned(result, scenario, args)
     st = result.stats
-    line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
-            f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
-            f"{st['restarts']} restarts, {st['time_s']:.2f} s")
+    if "tree_nodes" in st:
+        line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
+                f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
+                f"{st['restarts']} restarts, {st['time_s']:.2f} s")
+    else:  # a baseline's search
+        line = (f"{result.status} ({entry.name}): {st.get('nodes', 0)} nodes, "
+                f"{st.get('time_s', 0.0):.2f} s")
     if result.solved:
         c = result.checks
         line += (f"; {len(result.controls)} controls, {result.duration:.1f} s of motion, "
@@ -311,6 +344,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .cli_support import nonneg_int
     from .export import add_export_command
     from .model import MODEL_NAMES
+    from .planners import planner_names
     from .scenario import BUILTIN_SCENARIOS
     from .viewer.cli import add_view_command
 
@@ -357,6 +391,9 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--preset", metavar="NAME",
                     help="a named set of planner options under --set and the flags: paper "
                     "(the paper's algorithm as written, docs/paper-preset.md)")
+    pl.add_argument("--planner", metavar="NAME",
+                    help="a registered planner, as for bench (default birrt with the "
+                    "scenario's options; ompl-* take no planner options)")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
     from .refine.cli import add_plan_refine_options, add_refine_command
 
@@ -370,9 +407,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "--ompl-log FILE writes FILE.<scenario>.log per scenario")
     b.add_argument("--trials", type=int, required=True, help="trials (seeds) per planner")
     b.add_argument("--planner", nargs="+", action="extend", metavar="NAME",
-                   help="birrt (default), rrt, birrt-paper, rrt-paper (the paper's algorithm), "
-                   "birrt-eq45, rrt-eq45, ompl-RRT, ompl-KPIECE1, ompl-EST (and "
-                   "their -v1 setups), fixed-base (repeatable; docs/cli.md)")
+                   help="registered planners (repeatable; default birrt): "
+                   f"{', '.join(planner_names())} (docs/cli.md)")
     b.add_argument("--workers", type=int, default=None, help="worker processes (default: 1)")
     b.add_argument("--dask", metavar="ADDRESS",
                    help="run the trials on the Dask cluster of this scheduler address, e.g. "

@@ -45,8 +45,9 @@ def _parse_value(text: str) -> Any:
 
 
 def planner_overrides(scenario, set_items: list[str] | None, flags: dict[str, Any],
-                      preset: str | None = None):
-    """The options of one run: the scenario's ``planner:`` block, then the ``preset``'s
+                      preset: str | None = None, settings: dict[str, Any] | None = None):
+    """The options of one run: the scenario's ``planner:`` block, then the registered
+    planner's ``settings`` (``--planner``, :mod:`ffplanner.planners`), then the ``preset``'s
     options (:mod:`ffplanner.planner.presets`), then ``--set KEY=VALUE``, then the dedicated
     flags (``flags``: option name -> value, None = not given).
 
@@ -63,11 +64,11 @@ def planner_overrides(scenario, set_items: list[str] | None, flags: dict[str, An
         if key not in names:
             raise _unknown_option(str(key), names, block)
     PlannerOptions.from_dict(scenario.planner, source=block)
-    base: dict[str, Any] = {}
+    base: dict[str, Any] = dict(settings or {})
     if preset is not None:
         from .planner.presets import preset_options
 
-        base = preset_options(preset)
+        base.update(preset_options(preset))
     sets: dict[str, Any] = {}
     for item in set_items or []:
         if "=" not in item:

@@ -121,7 +121,7 @@ def test_campaign_statistics(serial):
 
 
 def test_rerun_adds_nothing(serial, monkeypatch):
-    import ffplanner.bench as bench
+    from ffplanner.planners import PlannerEntry
 
     db, trials = serial
     before = _rows(db)
@@ -129,7 +129,7 @@ def test_rerun_adds_nothing(serial, monkeypatch):
     def no_search(*_a, **_k):
         raise AssertionError("a stored trial was searched again")
 
-    monkeypatch.setattr(bench, "plan", no_search)
+    monkeypatch.setattr(PlannerEntry, "run", no_search)
     again = run_campaign("paper_task", PLANNER_NAMES, TRIALS, db_path=db, max_nodes=BUDGET,
                          progress=False)
     assert _rows(db) == before
