@@ -57,6 +57,7 @@ def planner_overrides(scenario, set_items: list[str] | None, flags: dict[str, An
     :func:`ffplanner.planner.plan`) and the validated :class:`PlannerOptions`.
     """
     from .planner import PlannerOptions
+    from .planner.options import GROUPS
 
     names = [f.name for f in dataclasses.fields(PlannerOptions)]
     block = f"{scenario.source}: planner"
@@ -74,6 +75,9 @@ def planner_overrides(scenario, set_items: list[str] | None, flags: dict[str, An
         if "=" not in item:
             raise InputError("must be KEY=VALUE", source="--set", field=item)
         key, value = (part.strip() for part in item.split("=", 1))
+        group, _, member = key.partition(".")
+        if member and group in GROUPS and member in GROUPS[group][1]:
+            key = member  # --set reset.reset_patience=0: the group's option
         if key not in names:
             raise _unknown_option(key, names, "--set")
         sets[key] = _parse_value(value)

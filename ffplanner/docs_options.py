@@ -18,7 +18,7 @@ from pathlib import Path
 __all__ = ["OptionDoc", "option_docs", "options_markdown"]
 
 _FIELD = re.compile(r"^    (\w+): (\w+) = (.+?)\s+# (.*)$")
-_MORE = re.compile(r"^    #\s*(.*)$")
+_MORE = re.compile(r"^    #(?!\s*---)\s*(.*)$")  # not a "# --- group" marker
 _UNIT = re.compile(r"^(rad/s|rad|N m|m \(rad for joint goals\)|m|s)(?:[,:]\s+|\s+(?=\w))")
 _TRAILING_UNIT = re.compile(r"\s*\[(s|m|rad|rad/s)\]$")
 
@@ -101,22 +101,36 @@ Every value is validated before any search: an unknown name, a wrong type or a v
 of range is a one-line error naming the option (exit status 2), with a suggestion for a
 misspelt name.
 
+The options are grouped (`ffplanner.planner.options.GROUPS`); a `planner:` block may
+give a group as a mapping (`reset: {reset_patience: 0}`) and `--set` may name an option
+through its group (`--set reset.reset_patience=0`).  In Python,
+`opts.group("reset")` is a frozen `ResetOptions` and `PlannerOptions.from_groups(...)`
+builds options from such groups; each option has one default, here.
+
 Inputs follow the paper's Table 1: for each actuated joint, `k` torques evenly spread over
 `[tau - delta_torque * limit, tau + delta_torque * limit]` around the node's torque
 (clipped to the limits); each expansion draws `m < k` of them per joint and integrates all
 `m**n` combinations for `steps` steps of `dt` seconds.  See [design.md](design.md) for
 what the trees, the metric and the Reset block do.
+"""
 
+_TABLE = """\
 | option | type | default | unit | meaning |
 |---|---|---|---|---|
 """
 
 
 def options_markdown() -> str:
-    """The whole of ``docs/options.md``."""
-    rows = [f"| `{d.name}` | {d.type} | `{_default(d.default)}` | {d.unit or '—'} | "
-            f"{d.meaning.replace('|', '/')} |" for d in option_docs()]
-    return _INTRO + "\n".join(rows) + "\n"
+    """The whole of ``docs/options.md``: one table per option group."""
+    from .planner.options import GROUPS
+
+    docs = {d.name: d for d in option_docs()}
+    sections = []
+    for group, (what, names) in GROUPS.items():
+        rows = [f"| `{d.name}` | {d.type} | `{_default(d.default)}` | {d.unit or '—'} | "
+                f"{d.meaning.replace('|', '/')} |" for d in (docs[n] for n in names)]
+        sections.append(f"## {group}: {what}\n\n" + _TABLE + "\n".join(rows) + "\n")
+    return _INTRO + "\n" + "\n".join(sections)
 
 
 if __name__ == "__main__":  # pragma: no cover - python -m ffplanner.docs_options

@@ -297,6 +297,9 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
     planner = data.get("planner", {}) or {}
     if not isinstance(planner, dict):
         raise InputError("must be a mapping of planner options", source=src, field="planner")
+    from .planner.options import flatten_groups  # the planner package imports this module
+
+    planner = flatten_groups(planner, f"{src}: planner")
     name = data.get("name", Path(src).stem)
     if not isinstance(name, str):
         raise InputError("must be a string", source=src, field="name")

@@ -51,6 +51,7 @@ from ..collision.world import SATWorld
 from ..errors import InputError
 from ..integrators import BatchPropagator
 from ..planner.checks import continuous_check, goal_error, goal_met_steps, resimulate
+from ..planner.options import DEFAULTS
 from ..planner.result import Control, PlanResult
 from ..scenario import Scenario, load_scenario
 from .ompl_spaces import (
@@ -100,10 +101,12 @@ class OmplProblem:
     leaked at exit).  ``seed`` seeds the draws among the goal samples.
     """
 
-    def __init__(self, scenario: Scenario, planner: str = "RRT", dt: float = 0.005,
-                 steps: int = 30, max_speed: float = 2.0, integrator: str = "rk4",
-                 quantize: int | None = None, setup: str = "fair", goal_bias: float = 0.15,
-                 velocity_weight: float = 0.25, attitude_weight: float = 1.0,
+    def __init__(self, scenario: Scenario, planner: str = "RRT", dt: float = DEFAULTS.dt,
+                 steps: int = DEFAULTS.steps, max_speed: float = DEFAULTS.max_speed,
+                 integrator: str = DEFAULTS.integrator, quantize: int | None = None,
+                 setup: str = "fair", goal_bias: float = DEFAULTS.goal_bias,
+                 velocity_weight: float = DEFAULTS.velocity_weight,
+                 attitude_weight: float = DEFAULTS.attitude_weight,
                  goal_samples: int = 16, seed: int = 0):
         if planner not in OMPL_PLANNERS:
             raise InputError(f"unknown OMPL planner {planner!r} (one of "
@@ -308,10 +311,13 @@ def _set_cell_size(projection: Any, size: float) -> None:
 
 
 def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", seed: int = 0,
-               time_budget: float | None = 10.0, dt: float = 0.005, steps: int = 30,
-               max_speed: float = 2.0, integrator: str = "rk4", quantize: int | None = None,
-               ompl_log: bool = False, setup: str = "fair", goal_bias: float = 0.15,
-               velocity_weight: float = 0.25, attitude_weight: float = 1.0,
+               time_budget: float | None = 10.0, dt: float = DEFAULTS.dt,
+               steps: int = DEFAULTS.steps, max_speed: float = DEFAULTS.max_speed,
+               integrator: str = DEFAULTS.integrator, quantize: int | None = None,
+               ompl_log: bool = False, setup: str = "fair",
+               goal_bias: float = DEFAULTS.goal_bias,
+               velocity_weight: float = DEFAULTS.velocity_weight,
+               attitude_weight: float = DEFAULTS.attitude_weight,
                cpu_limit: float | None = None) -> PlanResult:
     """Plan with OMPL's control ``planner`` ("RRT", "KPIECE1" or "EST") in ``time_budget`` s
     of OMPL's search (``setup`` "fair" or "basic", see the module).

@@ -31,6 +31,7 @@ import numpy as np
 
 from ..kinematics import end_effector
 from ..planner.checks import goal_report, wrap_angle
+from ..planner.options import DEFAULTS
 from ..scenario import Scenario
 
 __all__ = ["SETUPS", "StateLayout", "scaled_goal_distance", "goal_class", "ee_projection_class"]
@@ -56,8 +57,9 @@ class StateLayout:
     """Reads and writes our state vectors from and to OMPL states of one layout."""
 
     def __init__(self, ob, setup: str, n1: int, joint_lower: np.ndarray,
-                 joint_upper: np.ndarray, max_speed: float, velocity_weight: float = 0.25,
-                 attitude_weight: float = 1.0):
+                 joint_upper: np.ndarray, max_speed: float,
+                 velocity_weight: float = DEFAULTS.velocity_weight,
+                 attitude_weight: float = DEFAULTS.attitude_weight):
         self.setup, self.n1, self.n = setup, n1, n1 - 1
         att = math.pi if setup == "fair" else 4 * math.pi
         #: bounds of a valid state (theta_1: SO(2) wraps; the basic layout bounds it)

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..dem import DEMParameters
 from ..kinematics import dem_joint_positions
+from .options import DEFAULTS
 
 __all__ = ["Metric", "make_metric", "paper_weights"]
 
@@ -42,8 +43,8 @@ class Metric:
 
     name: str
     dem: DEMParameters
-    velocity_weight: float = 0.25
-    attitude_weight: float = 0.3
+    velocity_weight: float = DEFAULTS.velocity_weight
+    attitude_weight: float = DEFAULTS.attitude_weight
 
     @property
     def n_joints(self) -> int:
@@ -76,8 +77,9 @@ class Metric:
         return k1 * np.abs(x) + k2 * tau + k3 * v
 
 
-def make_metric(name: str, dem: DEMParameters, velocity_weight: float = 0.25,
-                attitude_weight: float = 0.3) -> Metric:
+def make_metric(name: str, dem: DEMParameters,
+                velocity_weight: float = DEFAULTS.velocity_weight,
+                attitude_weight: float = DEFAULTS.attitude_weight) -> Metric:
     if name not in ("default", "paper"):
         raise ValueError(f"unknown metric {name!r}")
     return Metric(name=name, dem=dem, velocity_weight=velocity_weight,

@@ -40,6 +40,7 @@ from ..model import ArmModel
 from ..momentum import attitude_along, base_rate
 from ..planner.arrive import bend_profile  # b(s) = 64 s^3 (1 - s)^3, b', b''
 from ..planner.lsq import least_squares_batched
+from ..planner.options import DEFAULTS
 from ..planner.result import Control
 
 __all__ = ["JointPath", "Witness", "WitnessOptions", "sample_path", "duration_for",
@@ -54,7 +55,7 @@ _GAUSS_WEIGHTS = np.array([5.0, 8.0, 5.0]) / 18.0
 class WitnessOptions:
     """How witnesses are made (SI units)."""
 
-    dt: float = 0.005  # s, integration step of the replay (the planner's default)
+    dt: float = DEFAULTS.dt  # s, integration step of the replay (the planner's default)
     control_s: float = 0.05  # s, duration of one piecewise-constant control
     torque_share: float = 0.5  # largest smooth torque as a share of its limit
     rest_share: float = 0.5  # the replay must end with every rate <= this x max_rate
