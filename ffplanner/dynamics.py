@@ -19,6 +19,7 @@ import numba
 import numpy as np
 
 from .dem import DEMParameters
+from .kincore import cos_sin_relative, dem_com_jacobian, dem_com_jacobians_batch
 from .model import ArmModel
 
 __all__ = ["DEMDynamics", "PinocchioDEM", "fd_kernel", "fd_work", "mass_matrix", "bias_forces",
@@ -36,58 +37,47 @@ def fd_work(n_joints: int) -> np.ndarray:
 
 @numba.njit(cache=True, nogil=True, inline="always")
 def _fd_core(qa, qo, da, do, tau, W, lc, m, I, out, work):  # pragma: no cover - compiled
-    """ddq into ``out`` with ``q = qa[qo:qo+n]``, ``dq = da[do:do+n]`` (no views made).
+    """ddq into ``out`` with ``q = qa[qo:qo+n]``, ``dq = da[do:do+n]``.
 
     ``work`` is (n + 6, n), C-contiguous: rows 0..n-1 the mass matrix (then its Cholesky
     factor), rows n.. cos, sin, absolute rates, Jacobian x, Jacobian y, bias; every access
-    is unit-stride.  The arithmetic (and its order) is fixed: results are bitwise
-    deterministic.
+    is unit-stride.  The CoM Jacobians are those of :mod:`ffplanner.kincore`.  The
+    arithmetic (and its order) is fixed: results are bitwise deterministic.
     """
     n = W.shape[0]
-    rc = n
-    rs = n + 1
-    rw = n + 2
-    rx = n + 3
-    ry = n + 4
-    rh = n + 5
-    phi = 0.0
+    c = work[n]
+    s = work[n + 1]
+    wr = work[n + 2]
+    jx = work[n + 3]
+    jy = work[n + 4]
+    h = work[n + 5]
+    cos_sin_relative(qa, qo, c, s)
     w = 0.0
     for i in range(n):
-        phi += qa[qo + i]
         w += da[do + i]
-        work[rc, i] = math.cos(phi)
-        work[rs, i] = math.sin(phi)
-        work[rw, i] = w
-        work[rh, i] = 0.0
+        wr[i] = w
+        h[i] = 0.0
         for j in range(n):
             work[i, j] = 0.0
     ax_prev = 0.0  # centripetal acceleration of joint i (sum over k < i)
     ay_prev = 0.0
     for i in range(n):
-        ci = work[rc, i]
-        si = work[rs, i]
-        w2 = work[rw, i] * work[rw, i]
+        ci = c[i]
+        si = s[i]
+        w2 = wr[i] * wr[i]
         ax = ax_prev - lc[i] * w2 * ci
         ay = ay_prev - lc[i] * w2 * si
         ax_prev -= W[i] * w2 * ci
         ay_prev -= W[i] * w2 * si
-        # d c_i / d q_j = sum_{k=j}^{i-1} W_k e_perp(phi_k) + lc_i e_perp(phi_i),  j <= i
-        px = -lc[i] * si
-        py = lc[i] * ci
-        for j in range(i, -1, -1):
-            if j < i:
-                px -= W[j] * work[rs, j]
-                py += W[j] * work[rc, j]
-            work[rx, j] = px
-            work[ry, j] = py
+        dem_com_jacobian(i, W, lc, c, s, jx, jy)
         mi = m[i]
         Ii = I[i]
         for j in range(i + 1):
-            jxj = work[rx, j]
-            jyj = work[ry, j]
-            work[rh, j] += mi * (jxj * ax + jyj * ay)
+            jxj = jx[j]
+            jyj = jy[j]
+            h[j] += mi * (jxj * ax + jyj * ay)
             for k in range(j + 1):
-                work[j, k] += mi * (jxj * work[rx, k] + jyj * work[ry, k]) + Ii
+                work[j, k] += mi * (jxj * jx[k] + jyj * jy[k]) + Ii
     # Cholesky M = L L^T in the lower triangle of M, then solve
     for j in range(n):
         d = work[j, j]
@@ -101,7 +91,7 @@ def _fd_core(qa, qo, da, do, tau, W, lc, m, I, out, work):  # pragma: no cover -
                 v -= work[i, k] * work[j, k]
             work[i, j] = v / d
     for i in range(n):
-        v = tau[i] - work[rh, i]
+        v = tau[i] - h[i]
         for k in range(i):
             v -= work[i, k] * out[k]
         out[i] = v / work[i, i]
@@ -162,25 +152,18 @@ class PinocchioDEM:
 
 # ----------------------------------------------------------------------------- batched numpy
 def _com_jacobians(dem: DEMParameters, q: np.ndarray):
-    """CoM Jacobians of the DEM links, (..., n+1 links, 2, n+1 joints), and cos/sin of the
-    absolute angles (..., n+1)."""
+    """CoM Jacobians of the DEM links, (..., n+1 links, 2, n+1 joints) [m/rad], and cos/sin
+    of the absolute angles (..., n+1) (the compiled core, batched)."""
     q = np.asarray(q, dtype=float)
-    phi = np.cumsum(q, axis=-1)
-    c, s = np.cos(phi), np.sin(phi)
-    n = q.shape[-1]
-    W, lc = np.asarray(dem.W), np.asarray(dem.lc)
-    # e_perp(phi) = (-sin, cos); d c_i / d q_j = sum_{k=j}^{i-1} W_k e_perp_k + lc_i e_perp_i
-    J = np.zeros(q.shape[:-1] + (n, 2, n))
-    for i in range(n):
-        px = -lc[i] * s[..., i]
-        py = lc[i] * c[..., i]
-        for j in range(i, -1, -1):
-            if j < i:
-                px = px - W[j] * s[..., j]
-                py = py + W[j] * c[..., j]
-            J[..., i, 0, j] = px
-            J[..., i, 1, j] = py
-    return J, c, s
+    flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
+    K, n = flat.shape
+    J = np.empty((K, n, 2, n))
+    c = np.empty((K, n))
+    s = np.empty((K, n))
+    dem_com_jacobians_batch(flat, np.asarray(dem.W, dtype=float),
+                            np.asarray(dem.lc, dtype=float), J, c, s)
+    lead = q.shape[:-1]
+    return J.reshape(lead + (n, 2, n)), c.reshape(lead + (n,)), s.reshape(lead + (n,))
 
 
 def mass_matrix(dem: DEMParameters, q: np.ndarray) -> np.ndarray:

@@ -15,6 +15,7 @@ import numpy as np
 
 from .dem import DEMParameters
 from .errors import InputError
+from .kincore import sm_frames_batch, sm_lengths
 from .model import ArmModel
 
 __all__ = [
@@ -24,6 +25,7 @@ __all__ = [
     "SMPose",
     "build_sm",
     "sm_body_frames",
+    "sm_body_polygons",
     "sm_base_velocity",
     "solve_ik",
     "workspace_radii",
@@ -74,22 +76,44 @@ class SMPose:
         return np.vstack([self.body_origins[1:], self.end_effector[None]])
 
 
+def _sm_frames(model: ArmModel, dem: DEMParameters, q: np.ndarray):
+    """Origins (..., n+1, 2) and cos, sin of the absolute angles (..., n+1), compiled core."""
+    q = np.asarray(q, dtype=np.float64)
+    flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
+    K, n1 = flat.shape
+    origins = np.empty((K, n1, 2))
+    c = np.empty((K, n1))
+    s = np.empty((K, n1))
+    sm_frames_batch(flat, np.asarray(dem.W, dtype=np.float64), sm_lengths(model), origins,
+                    c, s)
+    lead = q.shape[:-1]
+    return origins.reshape(lead + (n1, 2)), c.reshape(lead + (n1,)), s.reshape(lead + (n1,))
+
+
 def sm_body_frames(model: ArmModel, dem: DEMParameters, q: np.ndarray):
     """Build SM, batched: body-frame origins (..., n+1, 2) and absolute angles (..., n+1).
 
     As the paper's Build SM block: start at the end-effector (common to SM and DEM) and
-    walk back along the chain, joint by joint, to the base CoM.
+    walk back along the chain, joint by joint, to the base CoM (the compiled
+    :func:`ffplanner.kincore.sm_frames`, bit for bit the SAT world's).
     """
-    phi = absolute_angles(q)
-    e = _e(phi)
-    ee = np.einsum("i,...ij->...j", dem.W, e)
-    lengths = model.L + model.R
-    lengths = np.concatenate(([model.R[0]], lengths[1:]))  # base: CoM -> joint 2
-    # origin_j = EE - sum_{i >= j} len_i e_i  (reverse cumulative sum)
-    steps = lengths[:, None] * e
-    back = np.flip(np.cumsum(np.flip(steps, axis=-2), axis=-2), axis=-2)
-    origins = ee[..., None, :] - back
-    return origins, phi
+    origins, _, _ = _sm_frames(model, dem, q)
+    return origins, absolute_angles(q)
+
+
+def sm_body_polygons(model: ArmModel, dem: DEMParameters, Q: np.ndarray) -> list[np.ndarray]:
+    """Every SM body's polygon at every configuration of ``Q`` (..., n+1): one
+    (..., V_i, 2) array per body [m, inertial frame] (vertices placed as the SAT world's
+    compiled kernel places them, :func:`ffplanner.kincore.place_bodies`)."""
+    origins, c, s = _sm_frames(model, dem, Q)
+    out = []
+    for i, body in enumerate(model.bodies):
+        x, y = body.shape[:, 0], body.shape[:, 1]
+        ci, si = c[..., i, None], s[..., i, None]
+        wx = origins[..., i, None, 0] + ci * x - si * y
+        wy = origins[..., i, None, 1] + si * x + ci * y
+        out.append(np.stack([wx, wy], axis=-1))
+    return out
 
 
 def build_sm(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> SMPose:
@@ -97,10 +121,10 @@ def build_sm(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> SMPose:
     q = np.asarray(q, dtype=float)
     if q.shape != (model.n_bodies,):
         raise ValueError(f"q must have shape ({model.n_bodies},), got {q.shape}")
-    origins, phi = sm_body_frames(model, dem, q)
-    coms = origins.copy()
-    coms[1:] += model.L[1:, None] * _e(phi[1:])
-    return SMPose(body_angles=phi, body_origins=origins, coms=coms,
+    origins, c, s = _sm_frames(model, dem, q)
+    coms = origins.copy()  # link i: its CoM is L_i along its x axis from joint i
+    coms[1:] += model.L[1:, None] * np.stack([c[1:], s[1:]], axis=-1)
+    return SMPose(body_angles=absolute_angles(q), body_origins=origins, coms=coms,
                   end_effector=end_effector(dem, q))
 
 
@@ -113,8 +137,7 @@ def sm_base_velocity(model: ArmModel, dem: DEMParameters, q: np.ndarray,
     """
     phi = absolute_angles(q)
     w = np.cumsum(np.asarray(dq, dtype=float), axis=-1)
-    lengths = np.concatenate(([model.R[0]], (model.L + model.R)[1:]))
-    c = dem.W - lengths
+    c = dem.W - sm_lengths(model)
     eperp = np.stack([-np.sin(phi), np.cos(phi)], axis=-1)
     return np.einsum("i,...i,...ij->...j", c, w, eperp)
 

@@ -27,63 +27,92 @@ import math
 import numba
 import numpy as np
 
+from ..kincore import cos_sin_absolute, place_bodies, sm_origins
+from .sat import edge_normal, ordered_pair
 from .world import SATWorld
 
-__all__ = ["pair_distances", "pair_labels", "pair_bodies"]
+__all__ = ["pair_distances", "pair_labels", "pair_bodies", "signed_distance"]
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _signed_distance(A, na, B, nb):  # pragma: no cover - compiled
-    """Signed distance of two convex polygons (either orientation), see the module doc."""
-    gap = -math.inf
-    for side in range(2):
-        X = A if side == 0 else B
-        nx = na if side == 0 else nb
-        Y = B if side == 0 else A
-        ny = nb if side == 0 else na
-        for i in range(nx):
-            j = i + 1 if i + 1 < nx else 0
-            ex = X[j, 0] - X[i, 0]
-            ey = X[j, 1] - X[i, 1]
-            norm = math.sqrt(ex * ex + ey * ey)
-            ux = ey / norm
-            uy = -ex / norm
-            xmin = math.inf
-            xmax = -math.inf
-            for v in range(nx):
-                p = ux * X[v, 0] + uy * X[v, 1]
-                xmin = min(xmin, p)
-                xmax = max(xmax, p)
-            ymin = math.inf
-            ymax = -math.inf
-            for v in range(ny):
-                p = ux * Y[v, 0] + uy * Y[v, 1]
-                ymin = min(ymin, p)
-                ymax = max(ymax, p)
-            gap = max(gap, ymin - xmax, xmin - ymax)
-    if gap <= 0.0:
-        return gap
-    best = math.inf
-    for side in range(2):
-        X = A if side == 0 else B  # edges
-        nx = na if side == 0 else nb
-        Y = B if side == 0 else A  # vertices
-        ny = nb if side == 0 else na
-        for i in range(nx):
-            j = i + 1 if i + 1 < nx else 0
-            ax = X[i, 0]
-            ay = X[i, 1]
-            ex = X[j, 0] - ax
-            ey = X[j, 1] - ay
-            ee = ex * ex + ey * ey
-            for v in range(ny):
-                px = Y[v, 0] - ax
-                py = Y[v, 1] - ay
-                t = min(1.0, max(0.0, (px * ex + py * ey) / ee))
-                dx = px - t * ex
-                dy = py - t * ey
-                best = min(best, dx * dx + dy * dy)
-    return math.sqrt(best)
+def _segment_closest(px, py, ax, ay, bx, by):  # pragma: no cover - compiled
+    """Closest point on segment a-b to p."""
+    ex = bx - ax
+    ey = by - ay
+    ee = ex * ex + ey * ey
+    t = 0.0 if ee == 0.0 else ((px - ax) * ex + (py - ay) * ey) / ee
+    t = min(1.0, max(0.0, t))
+    return ax + t * ex, ay + t * ey
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _put_witnesses(wit, flip, px, py, qx, qy):  # pragma: no cover - compiled
+    """wit[0:4] = (p_A, p_B) = (p, q), or (q, p) when ``flip``."""
+    if flip:
+        px, py, qx, qy = qx, qy, px, py
+    wit[0] = px
+    wit[1] = py
+    wit[2] = qx
+    wit[3] = qy
+
+
+@numba.njit(cache=True, nogil=True)
+def signed_distance(A, na, B, nb, wit):  # pragma: no cover - compiled
+    """Signed distance [m] of convex CCW polygons A (na vertices) and B (see the module);
+    witnesses into ``wit`` = [pA_x, pA_y, pB_x, pB_y, n_x, n_y] (n: unit, from B towards A).
+    """
+    # SAT: the largest separation over the edge normals of both polygons
+    best = -math.inf
+    for which in range(2):
+        P, npp, Q, nq = ordered_pair(which, A, na, B, nb)
+        for i in range(npp):
+            mx, my, le = edge_normal(P, npp, i)  # outward normal of P's edge i (CCW)
+            if le == 0.0:
+                continue
+            c = mx * P[i, 0] + my * P[i, 1]  # max over P of m . x
+            k_min = 0
+            v_min = math.inf
+            for k in range(nq):
+                v = mx * Q[k, 0] + my * Q[k, 1]
+                if v < v_min:
+                    v_min = v
+                    k_min = k
+            sep = v_min - c
+            if sep > best:
+                best = sep
+                # the deepest vertex of Q and its projection on P's edge line; m points
+                # from A to B when P is A (n = -m), from B to A otherwise (n = m)
+                qx = Q[k_min, 0]
+                qy = Q[k_min, 1]
+                _put_witnesses(wit, which == 1, qx - sep * mx, qy - sep * my, qx, qy)
+                sign = -1.0 if which == 0 else 1.0
+                wit[4] = sign * mx
+                wit[5] = sign * my
+    if best <= 0.0:
+        return best  # overlapping (or touching): minus the penetration depth
+    return _closest_pair(A, na, B, nb, wit)
+
+
+@numba.njit(cache=True, nogil=True)
+def _closest_pair(A, na, B, nb, wit):  # pragma: no cover - compiled
+    """Distance of disjoint convex polygons: the closest vertex-edge pair, both ways."""
+    d2 = math.inf
+    for which in range(2):
+        P, npp, Q, nq = ordered_pair(which, A, na, B, nb)
+        for k in range(nq):
+            for i in range(npp):
+                j = i + 1 if i + 1 < npp else 0
+                cx, cy = _segment_closest(Q[k, 0], Q[k, 1], P[i, 0], P[i, 1], P[j, 0], P[j, 1])
+                dx = Q[k, 0] - cx
+                dy = Q[k, 1] - cy
+                dd = dx * dx + dy * dy
+                if dd < d2:
+                    d2 = dd  # which 0: Q is B's vertex, the closest point is on A
+                    _put_witnesses(wit, which == 1, cx, cy, Q[k, 0], Q[k, 1])
+    d = math.sqrt(d2)
+    wit[4] = (wit[0] - wit[2]) / d
+    wit[5] = (wit[1] - wit[3]) / d
+    return d
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -108,33 +137,13 @@ def _pair_kernel(PHI, W, lengths, shapes, shape_n, obst, obst_n, omin, omax, sel
     bmax = np.empty((n, 2))
     c = np.empty(n)
     s = np.empty(n)
+    ox = np.empty(n)
+    oy = np.empty(n)
+    wit = np.empty(6)
     for r in range(R):
-        ex = 0.0
-        ey = 0.0
-        for i in range(n):
-            c[i] = math.cos(PHI[r, i])
-            s[i] = math.sin(PHI[r, i])
-            ex += W[i] * c[i]
-            ey += W[i] * s[i]
-        px = ex
-        py = ey
-        for i in range(n - 1, -1, -1):
-            px -= lengths[i] * c[i]
-            py -= lengths[i] * s[i]
-            for d in range(2):
-                bmin[i, d] = math.inf
-                bmax[i, d] = -math.inf
-            for v in range(shape_n[i]):
-                x = shapes[i, v, 0]
-                y = shapes[i, v, 1]
-                wx = px + c[i] * x - s[i] * y
-                wy = py + s[i] * x + c[i] * y
-                world[i, v, 0] = wx
-                world[i, v, 1] = wy
-                bmin[i, 0] = min(bmin[i, 0], wx)
-                bmin[i, 1] = min(bmin[i, 1], wy)
-                bmax[i, 0] = max(bmax[i, 0], wx)
-                bmax[i, 1] = max(bmax[i, 1], wy)
+        cos_sin_absolute(PHI[r], c, s)
+        sm_origins(W, lengths, c, s, ox, oy)
+        place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
         p = 0
         for i in range(n):
             for o in range(n_obs):
@@ -142,7 +151,7 @@ def _pair_kernel(PHI, W, lengths, shapes, shape_n, obst, obst_n, omin, omax, sel
                 if g > cutoff:
                     out[r, p] = g
                 else:
-                    out[r, p] = _signed_distance(world[i], shape_n[i], obst[o], obst_n[o])
+                    out[r, p] = signed_distance(world[i], shape_n[i], obst[o], obst_n[o], wit)
                 p += 1
         for k in range(self_pairs.shape[0]):
             a = self_pairs[k, 0]
@@ -151,7 +160,7 @@ def _pair_kernel(PHI, W, lengths, shapes, shape_n, obst, obst_n, omin, omax, sel
             if g > cutoff:
                 out[r, p] = g
             else:
-                out[r, p] = _signed_distance(world[a], shape_n[a], world[b], shape_n[b])
+                out[r, p] = signed_distance(world[a], shape_n[a], world[b], shape_n[b], wit)
             p += 1
 
 

@@ -211,22 +211,47 @@ def pack_polygons(
     return verts, counts
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def ordered_pair(which, A, na, B, nb):  # pragma: no cover - compiled
+    """``(A, na, B, nb)`` for ``which == 0``, ``(B, nb, A, na)`` otherwise: the two roles
+    of a pair of packed polygons (edges of the first, vertices of the second)."""
+    if which == 0:
+        return A, na, B, nb
+    return B, nb, A, na
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def edge_normal(P, npts, i):  # pragma: no cover - compiled
+    """``(n_x, n_y, length)`` of edge i (vertex i -> i+1) of the packed polygon ``P``: its
+    unit outward normal (counter-clockwise order) and its length [m] (0: no normal)."""
+    j = i + 1 if i + 1 < npts else 0
+    ex = P[j, 0] - P[i, 0]
+    ey = P[j, 1] - P[i, 1]
+    length = np.sqrt(ex * ex + ey * ey)
+    if length == 0.0:
+        return 0.0, 0.0, 0.0
+    return ey / length, -ex / length, length
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _interval(P, npts, nx, ny):  # pragma: no cover - compiled
+    """(min, max) of the projections of the packed polygon ``P`` on the axis (nx, ny)."""
+    lo = np.inf
+    hi = -np.inf
+    for k in range(npts):
+        p = P[k, 0] * nx + P[k, 1] * ny
+        lo = min(lo, p)
+        hi = max(hi, p)
+    return lo, hi
+
+
 @numba.njit(cache=True)
 def _aabb_separated_nb(va: FloatArray, na: int, vb: FloatArray, nb: int) -> bool:
     """Numba twin of :func:`_aabb_separated` for one packed pair."""
     for k in range(2):
-        amin = va[0, k]
-        amax = va[0, k]
-        for i in range(1, na):
-            x = va[i, k]
-            amin = min(amin, x)
-            amax = max(amax, x)
-        bmin = vb[0, k]
-        bmax = vb[0, k]
-        for i in range(1, nb):
-            x = vb[i, k]
-            bmin = min(bmin, x)
-            bmax = max(bmax, x)
+        ux = 1.0 if k == 0 else 0.0
+        amin, amax = _interval(va, na, ux, 1.0 - ux)
+        bmin, bmax = _interval(vb, nb, ux, 1.0 - ux)
         if amax < bmin or bmax < amin:
             return True
     return False
@@ -245,18 +270,11 @@ def _sat_pair_nb(
         return False
     n_kept = 0
     for which in range(2):
-        poly = va if which == 0 else vb
-        npts = na if which == 0 else nb
+        poly, npts, _, _ = ordered_pair(which, va, na, vb, nb)
         for i in range(npts):
-            j = i + 1 if i + 1 < npts else 0
-            ex = poly[j, 0] - poly[i, 0]
-            ey = poly[j, 1] - poly[i, 1]
-            length = np.sqrt(ex * ex + ey * ey)
-            if length == 0.0:  # zero-length edge: no axis (reference yields NaN and skips)
-                continue
-            nx = ey / length
-            ny = -ex / length
-            if not (np.isfinite(nx) and np.isfinite(ny)):
+            nx, ny, length = edge_normal(poly, npts, i)
+            # zero-length edge: no axis (the reference yields NaN and skips)
+            if length == 0.0 or not (np.isfinite(nx) and np.isfinite(ny)):
                 continue
             parallel = False
             for m in range(n_kept):
@@ -268,18 +286,8 @@ def _sat_pair_nb(
             scratch[n_kept, 0] = nx
             scratch[n_kept, 1] = ny
             n_kept += 1
-            amin = np.inf
-            amax = -np.inf
-            for k in range(na):
-                p = va[k, 0] * nx + va[k, 1] * ny
-                amin = min(amin, p)
-                amax = max(amax, p)
-            bmin = np.inf
-            bmax = -np.inf
-            for k in range(nb):
-                p = vb[k, 0] * nx + vb[k, 1] * ny
-                bmin = min(bmin, p)
-                bmax = max(bmax, p)
+            amin, amax = _interval(va, na, nx, ny)
+            bmin, bmax = _interval(vb, nb, nx, ny)
             if amax < bmin or bmax < amin:
                 return False
     return True
@@ -300,21 +308,6 @@ def _sat_pairs_kernel(
         i = pairs[k, 0]
         j = pairs[k, 1]
         out[k] = _sat_pair_nb(verts_a[i], counts_a[i], verts_b[j], counts_b[j], scratch, use_aabb)
-    return out
-
-
-@numba.njit(cache=True)
-def _sat_elementwise_kernel(
-    verts_a: FloatArray,
-    counts_a: NDArray[np.int64],
-    verts_b: FloatArray,
-    counts_b: NDArray[np.int64],
-    use_aabb: bool,
-) -> NDArray[np.bool_]:
-    out = np.empty(verts_a.shape[0], dtype=np.bool_)
-    scratch = np.empty((verts_a.shape[1] + verts_b.shape[1], 2), dtype=np.float64)
-    for k in range(verts_a.shape[0]):
-        out[k] = _sat_pair_nb(verts_a[k], counts_a[k], verts_b[k], counts_b[k], scratch, use_aabb)
     return out
 
 
@@ -345,6 +338,15 @@ def _any_grouped_kernel(
     return out
 
 
+def _packed(verts: ArrayLike, counts: ArrayLike, name: str
+            ) -> tuple[FloatArray, NDArray[np.int64]]:
+    """Contiguous float64 / int64 copies of a pack, checked (:func:`_check_packed`)."""
+    v = np.ascontiguousarray(verts, dtype=np.float64)
+    c = np.ascontiguousarray(counts, dtype=np.int64)
+    _check_packed(v, c, name)
+    return v, c
+
+
 def _check_packed(verts: FloatArray, counts: NDArray[np.int64], name: str) -> None:
     if verts.ndim != 3 or verts.shape[2] != 2:
         raise ValueError(f"{name}: packed vertices must have shape (P, Vmax, 2), got {verts.shape}")
@@ -370,16 +372,13 @@ def sat_collide_batch(
     array is returned. True means collision; touching counts as collision. Agrees exactly with
     :func:`sat_collide` called with the same ``aabb_prefilter``.
     """
-    va = np.ascontiguousarray(verts_a, dtype=np.float64)
-    vb = np.ascontiguousarray(verts_b, dtype=np.float64)
-    ca = np.ascontiguousarray(counts_a, dtype=np.int64)
-    cb = np.ascontiguousarray(counts_b, dtype=np.int64)
-    _check_packed(va, ca, "a")
-    _check_packed(vb, cb, "b")
+    va, ca = _packed(verts_a, counts_a, "a")
+    vb, cb = _packed(verts_b, counts_b, "b")
     if pairs is None:
         if va.shape[0] != vb.shape[0]:
             raise ValueError("without pairs, a and b must contain the same number of polygons")
-        return _sat_elementwise_kernel(va, ca, vb, cb, bool(aabb_prefilter))
+        pr = np.repeat(np.arange(va.shape[0], dtype=np.int64)[:, None], 2, axis=1)
+        return _sat_pairs_kernel(va, ca, vb, cb, pr, bool(aabb_prefilter))
     pr = np.ascontiguousarray(pairs, dtype=np.int64).reshape(-1, 2)
     if pr.size and (
         pr[:, 0].min() < 0
@@ -406,13 +405,9 @@ def any_collision_grouped(
     ``(G,)`` bool array; each group exits on its first colliding pair. Touching counts as
     collision. Agrees exactly with ``any(sat_collide(x, y, aabb_prefilter) ...)``.
     """
-    va = np.ascontiguousarray(verts_a, dtype=np.float64)
-    vb = np.ascontiguousarray(verts_b, dtype=np.float64)
-    ca = np.ascontiguousarray(counts_a, dtype=np.int64)
-    cb = np.ascontiguousarray(counts_b, dtype=np.int64)
+    va, ca = _packed(verts_a, counts_a, "a")
+    vb, cb = _packed(verts_b, counts_b, "b")
     gp = np.ascontiguousarray(group_ptr, dtype=np.int64)
-    _check_packed(va, ca, "a")
-    _check_packed(vb, cb, "b")
     if gp.ndim != 1 or gp.size < 1 or gp[0] != 0 or gp[-1] != va.shape[0]:
         raise ValueError("group_ptr must be 1-D, start at 0 and end at len(verts_a)")
     if np.any(np.diff(gp) < 0):

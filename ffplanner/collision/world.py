@@ -22,21 +22,17 @@ import numba
 import numpy as np
 
 from ..dem import DEMParameters
-from ..kinematics import sm_body_frames
+from ..kincore import place_bodies, sm_frames, sm_lengths
+from ..kinematics import sm_body_polygons
 from ..model import ArmModel
-from .sat import _sat_pair_nb, pack_polygons
+from .sat import _sat_pair_nb, pack_polygons, sat_collide
 
 __all__ = ["SATWorld", "body_polygons", "inflate_polygon", "polygon_distance"]
 
 
 def body_polygons(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> list[np.ndarray]:
     """The SM bodies' convex polygons in the inertial frame [m] for configuration ``q``."""
-    origins, phi = sm_body_frames(model, dem, np.asarray(q, dtype=float))
-    out = []
-    for body, o, a in zip(model.bodies, origins, phi):
-        c, s = math.cos(a), math.sin(a)
-        out.append(body.shape @ np.array([[c, s], [-s, c]]) + o)
-    return out
+    return sm_body_polygons(model, dem, np.asarray(q, dtype=float))
 
 
 def inflate_polygon(poly: np.ndarray, margin: float) -> np.ndarray:
@@ -65,47 +61,22 @@ def inflate_polygon(poly: np.ndarray, margin: float) -> np.ndarray:
     return out
 
 
-def _segment_point_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    ab = b - a
-    t = np.clip(np.einsum("...j,...j->...", p - a, ab) / np.einsum("...j,...j->...", ab, ab),
+def _vertex_edge_distance(P: np.ndarray, A: np.ndarray) -> np.ndarray:
+    """Min distance [m] from the vertices of polygons P (..., V, 2) to the edges of the
+    polygons A (..., E, 2) (broadcast over the leading axes)."""
+    ab = np.roll(A, -1, axis=-2) - A  # (..., E, 2)
+    ap = P[..., :, None, :] - A[..., None, :, :]  # (..., V, E, 2)
+    t = np.clip((ap * ab[..., None, :, :]).sum(-1) / (ab * ab).sum(-1)[..., None, :],
                 0.0, 1.0)
-    return np.hypot(*np.moveaxis(p - (a + t[..., None] * ab), -1, 0))
+    diff = ap - t[..., None] * ab[..., None, :, :]
+    return np.sqrt((diff**2).sum(-1)).min(axis=(-1, -2))
 
 
 def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
     """Minimum distance [m] between two disjoint convex polygons (0 if they overlap)."""
-    from .sat import sat_collide
-
     if sat_collide(a, b):
         return 0.0
-    a2, b2 = np.roll(a, -1, axis=0), np.roll(b, -1, axis=0)
-    d1 = _segment_point_distance(b[:, None, :], a[None], a2[None]).min()
-    d2 = _segment_point_distance(a[:, None, :], b[None], b2[None]).min()
-    return float(min(d1, d2))
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def sm_frames(q, W, lengths, ox, oy, c, s):  # pragma: no cover - compiled
-    """Build SM, compiled: from relative angles ``q`` (n,) [rad], the body frame origins
-    ``(ox, oy)`` [m, inertial frame] and the cos / sin of the absolute angles, into the
-    given arrays (the one compiled copy of :func:`ffplanner.kinematics.sm_body_frames`)."""
-    n = W.shape[0]
-    phi = 0.0
-    ex = 0.0
-    ey = 0.0
-    for i in range(n):
-        phi += q[i]
-        c[i] = math.cos(phi)
-        s[i] = math.sin(phi)
-        ex += W[i] * c[i]
-        ey += W[i] * s[i]
-    px = ex
-    py = ey
-    for i in range(n - 1, -1, -1):
-        px -= lengths[i] * c[i]
-        py -= lengths[i] * s[i]
-        ox[i] = px
-        oy[i] = py
+    return float(min(_vertex_edge_distance(b, a), _vertex_edge_distance(a, b)))
 
 
 @numba.njit(cache=True, nogil=True)
@@ -135,22 +106,7 @@ def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, om
             if not ok:
                 break
             sm_frames(q, W, lengths, ox, oy, c, s)
-            for i in range(n):
-                bmin[i, 0] = np.inf
-                bmin[i, 1] = np.inf
-                bmax[i, 0] = -np.inf
-                bmax[i, 1] = -np.inf
-                for v in range(shape_n[i]):
-                    x = shapes[i, v, 0]
-                    y = shapes[i, v, 1]
-                    wx = ox[i] + c[i] * x - s[i] * y
-                    wy = oy[i] + s[i] * x + c[i] * y
-                    world[i, v, 0] = wx
-                    world[i, v, 1] = wy
-                    bmin[i, 0] = min(bmin[i, 0], wx)
-                    bmin[i, 1] = min(bmin[i, 1], wy)
-                    bmax[i, 0] = max(bmax[i, 0], wx)
-                    bmax[i, 1] = max(bmax[i, 1], wy)
+            place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
             for i in range(n):
                 for o in range(obst.shape[0]):
                     if (bmax[i, 0] < omin[o, 0] or omax[o, 0] < bmin[i, 0]
@@ -188,16 +144,12 @@ class SATWorld:
     def __post_init__(self) -> None:
         m = self.model
         self._W = np.ascontiguousarray(self.dem.W, dtype=np.float64)
-        self._lengths = np.concatenate(([m.R[0]], (m.L + m.R)[1:])).astype(np.float64)
+        self._lengths = sm_lengths(m)
         self._lo = np.ascontiguousarray(m.joint_lower, dtype=np.float64)
         self._hi = np.ascontiguousarray(m.joint_upper, dtype=np.float64)
         self._shapes, self._shape_n = pack_polygons([b.shape for b in m.bodies])
         obs = [np.asarray(o, dtype=float) for o in self.obstacles]
-        if obs:
-            self._obst, self._obst_n = pack_polygons(obs)
-        else:
-            self._obst = np.zeros((0, 3, 2))
-            self._obst_n = np.zeros(0, dtype=np.int64)
+        self._obst, self._obst_n = pack_polygons(obs)
         self._omin = np.array([o.min(axis=0) for o in obs]).reshape(-1, 2)
         self._omax = np.array([o.max(axis=0) for o in obs]).reshape(-1, 2)
         n = m.n_bodies
@@ -247,16 +199,6 @@ class SATWorld:
         return best
 
 
-def _poly_edge_distances(P: np.ndarray, A: np.ndarray) -> np.ndarray:
-    """Min distance from the vertices of polygons P (..., V, 2) to the edges of A (E, 2)."""
-    A2 = np.roll(A, -1, axis=0)
-    ab = A2 - A  # (E, 2)
-    ap = P[..., :, None, :] - A  # (..., V, E, 2)
-    t = np.clip((ap * ab).sum(-1) / (ab * ab).sum(-1), 0.0, 1.0)
-    diff = ap - t[..., None] * ab
-    return np.sqrt((diff**2).sum(-1)).min(axis=(-1, -2))
-
-
 def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
     """Smallest body-to-obstacle distance [m] over configurations ``Q`` (K, n+1).
 
@@ -267,23 +209,11 @@ def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
         return math.inf
     if not np.all(world.valid(Q)):
         return 0.0
-    origins, phi = sm_body_frames(world.model, world.dem, Q)  # (K, n1, 2), (K, n1)
-    c, s = np.cos(phi), np.sin(phi)
     best = math.inf
-    for i, body in enumerate(world.model.bodies):
-        x, y = body.shape[:, 0], body.shape[:, 1]
-        wx = origins[:, i, None, 0] + c[:, i, None] * x - s[:, i, None] * y
-        wy = origins[:, i, None, 1] + s[:, i, None] * x + c[:, i, None] * y
-        poly = np.stack([wx, wy], axis=-1)  # (K, V, 2)
+    for poly in sm_body_polygons(world.model, world.dem, Q):  # (K, V, 2) per body
         for o in world.obstacles:
             o = np.asarray(o, dtype=float)
-            d1 = _poly_edge_distances(poly, o)  # body vertices to obstacle edges
-            # obstacle vertices to body edges, per configuration
-            b2 = np.roll(poly, -1, axis=1)
-            ab = b2 - poly  # (K, V, 2)
-            ap = o[None, :, None, :] - poly[:, None, :, :]  # (K, Vo, V, 2)
-            t = np.clip((ap * ab[:, None]).sum(-1) / (ab * ab).sum(-1)[:, None], 0.0, 1.0)
-            diff = ap - t[..., None] * ab[:, None]
-            d2 = np.sqrt((diff**2).sum(-1)).min(axis=(-1, -2))
+            d1 = _vertex_edge_distance(poly, o)  # body vertices to obstacle edges
+            d2 = _vertex_edge_distance(o[None], poly)  # obstacle vertices to body edges
             best = min(best, float(np.minimum(d1, d2).min()))
     return best

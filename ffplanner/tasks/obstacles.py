@@ -26,7 +26,7 @@ import numpy as np
 
 from ..collision.world import SATWorld, inflate_polygon, polygon_distance
 from ..dem import DEMParameters
-from ..kinematics import sm_body_frames
+from ..kinematics import sm_body_polygons
 from ..model import ArmModel
 from ..momentum import attitude_along
 from ..scenario import box_polygon
@@ -83,15 +83,7 @@ def straight_path(dem: DEMParameters, q0: np.ndarray, end_a: np.ndarray, samples
 def body_sweep(model: ArmModel, dem: DEMParameters, Q: np.ndarray) -> list[np.ndarray]:
     """Every body's polygon at every configuration of ``Q`` (K, n+1): one (K, V_i, 2)
     array per body [m, inertial frame]."""
-    origins, phi = sm_body_frames(model, dem, np.asarray(Q, dtype=float))
-    c, s = np.cos(phi), np.sin(phi)
-    out = []
-    for i, body in enumerate(model.bodies):
-        x, y = body.shape[:, 0], body.shape[:, 1]
-        wx = origins[:, i, None, 0] + c[:, i, None] * x - s[:, i, None] * y
-        wy = origins[:, i, None, 1] + s[:, i, None] * x + c[:, i, None] * y
-        out.append(np.stack([wx, wy], axis=-1))
-    return out
+    return sm_body_polygons(model, dem, np.asarray(Q, dtype=float))
 
 
 @numba.njit(cache=True, nogil=True)
