@@ -1,4 +1,4 @@
-"""The free-floating planar arm: bodies, parameters and the model-file loader.
+"""The free-floating planar arm: bodies, parameters, model files (YAML).
 
 Body 1 is the base, bodies 2..n+1 the links of one serial arm (the paper's numbering;
 in code the index is 0-based, so ``model.bodies[0]`` is the base).  For body i:
@@ -11,6 +11,10 @@ in code the index is 0-based, so ``model.bodies[0]`` is the base).  For body i:
 * links only: ``joint_limits`` [rad, relative angle] and ``torque_limit`` [N m].
 
 The end-effector is the point R_{n+1} beyond the last link's CoM.
+
+This module is the bottom of the model layers: :mod:`ffplanner.urdf_import` builds an
+:class:`ArmModel` from a URDF on top of it, and :mod:`ffplanner.model` (``load_model``:
+any model file, YAML or URDF) on top of both.
 """
 
 from __future__ import annotations
@@ -30,8 +34,9 @@ from .errors import InputError
 __all__ = [
     "Body",
     "ArmModel",
-    "load_model",
     "model_from_dict",
+    "resolve_model_path",
+    "load_yaml_model",
     "builtin_model_path",
     "models_dir",
     "BUILTIN_MODELS",
@@ -381,17 +386,18 @@ def not_found_error(name: str, builtins: Iterable[str], kind: str) -> InputError
                       f"{', '.join(names)}){hint}", source=str(name))
 
 
-def load_model(path_or_name: str | Path = "uarm-e") -> ArmModel:
-    """Load a model file (``models/*.yaml``) or a built-in model name (``uarm-e``)."""
+def resolve_model_path(path_or_name: str | Path = "uarm-e") -> Path:
+    """The file of a model given by its path or a built-in name (``uarm-e``); a name that
+    is neither raises :class:`InputError` listing the built-ins."""
     if isinstance(path_or_name, str):
         builtin = builtin_model_path(path_or_name)
         if builtin is not None:
-            path_or_name = builtin
-        elif not Path(path_or_name).exists():
+            return builtin
+        if not Path(path_or_name).exists():
             raise not_found_error(path_or_name, MODEL_NAMES, "model")
-    path = Path(path_or_name)
-    if path.suffix.lower() == ".urdf":
-        from .urdf_import import model_from_urdf
+    return Path(path_or_name)
 
-        return model_from_urdf(path)
+
+def load_yaml_model(path: Path) -> ArmModel:
+    """The model of a model file (``models/*.yaml``)."""
     return model_from_dict(read_yaml(path), source=str(path))
