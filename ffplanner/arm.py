@@ -44,6 +44,8 @@ __all__ = [
     "read_text",
     "read_yaml",
     "not_found_error",
+    "check_convex_ccw",
+    "finite_number",
 ]
 
 #: Built-in model names and their files in ``models/``.

@@ -8,38 +8,8 @@ built-in model name.  The dependencies go one way: ``arm <- urdf_import <- model
 
 from __future__ import annotations
 
-from .arm import (
-    BUILTIN_MODELS,
-    MODEL_NAMES,
-    ArmModel,
-    Body,
-    builtin_model_path,
-    check_convex_ccw,
-    finite_number,
-    load_yaml_model,
-    model_from_dict,
-    models_dir,
-    not_found_error,
-    read_text,
-    read_yaml,
-    resolve_model_path,
-)
+from . import arm as _arm
+from .arm import *  # noqa: F403 - the names of arm.__all__, re-exported
 from .urdf_import import load_model
 
-__all__ = [
-    "Body",
-    "ArmModel",
-    "load_model",
-    "model_from_dict",
-    "builtin_model_path",
-    "models_dir",
-    "BUILTIN_MODELS",
-    "MODEL_NAMES",
-    "read_text",
-    "read_yaml",
-    "not_found_error",
-    "check_convex_ccw",
-    "finite_number",
-    "load_yaml_model",
-    "resolve_model_path",
-]
+__all__ = ["load_model", *_arm.__all__]

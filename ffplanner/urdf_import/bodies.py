@@ -24,6 +24,12 @@ def _perp(v: np.ndarray, a: np.ndarray) -> np.ndarray:
     return v - (v @ a) * a
 
 
+def _plane_length(d: np.ndarray, v: np.ndarray, tol: float) -> float:
+    """|d| [m] of the in-plane part ``d`` of ``v``, 0 when within ``tol`` of |v| of zero."""
+    length = float(np.linalg.norm(d))
+    return 0.0 if length <= tol * float(np.linalg.norm(v)) else length
+
+
 def _signed_angle(u: np.ndarray, v: np.ndarray, a: np.ndarray) -> float:
     return math.atan2(float(a @ np.cross(u, v)), float(u @ v))
 
@@ -103,8 +109,8 @@ def _along_line(tree: Tree, j: Joint, P: np.ndarray, N: np.ndarray, c_rel: np.nd
                 ) -> tuple[float, float, np.ndarray]:
     """``L``, ``R`` [m] and the in-plane direction of a body from joint ``P`` to ``N``."""
     d = _perp(N - P, a)
-    length = float(np.linalg.norm(d))
-    if length == 0 or length <= tol * float(np.linalg.norm(N - P)):
+    length = _plane_length(d, N - P, tol)
+    if length == 0:
         raise tree.err(
             f"zero length in the motion plane: joint '{j.name}' and {next_what} "
             f"project to the same point",
@@ -133,8 +139,8 @@ def _to_geometry(tree: Tree, j: Joint, group: list[str], P: np.ndarray, com: np.
                  c_rel: np.ndarray, tol: float, where: str) -> tuple[float, float, np.ndarray]:
     """``L``, ``R`` [m] and direction of the last body without a tip link: the end-effector
     is the geometry's farthest extent along the joint -> CoM line."""
-    L = float(np.linalg.norm(c_rel))
-    if L == 0 or L <= tol * float(np.linalg.norm(com - P)):
+    L = _plane_length(c_rel, com - P, tol)
+    if L == 0:
         raise tree.err(
             f"cannot place the end-effector: no link is fixed to the last link "
             f"and its CoM is on joint '{j.name}'; add a tip link or pass tip=",

@@ -79,6 +79,13 @@ class _Parser:
     def err(self, message: str, where: str | None = None) -> InputError:
         return InputError(message, source=self.source, field=where)
 
+    def named(self, el: ET.Element, kind: str) -> tuple[str, str]:
+        """The element's name and how errors name it (``link 'x'``)."""
+        name = el.get("name")
+        if not name:
+            raise self.err(f"a <{kind}> has no name")
+        return name, f"{kind} '{name}'"
+
     def floats(
         self,
         el: ET.Element | None,
@@ -132,10 +139,7 @@ class _Parser:
         return out
 
     def link(self, el: ET.Element) -> Link:
-        name = el.get("name")
-        if not name:
-            raise self.err("a <link> has no name")
-        where = f"link '{name}'"
+        name, where = self.named(el, "link")
         link = Link(name=name)
         inertial = el.find("inertial")
         if inertial is not None:
@@ -163,10 +167,7 @@ class _Parser:
         return link
 
     def joint(self, el: ET.Element) -> Joint:
-        name = el.get("name")
-        if not name:
-            raise self.err("a <joint> has no name")
-        where = f"joint '{name}'"
+        name, where = self.named(el, "joint")
         jtype = el.get("type")
         if jtype not in _KNOWN:
             raise self.err(f"unknown joint type {jtype!r}", where)
