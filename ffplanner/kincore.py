@@ -33,7 +33,7 @@ import numpy as np
 from .model import ArmModel
 
 __all__ = ["sm_lengths", "cos_sin_relative", "cos_sin_absolute", "dem_com_positions",
-           "dem_com_jacobian", "sm_origins", "sm_frames", "place_bodies",
+           "dem_com_jacobian", "sm_origins", "sm_frames", "placement_scratch", "place_bodies",
            "sm_point_jacobian", "sm_frames_batch", "dem_com_positions_batch",
            "dem_com_jacobians_batch"]
 
@@ -125,6 +125,15 @@ def sm_frames(q, W, lengths, ox, oy, c, s):  # pragma: no cover - compiled
     cos / sin of the absolute angles into ``(c, s)``."""
     cos_sin_relative(q, 0, c, s)
     sm_origins(W, lengths, c, s, ox, oy)
+
+
+@_jit
+def placement_scratch(n, V):  # pragma: no cover - compiled
+    """Scratch of :func:`sm_frames` and :func:`place_bodies` for n bodies of up to V
+    vertices: ``world`` (n, V, 2), ``bmin``, ``bmax`` (n, 2), ``ox``, ``oy``, ``c``, ``s``
+    (n,)."""
+    return (np.empty((n, V, 2)), np.empty((n, 2)), np.empty((n, 2)), np.empty(n),
+            np.empty(n), np.empty(n), np.empty(n))
 
 
 @_jit

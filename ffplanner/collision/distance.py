@@ -3,10 +3,11 @@
 For configurations given by their absolute body angles ``phi`` (K, n+1) [rad] (the
 cumulative sum of the DEM's relative angles ``q``), :func:`pair_distances` returns, for
 every *checked pair* of a :class:`~ffplanner.collision.world.SATWorld`, the signed distance
-[m] of the two convex polygons in the inertial frame:
+[m] of the two convex counter-clockwise polygons in the inertial frame
+(:func:`signed_distance`, also the refinement's, with witness points):
 
-* the exact Euclidean distance when they are disjoint (the minimum over the vertex-to-edge
-  distances of both polygons, exact for disjoint convex polygons);
+* the exact Euclidean distance when they are disjoint (the closest vertex-edge pair of
+  both polygons, exact for disjoint convex polygons);
 * otherwise the (non-positive) best Separating Axis gap: 0 when they touch, minus the
   penetration depth along the best edge normal when they overlap.
 
@@ -16,8 +17,8 @@ above the true distance, and above ``cutoff``).
 
 The pairs are, in this order (:func:`pair_labels` names them): every body with every
 obstacle (body-major: pair ``j * n_obstacles + o``), then ``SATWorld.self_pairs`` (the
-non-adjacent bodies).  The SM is built as in :func:`ffplanner.kinematics.sm_body_frames`
-(end-effector first, then back along the chain).
+non-adjacent bodies).  The bodies are placed by the kinematics core
+(:mod:`ffplanner.kincore`: Build SM from the end-effector back, as the SAT world).
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ import math
 import numba
 import numpy as np
 
-from ..kincore import cos_sin_absolute, place_bodies, sm_origins
+from ..kincore import cos_sin_absolute, place_bodies, placement_scratch, sm_origins
 from .sat import edge_normal, ordered_pair
 from .world import SATWorld
 
@@ -123,6 +124,15 @@ def _box_gap(amin, amax, bmin, bmax):  # pragma: no cover - compiled
     return math.sqrt(gx * gx + gy * gy)
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _pair_value(A, na, amin, amax, B, nb, bmin, bmax, cutoff, wit):  # pragma: no cover
+    """The signed distance of A and B, or their boxes' gap where it exceeds ``cutoff``."""
+    g = _box_gap(amin, amax, bmin, bmax)
+    if g > cutoff:
+        return g
+    return signed_distance(A, na, B, nb, wit)
+
+
 @numba.njit(cache=True, nogil=True)
 def _pair_kernel(PHI, W, lengths, shapes, shape_n, obst, obst_n, omin, omax, self_pairs,
                  cutoff, out):  # pragma: no cover - compiled
@@ -130,15 +140,8 @@ def _pair_kernel(PHI, W, lengths, shapes, shape_n, obst, obst_n, omin, omax, sel
     the bounding-box gap (a lower bound) where that gap exceeds ``cutoff``."""
     R = PHI.shape[0]
     n = W.shape[0]
-    V = shapes.shape[1]
     n_obs = obst.shape[0]
-    world = np.empty((n, V, 2))
-    bmin = np.empty((n, 2))
-    bmax = np.empty((n, 2))
-    c = np.empty(n)
-    s = np.empty(n)
-    ox = np.empty(n)
-    oy = np.empty(n)
+    world, bmin, bmax, ox, oy, c, s = placement_scratch(n, shapes.shape[1])
     wit = np.empty(6)
     for r in range(R):
         cos_sin_absolute(PHI[r], c, s)
@@ -147,20 +150,14 @@ def _pair_kernel(PHI, W, lengths, shapes, shape_n, obst, obst_n, omin, omax, sel
         p = 0
         for i in range(n):
             for o in range(n_obs):
-                g = _box_gap(bmin[i], bmax[i], omin[o], omax[o])
-                if g > cutoff:
-                    out[r, p] = g
-                else:
-                    out[r, p] = signed_distance(world[i], shape_n[i], obst[o], obst_n[o], wit)
+                out[r, p] = _pair_value(world[i], shape_n[i], bmin[i], bmax[i], obst[o],
+                                        obst_n[o], omin[o], omax[o], cutoff, wit)
                 p += 1
         for k in range(self_pairs.shape[0]):
             a = self_pairs[k, 0]
             b = self_pairs[k, 1]
-            g = _box_gap(bmin[a], bmax[a], bmin[b], bmax[b])
-            if g > cutoff:
-                out[r, p] = g
-            else:
-                out[r, p] = signed_distance(world[a], shape_n[a], world[b], shape_n[b], wit)
+            out[r, p] = _pair_value(world[a], shape_n[a], bmin[a], bmax[a], world[b],
+                                    shape_n[b], bmin[b], bmax[b], cutoff, wit)
             p += 1
 
 

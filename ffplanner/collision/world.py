@@ -22,7 +22,7 @@ import numba
 import numpy as np
 
 from ..dem import DEMParameters
-from ..kincore import place_bodies, sm_frames, sm_lengths
+from ..kincore import place_bodies, placement_scratch, sm_frames, sm_lengths
 from ..kinematics import sm_body_polygons
 from ..model import ArmModel
 from .sat import _sat_pair_nb, pack_polygons, sat_collide
@@ -86,15 +86,9 @@ def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, om
     K = Q.shape[0]
     n = W.shape[0]
     V = shapes.shape[1]
-    world = np.empty((n, V, 2))
+    # body polygons and their AABBs (for the obstacle prefilter)
+    world, bmin, bmax, ox, oy, c, s = placement_scratch(n, V)
     scratch = np.empty((V + obst.shape[1] + V, 2))
-    ox = np.empty(n)
-    oy = np.empty(n)
-    c = np.empty(n)
-    s = np.empty(n)
-    # body AABBs for the obstacle prefilter
-    bmin = np.empty((n, 2))
-    bmax = np.empty((n, 2))
     G = K // group
     for g in range(G):
         ok = True

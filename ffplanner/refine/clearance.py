@@ -34,7 +34,13 @@ import numpy as np
 from ..collision.distance import signed_distance as _signed_distance
 from ..collision.sat import pack_polygons
 from ..dem import DEMParameters
-from ..kincore import place_bodies, sm_frames, sm_lengths, sm_point_jacobian
+from ..kincore import (
+    place_bodies,
+    placement_scratch,
+    sm_frames,
+    sm_lengths,
+    sm_point_jacobian,
+)
 from ..model import ArmModel
 
 __all__ = ["ClearanceTerms", "pair_labels"]
@@ -46,14 +52,7 @@ def _clearance_kernel(q, W, lengths, shapes, shape_n, obst, obst_n, pairs, self_
     """Signed distances of every (body, obstacle) pair, then every self pair; gradients
     (rows of ``J_out``, d d / d q) when ``want_grad``."""
     n = W.shape[0]
-    V = shapes.shape[1]
-    world = np.empty((n, V, 2))
-    bmin = np.empty((n, 2))
-    bmax = np.empty((n, 2))
-    ox = np.empty(n)
-    oy = np.empty(n)
-    c = np.empty(n)
-    s = np.empty(n)
+    world, bmin, bmax, ox, oy, c, s = placement_scratch(n, shapes.shape[1])
     wit = np.empty(6)
     sm_frames(q, W, lengths, ox, oy, c, s)
     place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -203,6 +204,16 @@ class _Parser:
         return j
 
 
+def _unique(p: _Parser, kind: str, items: Iterable) -> dict:
+    """The items by name (parsed one by one); a name defined twice is refused."""
+    out: dict = {}
+    for it in items:
+        if it.name in out:
+            raise p.err("defined twice", f"{kind} '{it.name}'")
+        out[it.name] = it
+    return out
+
+
 def read_urdf(path: Path, source: str) -> tuple[str, dict[str, Link], dict[str, Joint]]:
     """The robot name, links and joints of the URDF file ``path`` (``source`` names it in
     errors)."""
@@ -219,18 +230,9 @@ def read_urdf(path: Path, source: str) -> tuple[str, dict[str, Link], dict[str, 
             f"not a URDF: the root element is <{root.tag}>, not <robot>", source=source
         )
     p = _Parser(source)
-    links: dict[str, Link] = {}
-    for el in root.findall("link"):
-        link = p.link(el)
-        if link.name in links:
-            raise p.err("defined twice", f"link '{link.name}'")
-        links[link.name] = link
-    joints: dict[str, Joint] = {}
-    for el in root.findall("joint"):
-        j = p.joint(el)
-        if j.name in joints:
-            raise p.err("defined twice", f"joint '{j.name}'")
-        joints[j.name] = j
+    links: dict[str, Link] = _unique(p, "link", (p.link(el) for el in root.findall("link")))
+    joints: dict[str, Joint] = _unique(p, "joint",
+                                       (p.joint(el) for el in root.findall("joint")))
     if not links:
         raise InputError("the URDF has no <link>", source=source)
     return root.get("name") or path.stem, links, joints
