@@ -393,98 +393,114 @@ class KinodynamicRRT:
         return float(self.metric.distance(tree.feats[i:i + 1], target)[0])
 
     def solve(self, progress: Callable[[dict], None] | None = None) -> PlanResult:
-        """Run the search until a verified plan is found or the node budget is spent."""
+        """Run the search until a verified plan is found or the budget is spent: attempts
+        (fresh trees) until one finds a plan, the node budget is spent or a time cap hits."""
         opts = self.opts
-        t0 = time.perf_counter()
+        self._t0 = t0 = time.perf_counter()
         self.check_start()
         goals = self.goal_states()
-        start = self.scenario.start_state
-        zeros = np.zeros(self.n)
-        bi = opts.algorithm == "birrt"
-        ee_goal = self.goal.point is not None
-        self.goal_target = PointTarget(self.goal.point) if ee_goal else None
-        # end-effector goals aim at the goal point (at rest too: the arrival steering
-        # stops the arm); joint goals and the paper's metric at a goal root's state
-        aim_point = ee_goal and opts.metric == "default"
-        self.closest = self.goal.report(start)
-        deadline = t0 + opts.time_limit if opts.time_limit > 0 else math.inf
-        # the load-independent cap: this process's CPU time (all its threads)
-        cpu_deadline = (time.process_time() + opts.cpu_limit if opts.cpu_limit > 0
-                        else math.inf)
-        out_of_time = False
-        last_report = t0
-        fwd = bwd = None
-        found = None
+        self.closest = self.goal.report(self.scenario.start_state)
+        # the wall-clock cap, and the load-independent one: this process's CPU time
+        self._deadline = t0 + opts.time_limit if opts.time_limit > 0 else math.inf
+        self._cpu_deadline = (time.process_time() + opts.cpu_limit if opts.cpu_limit > 0
+                              else math.inf)
+        self._last_report = t0
+        found, out_of_time = None, False
         while found is None and self.stats["nodes"] < opts.max_nodes and not out_of_time:
-            fwd = self.new_tree(+1)
-            self.add_node(fwd, start, zeros, -1)
-            bwd = None
-            if bi:
-                bwd = self.new_tree(-1)
-                for gs in goals:
-                    self.add_node(bwd, gs, zeros, -1)
-            self.best_gap = math.inf
-            self.best_goal = math.inf
-            self.arrive_best, self.arrive_last = math.inf, -opts.arrive_every
-            it = 0
-            fwd_size_then = 0
-            goal_then, improved_at = math.inf, 0
-            while found is None and self.stats["nodes"] < opts.max_nodes:
-                it += 1
-                self.stats["iterations"] += 1
-                u = self.rng.random()
-                goal_aim = u < opts.goal_bias
-                if goal_aim:
-                    g = goals[self.rng.integers(len(goals))]
-                    aim = self.goal_target if aim_point else self.target_features(g, zeros)
-                    targets = (aim, self.target_features(start, zeros))
-                elif bi and u < opts.goal_bias + opts.connect_bias:
-                    targets = (bwd.feats[bwd.size - 1], fwd.feats[fwd.size - 1])
-                else:
-                    f = self.sampler.sample(self.rng)
-                    if not isinstance(f, PointTarget):
-                        f = self.target_features(f)
-                    targets = (f, f)
-                for tree, target in zip((fwd, bwd) if bi else (fwd,), targets):
-                    k = self.extend(tree, target)
-                    if k < 0:
-                        continue
-                    found = self.on_new_node(tree, k, fwd, bwd)
-                    if found is None and tree is fwd and goal_aim:
-                        found = self.dive(fwd, k, bwd, target)
-                    if found is not None:
-                        break
-                now = time.perf_counter()
-                if found is None and (now > deadline or time.process_time() > cpu_deadline):
-                    out_of_time = True
-                    break
-                if progress is not None and now - last_report >= opts.progress_interval:
-                    last_report = now
-                    progress({**self.stats, "best_gap_m": self.best_gap,
-                              "best_goal_m": self.best_goal, "elapsed_s": now - t0})
-                if found is None and self.best_goal < goal_then:
-                    goal_then, improved_at = self.best_goal, it
-                if (found is None and opts.reset_patience and self.stats["nodes"] < opts.max_nodes
-                        and it - improved_at >= opts.reset_patience):
-                    # a stagnating attempt: its best approach to the goal has not improved
+            fwd, bwd = self._new_trees(goals)
+            found, out_of_time = self._attempt(fwd, bwd, goals, progress)
+        return self._result(found, out_of_time, fwd, bwd, goals)
+
+    def _new_trees(self, goals: np.ndarray) -> tuple[Tree, Tree | None]:
+        """The trees of a new attempt: the start, and (birrt) the goal roots."""
+        fwd = self.new_tree(+1)
+        self.add_node(fwd, self.scenario.start_state, np.zeros(self.n), -1)
+        bwd = None
+        if self.opts.algorithm == "birrt":
+            bwd = self.new_tree(-1)
+            for gs in goals:
+                self.add_node(bwd, gs, np.zeros(self.n), -1)
+        self.best_gap = math.inf
+        self.best_goal = math.inf
+        self.arrive_best, self.arrive_last = math.inf, -self.opts.arrive_every
+        return fwd, bwd
+
+    def _targets(self, fwd: Tree, bwd: Tree | None, goals: np.ndarray) -> tuple[tuple, bool]:
+        """The iteration's targets (one per tree) and whether it aims at the goal: the goal
+        (with ``goal_bias``), the other tree's newest node (``connect_bias``) or a sample.
+
+        End-effector goals are aimed at as the goal point (at rest too: the arrival
+        steering stops the arm); joint goals and the paper's metric at a goal root."""
+        opts, zeros = self.opts, np.zeros(self.n)
+        u = self.rng.random()
+        if u < opts.goal_bias:
+            g = goals[self.rng.integers(len(goals))]
+            aim = (PointTarget(self.goal.point)
+                   if self.goal.point is not None and opts.metric == "default"
+                   else self.target_features(g, zeros))
+            return (aim, self.target_features(self.scenario.start_state, zeros)), True
+        if bwd is not None and u < opts.goal_bias + opts.connect_bias:
+            return (bwd.feats[bwd.size - 1], fwd.feats[fwd.size - 1]), False
+        f = self.sampler.sample(self.rng)
+        if not isinstance(f, PointTarget):
+            f = self.target_features(f)
+        return (f, f), False
+
+    def _attempt(self, fwd: Tree, bwd: Tree | None, goals: np.ndarray,
+                 progress: Callable[[dict], None] | None):
+        """One attempt: iterate until a plan (``(found, False)``), a time cap
+        (``(None, True)``), the node budget or a Reset (``(None, False)``)."""
+        opts = self.opts
+        it = fwd_size_then = improved_at = 0
+        goal_then = math.inf
+        while self.stats["nodes"] < opts.max_nodes:
+            it += 1
+            self.stats["iterations"] += 1
+            targets, goal_aim = self._targets(fwd, bwd, goals)
+            for tree, target in zip((fwd, bwd) if bwd is not None else (fwd,), targets):
+                k = self.extend(tree, target)
+                if k < 0:
+                    continue
+                found = self.on_new_node(tree, k, fwd, bwd)
+                if found is None and tree is fwd and goal_aim:
+                    found = self.dive(fwd, k, bwd, target)
+                if found is not None:
+                    return found, False
+            now = time.perf_counter()
+            if now > self._deadline or time.process_time() > self._cpu_deadline:
+                return None, True
+            if progress is not None and now - self._last_report >= opts.progress_interval:
+                self._last_report = now
+                progress({**self.stats, "best_gap_m": self.best_gap,
+                          "best_goal_m": self.best_goal, "elapsed_s": now - self._t0})
+            if self.best_goal < goal_then:
+                goal_then, improved_at = self.best_goal, it
+            if self.stats["nodes"] >= opts.max_nodes:
+                break
+            if opts.reset_patience and it - improved_at >= opts.reset_patience:
+                # a stagnating attempt: its best approach to the goal has not improved
+                self.stats["restarts"] += 1
+                log.debug("reset after %d iterations: goal %.4f m not improved since %d",
+                          it, self.best_goal, improved_at)
+                break
+            if it % opts.reset_iterations == 0:
+                # Reset: no fair approximation after the first reset_iterations, or a
+                # forward tree that stopped growing
+                far = (it == opts.reset_iterations
+                       and min(self.best_gap, self.best_goal) > opts.reset_distance)
+                stalled = fwd.size - fwd_size_then < opts.reset_min_growth
+                fwd_size_then = fwd.size
+                if far or stalled:
                     self.stats["restarts"] += 1
-                    log.debug("reset after %d iterations: goal %.4f m not improved since %d",
-                              it, self.best_goal, improved_at)
+                    log.debug("reset after %d iterations (gap %.3f m, goal %.3f m, forward "
+                              "tree %d nodes)", it, self.best_gap, self.best_goal, fwd.size)
                     break
-                if (found is None and it % opts.reset_iterations == 0
-                        and self.stats["nodes"] < opts.max_nodes):
-                    # Reset: no fair approximation after the first reset_iterations, or
-                    # a forward tree that stopped growing
-                    far = (it == opts.reset_iterations
-                           and min(self.best_gap, self.best_goal) > opts.reset_distance)
-                    stalled = fwd.size - fwd_size_then < opts.reset_min_growth
-                    fwd_size_then = fwd.size
-                    if far or stalled:
-                        self.stats["restarts"] += 1
-                        log.debug("reset after %d iterations (gap %.3f m, goal %.3f m, "
-                                  "forward tree %d nodes)", it, self.best_gap, self.best_goal,
-                                  fwd.size)
-                        break
+        return None, False
+
+    def _result(self, found, out_of_time: bool, fwd: Tree, bwd: Tree | None,
+                goals: np.ndarray) -> PlanResult:
+        """The search's :class:`PlanResult`: the verified plan, or why there is none."""
+        opts = self.opts
         self.stats["tree_nodes"] = [int(fwd.size), int(bwd.size) if bwd is not None else 0]
         # integration steps of the search (expansions, bridges, repairs, arrivals; not the
         # verification's re-simulations): the unit of work shared with the OMPL baselines
@@ -492,18 +508,17 @@ class KinodynamicRRT:
                                           + self.arrival.prop.steps_propagated)
         if self.rest:
             self.stats["arrive_failures"] = dict(sorted(self.arrival.failures.items()))
-        elapsed = time.perf_counter() - t0
-        stats = {**self.stats, "time_s": elapsed}
+        stats = {**self.stats, "time_s": time.perf_counter() - self._t0}
         trees = {"forward": fwd.ee[: fwd.size].copy()}
         if bwd is not None:
             trees["backward"] = bwd.ee[: bwd.size].copy()
         common = dict(scenario=self.scenario.to_dict(), integrator=opts.integrator, dt=opts.dt,
-                      start_state=start.copy(), stats=stats, options=opts.to_dict(),
-                      trees=trees)
+                      start_state=self.scenario.start_state.copy(), stats=stats,
+                      options=opts.to_dict(), trees=trees)
         if found is None:
             budget = (f"{opts.max_nodes} nodes" if not out_of_time
                       else f"the time limit of {opts.time_limit:g} s"
-                      if time.perf_counter() > deadline
+                      if time.perf_counter() > self._deadline
                       else f"the CPU limit of {opts.cpu_limit:g} s")
             missed = "; ".join(self.closest.missed()) or "all goal conditions met"
             return PlanResult(status="failed",
