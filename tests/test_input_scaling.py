@@ -274,3 +274,40 @@ def test_eq3_index_space_is_a_python_int():
     combos = np.array(list(itertools.product(range(5), repeat=6)))
     idx = input_indices(combos, 5)
     assert idx.dtype == np.int64 and np.array_equal(idx, np.arange(5**6))
+
+
+#: Recorded on main at c535f5c, before the planner was assembled from injected parts
+#: (planner/parts.py), the registry, the kinematics core and the option groups: the same
+#: controls hash, nodes, iterations, expansions and tree sizes as above, over the other
+#: code paths (fly-through, one tree, state sampling, the paper's algorithm with Euler,
+#: a base attitude goal).
+BEFORE_PARTS = {
+    "fly-birrt": ("paper_task", True, 2, {}, "solved",
+                  ("9d8bb8276a063f95", 1375, 855, 1801, [746, 629])),
+    "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
+            ("95eadf66b9d329a7", 95, 128, 139, [95, 0])),
+    "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "solved",
+                       ("7a34eafcb5a2497b", 2231, 1260, 2675, [230, 235])),
+    "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "failed",
+                     ("4f53cda18c2baa0c", 1500, 1084, 2106, [744, 756])),
+    "attitude": ("paper_task_attitude", False, 0, {}, "solved",
+                 ("445b22780175f65d", 851, 803, 1141, [225, 176])),
+}
+
+
+@pytest.mark.parametrize("case", list(BEFORE_PARTS))
+def test_plans_are_those_before_the_parts(case):
+    from ffplanner.planner.presets import preset_options
+    from ffplanner.scenario import fly_through, load_scenario
+
+    name, fly, seed, extra, status, recorded = BEFORE_PARTS[case]
+    sc = load_scenario(name)
+    sc = fly_through(sc) if fly else sc
+    extra = dict(extra)
+    options = {"max_nodes": 3000, **(preset_options(extra.pop("preset"))
+                                     if "preset" in extra else {}), **extra}
+    r = plan(sc, seed=seed, options=options)
+    s = r.stats
+    got = (controls_hash(r.controls), s["nodes"], s["iterations"], s["expansions"],
+           s["tree_nodes"])
+    assert r.status == status and got == recorded
