@@ -183,3 +183,18 @@ def test_coal_validity_agrees_with_sat_on_the_planned_motion(paper):
     assert coal.valid(r.states[:, :n1]).all()
     with pytest.raises(ValueError, match="unknown validity"):
         make_validity("fcl", paper, [])
+
+
+def test_the_validity_option_picks_the_checker_and_pinocchio_plans_as_sat(fly):
+    """validity: pinocchio (Coal through Pinocchio's geometry of the URDF) answers every
+    query of the search as the SAT does: the very same plan, node for node."""
+    opts = PlannerOptions.from_dict({**fly.planner, "validity": "pinocchio"})
+    from ffplanner.collision.coal_world import PinocchioCollisionWorld
+
+    assert isinstance(default_parts(fly, opts).validity, PinocchioCollisionWorld)
+    sat = plan(fly, seed=2)
+    pin = plan(fly, seed=2, options={"validity": "pinocchio"})
+    assert pin.solved and pin.stats["nodes"] == sat.stats["nodes"]
+    np.testing.assert_array_equal([u.tau for u in pin.controls], [u.tau for u in sat.controls])
+    with pytest.raises(Exception, match="validity"):
+        PlannerOptions.from_dict({"validity": "fcl"})

@@ -16,6 +16,7 @@ __all__ = ["PlannerOptions", "ALGORITHMS", "METRICS", "GROUPS", "DEFAULTS", "gro
 
 ALGORITHMS = ("birrt", "rrt")
 METRICS = ("default", "paper")
+VALIDITY_CHECKERS = ("sat", "coal", "pinocchio")
 
 #: the option groups, in order: group -> (what it holds, its options); every option is in
 #: exactly one, in the order of the fields below
@@ -26,8 +27,8 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
     "inputs": ("Table 1 and the Model Integration",
                ("integrator", "dt", "steps", "k", "m", "max_input_sets", "delta_torque",
                 "cvf_exhausted_share")),
-    "limits": ("state and torque constraints of every plan",
-               ("max_speed", "clearance", "torque_headroom")),
+    "limits": ("state and torque constraints of every plan, and who checks them",
+               ("max_speed", "clearance", "torque_headroom", "validity")),
     "reset": ("when an attempt restarts (the Reset block)",
               ("reset_iterations", "reset_distance", "reset_patience", "reset_min_growth")),
     "connection": ("joining the trees, and steering onto the goal",
@@ -86,6 +87,9 @@ class PlannerOptions:
     #                         is the only collision); checks report the true clearance
     torque_headroom: float = 0.0  # share of every torque limit kept free for feedback:
     #   the plan's torques stay within (1 - torque_headroom) x the limits (tracking, docs)
+    validity: str = "sat"  # the validity checker: "sat" (the paper's SAT, compiled), "coal"
+    #   (Coal's GJK on the same prisms) or "pinocchio" (Coal through Pinocchio's geometry
+    #   model of the URDF); the slower two are for cross-checks
 
     # --- reset (GROUPS)
     reset_iterations: int = 1000  # Reset block: iterations before judging an attempt
@@ -222,6 +226,8 @@ class PlannerOptions:
             bad("sampling", "must be state or workspace")
         if self.goal_steer not in ("none", "tail", "repair", "both"):
             bad("goal_steer", "must be none, tail, repair or both")
+        if self.validity not in VALIDITY_CHECKERS:
+            bad("validity", f"must be one of {', '.join(VALIDITY_CHECKERS)}")
         if self.integrator not in ("rk4", "euler"):
             bad("integrator", "must be rk4 or euler")
         for fld in ("arrive_radius", "arrive_stop", "arrive_period", "arrive_gain",

@@ -35,8 +35,6 @@ if TYPE_CHECKING:  # pragma: no cover - types only
 __all__ = ["StatePropagator", "ValidityChecker", "DistanceMetric", "TargetSampler",
            "GoalRegion", "PointTarget", "PlannerParts", "default_parts", "make_validity"]
 
-#: validity checker names accepted by :func:`make_validity` (``PlannerOptions.validity``)
-VALIDITY_CHECKERS = ("sat", "coal", "pinocchio")
 
 
 class PointTarget:
@@ -179,13 +177,14 @@ def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray]
         from ..collision.coal_world import PinocchioCollisionWorld
 
         return PinocchioCollisionWorld(scenario.model, scenario.dem, obstacles)
+    from .options import VALIDITY_CHECKERS
+
     raise ValueError(f"unknown validity checker {name!r} (known: {VALIDITY_CHECKERS})")
 
 
-def default_parts(scenario: Scenario, options: PlannerOptions,
-                  validity: str = "sat") -> PlannerParts:
+def default_parts(scenario: Scenario, options: PlannerOptions) -> PlannerParts:
     """The default parts of ``scenario`` under ``options``: the DEM integrator of
-    ``options.integrator`` at ``options.dt``, the ``validity`` checker with the obstacles
+    ``options.integrator`` at ``options.dt``, the ``options.validity`` checker with the obstacles
     grown by ``options.clearance`` (and one for the true obstacles), the metric of
     ``options.metric``, the sampler of ``options.sampling`` and the scenario's goal."""
     from ..collision.world import inflate_polygon
@@ -195,9 +194,9 @@ def default_parts(scenario: Scenario, options: PlannerOptions,
     from .samplers import make_sampler
 
     grown = [inflate_polygon(o, options.clearance) for o in scenario.obstacle_polygons]
-    world = make_validity(validity, scenario, grown)
+    world = make_validity(options.validity, scenario, grown)
     true_world = (world if options.clearance == 0 else
-                  make_validity(validity, scenario, list(scenario.obstacle_polygons)))
+                  make_validity(options.validity, scenario, list(scenario.obstacle_polygons)))
     return PlannerParts(
         propagator=BatchPropagator(scenario.dem, dt=options.dt, method=options.integrator),
         validity=world, true_validity=true_world,
