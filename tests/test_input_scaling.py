@@ -17,6 +17,7 @@ import json
 import numpy as np
 import pytest
 from test_nlinks import random_model
+from test_parts import NoEdgeValid, with_parts
 
 from ffplanner.dem import compute_dem
 from ffplanner.errors import InputError
@@ -160,9 +161,10 @@ class RecordingPropagator:
         return self.prop.propagate(x0, taus, steps, dt=dt)
 
 
-def _planner(sc, seed=0, **opts) -> KinodynamicRRT:
-    return KinodynamicRRT(sc, PlannerOptions.from_dict({**sc.planner, **opts}),
-                          np.random.default_rng(seed))
+def _planner(sc, seed=0, parts=None, **opts) -> KinodynamicRRT:
+    options = PlannerOptions.from_dict({**sc.planner, **opts})
+    return KinodynamicRRT(sc, options, np.random.default_rng(seed),
+                          parts=None if parts is None else with_parts(sc, options, **parts))
 
 
 def test_six_joint_expansions_integrate_max_input_sets_and_never_retry():
@@ -193,11 +195,10 @@ def test_six_joint_expansions_integrate_max_input_sets_and_never_retry():
 
 
 @pytest.mark.parametrize("share", [0.004, 0.01])
-def test_dead_node_rule_in_the_six_joint_index_space(monkeypatch, share):
+def test_dead_node_rule_in_the_six_joint_index_space(share):
     """All tried sets failed: the node dies once share * 5**6 sets were tried, not before."""
     sc = six_joint_scenario()
-    p = _planner(sc, seed=2, cvf_exhausted_share=share)
-    monkeypatch.setattr(p.world, "valid_paths", lambda Q: np.zeros(Q.shape[0], dtype=bool))
+    p = _planner(sc, seed=2, cvf_exhausted_share=share, parts={"validity": NoEdgeValid})
     tree = p.new_tree(+1)
     p.add_node(tree, sc.start_state, np.zeros(6), -1)
     target = p.target_features(p.sample_state())

@@ -73,6 +73,38 @@ class KeepOut:
         return self.world.body_polygons(q)
 
 
+class NoEdgeValid:
+    """A validity checker of the user's: configurations as ``world`` says, but every edge
+    (a batch of whole paths) fails."""
+
+    def __init__(self, world):
+        self.world = world
+        self.model, self.dem = world.model, world.dem
+        self.obstacles, self.self_pairs = world.obstacles, world.self_pairs
+
+    def valid(self, Q):
+        return self.world.valid(Q)
+
+    def valid_paths(self, Q):
+        return np.zeros(np.asarray(Q).shape[0], dtype=bool)
+
+    def is_valid(self, q):
+        return self.world.is_valid(q)
+
+    def body_polygons(self, q):
+        return self.world.body_polygons(q)
+
+
+def with_parts(scenario, options, **parts):
+    """The default parts of ``scenario`` under ``options`` with ``parts`` replaced; a
+    validity checker given as a class wraps the default one."""
+    base = default_parts(scenario, options)
+    for key, value in parts.items():
+        if isinstance(value, type):
+            parts[key] = value(getattr(base, key))
+    return dataclasses.replace(base, **parts)
+
+
 def test_defaults_satisfy_the_protocols(paper):
     parts = default_parts(paper, PlannerOptions())
     assert isinstance(parts.propagator, StatePropagator)

@@ -22,6 +22,7 @@ import multiprocessing as mp
 import numpy as np
 import pinocchio as pin
 import pytest
+from test_parts import NoEdgeValid, with_parts
 
 from ffplanner.collision import SATWorld
 from ffplanner.collision.world import min_clearance
@@ -46,9 +47,10 @@ def paper():
     return load_scenario(None)
 
 
-def make_planner(scenario, seed: int = 0, **options) -> KinodynamicRRT:
+def make_planner(scenario, seed: int = 0, parts=None, **options) -> KinodynamicRRT:
     opts = PlannerOptions.from_dict({**scenario.planner, **options})
-    return KinodynamicRRT(scenario, opts, np.random.default_rng(seed))
+    return KinodynamicRRT(scenario, opts, np.random.default_rng(seed),
+                          parts=None if parts is None else with_parts(scenario, opts, **parts))
 
 
 def rooted_tree(p: KinodynamicRRT, state: np.ndarray, direction: int = +1) -> Tree:
@@ -302,10 +304,10 @@ def test_nearest_rejects_cvf_one_always_and_never_returns_dead_nodes(paper):
 
 
 @pytest.mark.parametrize("share", [0.3, 0.5, 1.0])
-def test_node_with_all_tried_inputs_failed_dies(paper, monkeypatch, share):
-    p = make_planner(paper, seed=2, cvf_exhausted_share=share)
+def test_node_with_all_tried_inputs_failed_dies(paper, share):
+    p = make_planner(paper, seed=2, cvf_exhausted_share=share,
+                     parts={"validity": NoEdgeValid})
     tree = rooted_tree(p, paper.start_state)
-    monkeypatch.setattr(p.world, "valid_paths", lambda Q: np.zeros(Q.shape[0], dtype=bool))
     target = p.target_features(p.sample_state())
     rounds = 0
     while tree.alive[0]:

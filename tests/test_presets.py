@@ -96,23 +96,25 @@ def test_paper_preset_runs_none_of_our_extras(paper, monkeypatch, fly):
     assert r.options["integrator"] == "euler" and r.options["dt"] == 0.001
 
 
-def test_default_counts_steps_of_every_propagation(paper, monkeypatch):
-    """steps_propagated = the rows times the steps of every BatchPropagator call of the
-    planner and of its arrival steering (counted by a spy on both propagators)."""
-    calls = []
-    p = KinodynamicRRT(paper, PlannerOptions(max_nodes=400), np.random.default_rng(4))
-    for prop in (p.prop, p.arrival.prop):
-        orig = prop.propagate
+def test_default_counts_steps_of_every_propagation(paper):
+    """steps_propagated = the rows times the steps of every propagation of the planner and
+    of its arrival steering (an injected counting propagator: the arrival integrates with
+    a copy of it, which counts on its own)."""
+    import copy
 
-        def spy(x0, taus, steps, dt=None, orig=orig):
-            calls.append(np.atleast_2d(taus).shape[0] * int(steps))
-            return orig(x0, taus, steps, dt)
+    from test_parts import CountingPropagator, with_parts
 
-        monkeypatch.setattr(prop, "propagate", spy)
+    opts = PlannerOptions(max_nodes=400)
+    prop = CountingPropagator(paper.dem, opts.dt, opts.integrator)
+    p = KinodynamicRRT(paper, opts, np.random.default_rng(4),
+                       parts=with_parts(paper, opts, propagator=prop))
+    assert p.prop is prop and p.arrival.prop is not prop
+    calls_before = copy.copy(p.arrival.prop.calls)
     r = p.solve()
     assert r.stats["arrive_attempts"] > 0  # not only expansions propagate
-    assert len(calls) > r.stats["expansions"]
-    assert r.stats["steps_propagated"] == sum(calls)
+    assert p.arrival.prop.calls > calls_before  # the arrival integrated with its copy
+    assert prop.calls >= r.stats["expansions"]
+    assert r.stats["steps_propagated"] == prop.steps_propagated + p.arrival.prop.steps_propagated
 
 
 def test_bench_names(paper):
