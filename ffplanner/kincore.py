@@ -35,7 +35,8 @@ from .model import ArmModel
 __all__ = ["sm_lengths", "cos_sin_relative", "cos_sin_absolute", "dem_com_positions",
            "dem_com_jacobian", "sm_origins", "sm_frames", "placement_scratch", "place_bodies",
            "sm_point_jacobian", "sm_frames_batch", "dem_com_positions_batch",
-           "dem_com_jacobians_batch"]
+           "dem_com_jacobians_batch", "dem_joints", "dem_end_effector_jacobian",
+           "dem_joints_batch", "dem_end_effector_jacobians_batch"]
 
 _jit = numba.njit(cache=True, nogil=True, inline="always")
 
@@ -95,6 +96,23 @@ def dem_com_jacobian(i, W, lc, c, s, jx, jy):  # pragma: no cover - compiled
             py += W[j] * c[j]
         jx[j] = px
         jy[j] = py
+
+
+@_jit
+def dem_joints(W, c, s, px, py):  # pragma: no cover - compiled
+    """DEM joints 2 .. n+1 and the end-effector [m] into ``(px[i], py[i])`` (joint 1 is the
+    origin): joint i+1 is the point ``W_i`` along link i, i.e. :func:`dem_com_positions`
+    with ``lc = W`` (``px[n-1], py[n-1]`` is the end-effector ``sum_i W_i e(phi_i)``)."""
+    dem_com_positions(W, W, c, s, px, py)
+
+
+@_jit
+def dem_end_effector_jacobian(W, c, s, jx, jy):  # pragma: no cover - compiled
+    """Jacobian of the DEM end-effector [m/rad] into ``(jx[j], jy[j])`` (every column):
+    :func:`dem_com_jacobian` of the point ``W_i`` along the last link i,
+    ``d p_ee / d q_j = sum_{k >= j} W_k e_perp(phi_k)``."""
+    n = W.shape[0]
+    dem_com_jacobian(n - 1, W, W, c, s, jx, jy)
 
 
 # ----------------------------------------------------------------------------- SM
@@ -228,3 +246,32 @@ def dem_com_jacobians_batch(Q, W, lc, J, C, S):  # pragma: no cover - compiled
             for j in range(n):
                 J[r, i, 0, j] = jx[j] if j <= i else 0.0
                 J[r, i, 1, j] = jy[j] if j <= i else 0.0
+
+
+@numba.njit(cache=True, nogil=True)
+def dem_joints_batch(Q, W, P):  # pragma: no cover - compiled
+    """DEM joints 2 .. n+1 and the end-effector (:func:`dem_joints`) for each row of ``Q``
+    (K, n+1) into ``P`` (K, n+1, 2) [m]."""
+    n = W.shape[0]
+    c = np.empty(n)
+    s = np.empty(n)
+    px = np.empty(n)
+    py = np.empty(n)
+    for r in range(Q.shape[0]):
+        cos_sin_relative(Q[r], 0, c, s)
+        dem_joints(W, c, s, px, py)
+        for i in range(n):
+            P[r, i, 0] = px[i]
+            P[r, i, 1] = py[i]
+
+
+@numba.njit(cache=True, nogil=True)
+def dem_end_effector_jacobians_batch(Q, W, J):  # pragma: no cover - compiled
+    """DEM end-effector Jacobians (:func:`dem_end_effector_jacobian`) for each row of ``Q``
+    (K, n+1) into ``J`` (K, 2, n+1) [m/rad]."""
+    n = W.shape[0]
+    c = np.empty(n)
+    s = np.empty(n)
+    for r in range(Q.shape[0]):
+        cos_sin_relative(Q[r], 0, c, s)
+        dem_end_effector_jacobian(W, c, s, J[r, 0], J[r, 1])

@@ -15,13 +15,19 @@ import numpy as np
 
 from .dem import DEMParameters
 from .errors import InputError
-from .kincore import sm_frames_batch, sm_lengths
+from .kincore import (
+    dem_end_effector_jacobians_batch,
+    dem_joints_batch,
+    sm_frames_batch,
+    sm_lengths,
+)
 from .model import ArmModel
 
 __all__ = [
     "absolute_angles",
     "dem_joint_positions",
     "end_effector",
+    "end_effector_jacobian",
     "SMPose",
     "build_sm",
     "sm_body_frames",
@@ -32,25 +38,40 @@ __all__ = [
 ]
 
 
-def _e(phi: np.ndarray) -> np.ndarray:
-    return np.stack([np.cos(phi), np.sin(phi)], axis=-1)
-
-
 def absolute_angles(q: np.ndarray) -> np.ndarray:
     """Absolute (inertial) link orientations [rad] from relative joint angles."""
     return np.cumsum(np.asarray(q, dtype=float), axis=-1)
 
 
+def _dem_joints(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
+    """DEM joints 2 .. n+1 and the end-effector (..., n+1, 2) [m], compiled core."""
+    q = np.asarray(q, dtype=np.float64)
+    flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
+    P = np.empty(flat.shape + (2,))
+    dem_joints_batch(flat, np.asarray(dem.W, dtype=np.float64), P)
+    return P.reshape(q.shape + (2,))
+
+
 def dem_joint_positions(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
-    """DEM joint positions, shape (..., n+2, 2): joint 1 (the CoM, origin) .. end-effector."""
-    seg = dem.W[:, None] * _e(absolute_angles(q))  # (..., n+1, 2)
-    zero = np.zeros(seg.shape[:-2] + (1, 2))
-    return np.concatenate([zero, np.cumsum(seg, axis=-2)], axis=-2)
+    """DEM joint positions, shape (..., n+2, 2): joint 1 (the CoM, origin) .. end-effector
+    (:func:`ffplanner.kincore.dem_joints`)."""
+    P = _dem_joints(dem, q)
+    return np.concatenate([np.zeros(P.shape[:-2] + (1, 2)), P], axis=-2)
 
 
 def end_effector(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
     """End-effector position [m], inertial frame, shape (..., 2)."""
-    return np.einsum("i,...ij->...j", dem.W, _e(absolute_angles(q)))
+    return _dem_joints(dem, q)[..., -1, :]
+
+
+def end_effector_jacobian(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
+    """d p_ee / d q (..., 2, n+1) [m/rad] of the DEM end-effector
+    (:func:`ffplanner.kincore.dem_end_effector_jacobian`)."""
+    q = np.asarray(q, dtype=np.float64)
+    flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
+    J = np.empty((flat.shape[0], 2, flat.shape[1]))
+    dem_end_effector_jacobians_batch(flat, np.asarray(dem.W, dtype=np.float64), J)
+    return J.reshape(q.shape[:-1] + (2, q.shape[-1]))
 
 
 @dataclass(frozen=True)

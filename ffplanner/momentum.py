@@ -19,39 +19,38 @@ import numpy as np
 
 from .dem import DEMParameters
 from .dynamics import mass_matrix
+from .kincore import cos_sin_relative, dem_com_positions, dem_joints
 
 __all__ = ["attitude_along", "attitude_gradient", "base_rate"]
 
 
 @numba.njit(cache=True)
 def _gradient_kernel(Qa, W, lc, m, I, out):  # pragma: no cover - compiled
-    """-M_1a / M_11 per row of Qa (K, n): the first row of the DEM mass matrix from the
-    CoM Jacobians, dc_i/dq_j = sum_{k=j}^{i-1} W_k e_k^perp + lc_i e_i^perp (j <= i)."""
+    """-M_1a / M_11 per row of Qa (K, n).  The first row of the DEM mass matrix is the
+    angular momentum about the CoM per unit joint rate: CoM i moves with joint j by
+    ``d c_i / d q_j = perp(c_i - p_j)`` (j <= i; joint 1 at the origin turns the whole
+    chain, ``perp(c_i)``), so ``M_1j = sum_{i >= j} m_i c_i . (c_i - p_j) + I_i``, with the
+    CoMs ``c_i`` and joints ``p_j`` of :mod:`ffplanner.kincore`."""
     K, n = Qa.shape
     n1 = n + 1
-    ex = np.empty(n1)
-    ey = np.empty(n1)
-    px = np.empty(n1 + 1)
-    py = np.empty(n1 + 1)
+    q = np.zeros(n1)  # theta_1 = 0: M does not depend on the base attitude
+    c = np.empty(n1)
+    s = np.empty(n1)
+    cx = np.empty(n1)
+    cy = np.empty(n1)
+    px = np.zeros(n1 + 1)  # joint 1 (the origin) .. the end-effector
+    py = np.zeros(n1 + 1)
     row = np.empty(n1)
     for r in range(K):
-        phi = 0.0  # theta_1 = 0: M does not depend on the base attitude
-        px[0] = 0.0
-        py[0] = 0.0
-        for k in range(n1):
-            if k > 0:
-                phi += Qa[r, k - 1]
-            ex[k] = -np.sin(phi)
-            ey[k] = np.cos(phi)
-            px[k + 1] = px[k] + W[k] * ex[k]  # sum_{k' <= k} W e^perp
-            py[k + 1] = py[k] + W[k] * ey[k]
+        q[1:] = Qa[r]
+        cos_sin_relative(q, 0, c, s)
+        dem_com_positions(W, lc, c, s, cx, cy)
+        dem_joints(W, c, s, px[1:], py[1:])
         for j in range(n1):
             row[j] = 0.0
         for i in range(n1):
-            jx = px[i] + lc[i] * ex[i]  # dc_i / dq_0
-            jy = py[i] + lc[i] * ey[i]
             for j in range(i + 1):
-                row[j] += m[i] * (jx * (jx - px[j]) + jy * (jy - py[j])) + I[i]
+                row[j] += m[i] * (cx[i] * (cx[i] - px[j]) + cy[i] * (cy[i] - py[j])) + I[i]
         for j in range(n):
             out[r, j] = -row[j + 1] / row[0]
 

@@ -13,19 +13,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..dem import DEMParameters
-from ..kinematics import absolute_angles
+from ..kinematics import end_effector_jacobian
 from ..momentum import attitude_gradient
 
 __all__ = ["end_effector_jacobian", "generalized_jacobian", "dynamic_conditioning"]
-
-
-def end_effector_jacobian(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
-    """d p_ee / d q (2, n+1) [m/rad] of the DEM end-effector."""
-    phi = absolute_angles(q)
-    # p = sum_i W_i e(phi_i) and phi_i = q_1 + .. + q_i: column j sums the links i >= j
-    tail_x = np.cumsum((dem.W * np.cos(phi))[::-1])[::-1]
-    tail_y = np.cumsum((dem.W * np.sin(phi))[::-1])[::-1]
-    return np.stack([-tail_y, tail_x])
 
 
 def generalized_jacobian(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
