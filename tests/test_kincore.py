@@ -3,8 +3,10 @@
 Its Jacobians are the derivatives of its positions (finite differences), Build SM keeps the
 system CoM at the origin, and its users agree with it: the fd kernel solves
 ``M ddq + h = tau`` with M and h made from the core's CoM Jacobians, the SAT world and the
-signed distances see the bodies where the core places them, and the refinement's clearance
-and the certificate's distances are the same numbers.
+signed distances see the bodies where the core places them, the refinement's clearance
+and the certificate's distances are the same numbers, and the zero-momentum base motion
+(the arrival steering's attitude gradient) conserves the angular momentum of the core's
+moving CoMs.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from ffplanner.collision.distance import pair_distances
 from ffplanner.collision.sat import sat_collide
 from ffplanner.collision.world import SATWorld, polygon_distance
 from ffplanner.dem import compute_dem
-from ffplanner.dynamics import DEMDynamics
+from ffplanner.dynamics import DEMDynamics, mass_matrix
 from ffplanner.kincore import (
     dem_com_jacobians_batch,
     dem_com_positions_batch,
@@ -28,7 +30,14 @@ from ffplanner.kincore import (
     sm_lengths,
     sm_point_jacobian,
 )
-from ffplanner.kinematics import build_sm, end_effector, sm_body_polygons
+from ffplanner.kinematics import (
+    build_sm,
+    dem_joint_positions,
+    end_effector,
+    end_effector_jacobian,
+    sm_body_polygons,
+)
+from ffplanner.momentum import attitude_gradient
 from ffplanner.refine.clearance import ClearanceTerms
 
 H = 1e-6  # central-difference step [rad]
@@ -78,6 +87,71 @@ def test_com_jacobian_is_the_derivative_of_the_com_positions(case):
     np.testing.assert_allclose(J, fd, rtol=0, atol=1e-8)
     # a CoM moves only with the joints before it
     assert np.all(J[np.triu_indices(len(q), 1)[0], :, np.triu_indices(len(q), 1)[1]] == 0)
+
+
+@settings(max_examples=30)
+@given(chains)
+def test_dem_joints_are_links_apart_and_end_at_the_end_effector(case):
+    """Joint i+1 is W_i from joint i along link i, CoM i is lc_i from joint i along it,
+    the last joint is the end-effector; batched rows are the single rows, bit for bit."""
+    model, dem, q, rng = _chain(*case)
+    Q = np.vstack([q, rng.uniform(-math.pi, math.pi, (3, len(q)))])
+    P = dem_joint_positions(dem, Q)  # (4, n+2, 2)
+    phi = np.cumsum(Q, axis=-1)
+    e = np.stack([np.cos(phi), np.sin(phi)], axis=-1)
+    np.testing.assert_allclose(np.diff(P, axis=1), dem.W[:, None] * e, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(_com_positions(dem, Q) - P[:, :-1],
+                               dem.lc[:, None] * e, rtol=0, atol=1e-14)
+    np.testing.assert_array_equal(P[:, 0], 0.0)
+    np.testing.assert_array_equal(end_effector(dem, Q), P[:, -1])
+    for r in range(len(Q)):
+        np.testing.assert_array_equal(dem_joint_positions(dem, Q[r]), P[r])
+
+
+@settings(max_examples=30)
+@given(chains)
+def test_end_effector_jacobian_is_the_derivative_of_the_end_effector(case):
+    model, dem, q, rng = _chain(*case)
+    J = end_effector_jacobian(dem, q)  # (2, n+1)
+    np.testing.assert_allclose(J, _central(lambda x: end_effector(dem, x), q), rtol=0,
+                               atol=1e-8)
+    # joint j turns the end-effector about joint j: column j = perp(p_ee - p_j)
+    P = dem_joint_positions(dem, q)
+    r = P[-1] - P[:-1]
+    np.testing.assert_allclose(J, np.stack([-r[:, 1], r[:, 0]]), rtol=0, atol=1e-14)
+    Q = np.stack([q, rng.uniform(-math.pi, math.pi, len(q))])
+    np.testing.assert_array_equal(end_effector_jacobian(dem, Q)[0], J)
+
+
+@settings(max_examples=30)
+@given(chains)
+def test_attitude_gradient_keeps_the_angular_momentum_of_the_moving_coms_zero(case):
+    """Joint rates dq_a with the base rate g(q_a) . dq_a: the angular momentum about the
+    CoM, sum_i m_i c_i x dc_i/dt + I_i dphi_i/dt with dc_i/dt by central differences of
+    the core's CoM positions, is zero; a wrong base rate leaves the momentum of turning the
+    whole chain.  The gradient is the mass matrix's -M_1a / M_11."""
+    model, dem, q, rng = _chain(*case)
+    n1 = model.n_bodies
+    dqa = rng.uniform(-1.0, 1.0, n1 - 1)
+    g = attitude_gradient(dem, q[1:])
+
+    def momentum(dq):
+        eps = 1e-6
+        dc = (_com_positions(dem, q + eps * dq)[0] - _com_positions(dem, q - eps * dq)[0]) / (
+            2 * eps)
+        c = _com_positions(dem, q)[0]
+        cross = c[:, 0] * dc[:, 1] - c[:, 1] * dc[:, 0]
+        return float(dem.mass @ cross + dem.inertia @ np.cumsum(dq))
+
+    scale = float(np.sum(dem.mass * dem.W.sum() ** 2) + dem.inertia.sum())
+    assert abs(momentum(np.concatenate([[g @ dqa], dqa]))) <= 1e-8 * scale
+    # 0.1 rad/s more of base rate: the momentum of turning the whole chain, 0.1 M_11
+    M = mass_matrix(dem, q)
+    wrong = momentum(np.concatenate([[g @ dqa + 0.1], dqa]))
+    assert abs(wrong - 0.1 * M[0, 0]) <= 1e-8 * scale and M[0, 0] > 0
+    np.testing.assert_allclose(g, -M[0, 1:] / M[0, 0], rtol=1e-12, atol=1e-12)
+    batch = np.stack([rng.uniform(-math.pi, math.pi, n1 - 1), q[1:]])  # rows alone
+    np.testing.assert_array_equal(attitude_gradient(dem, batch)[1], g)
 
 
 @settings(max_examples=30)
