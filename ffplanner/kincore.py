@@ -36,7 +36,7 @@ __all__ = ["sm_lengths", "cos_sin_relative", "cos_sin_absolute", "dem_com_positi
            "dem_com_jacobian", "sm_origins", "sm_frames", "placement_scratch", "place_bodies",
            "sm_point_jacobian", "sm_frames_batch", "dem_com_positions_batch",
            "dem_com_jacobians_batch", "dem_joints", "dem_end_effector_jacobian",
-           "dem_joints_batch", "dem_end_effector_jacobians_batch"]
+           "dem_end_effector_jacobians_batch"]
 
 _jit = numba.njit(cache=True, nogil=True, inline="always")
 
@@ -218,7 +218,8 @@ def sm_frames_batch(Q, W, lengths, O, C, S):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, nogil=True)
 def dem_com_positions_batch(Q, W, lc, P):  # pragma: no cover - compiled
-    """DEM CoM positions for each row of ``Q`` (K, n+1) into ``P`` (K, n+1, 2) [m]."""
+    """DEM CoM positions for each row of ``Q`` (K, n+1) into ``P`` (K, n+1, 2) [m]; with
+    ``lc = W`` the DEM joints 2 .. n+1 and the end-effector (:func:`dem_joints`)."""
     n = W.shape[0]
     c = np.empty(n)
     s = np.empty(n)
@@ -246,23 +247,6 @@ def dem_com_jacobians_batch(Q, W, lc, J, C, S):  # pragma: no cover - compiled
             for j in range(n):
                 J[r, i, 0, j] = jx[j] if j <= i else 0.0
                 J[r, i, 1, j] = jy[j] if j <= i else 0.0
-
-
-@numba.njit(cache=True, nogil=True)
-def dem_joints_batch(Q, W, P):  # pragma: no cover - compiled
-    """DEM joints 2 .. n+1 and the end-effector (:func:`dem_joints`) for each row of ``Q``
-    (K, n+1) into ``P`` (K, n+1, 2) [m]."""
-    n = W.shape[0]
-    c = np.empty(n)
-    s = np.empty(n)
-    px = np.empty(n)
-    py = np.empty(n)
-    for r in range(Q.shape[0]):
-        cos_sin_relative(Q[r], 0, c, s)
-        dem_joints(W, c, s, px, py)
-        for i in range(n):
-            P[r, i, 0] = px[i]
-            P[r, i, 1] = py[i]
 
 
 @numba.njit(cache=True, nogil=True)

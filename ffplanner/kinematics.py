@@ -16,8 +16,8 @@ import numpy as np
 from .dem import DEMParameters
 from .errors import InputError
 from .kincore import (
+    dem_com_positions_batch,
     dem_end_effector_jacobians_batch,
-    dem_joints_batch,
     sm_frames_batch,
     sm_lengths,
 )
@@ -48,7 +48,8 @@ def _dem_joints(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
     q = np.asarray(q, dtype=np.float64)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     P = np.empty(flat.shape + (2,))
-    dem_joints_batch(flat, np.asarray(dem.W, dtype=np.float64), P)
+    W = np.asarray(dem.W, dtype=np.float64)
+    dem_com_positions_batch(flat, W, W, P)  # joint i+1: the point W_i along link i
     return P.reshape(q.shape + (2,))
 
 
