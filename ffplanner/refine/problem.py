@@ -36,6 +36,7 @@ import crocoddyl
 import numpy as np
 
 from ..integrators import METHODS
+from ..kinematics import end_effector, end_effector_jacobian
 from ..scenario import Scenario
 from .clearance import ClearanceTerms
 from .kernels import step_calc, step_calc_diff
@@ -159,14 +160,9 @@ def terminal_residuals(spec: ProblemSpec, x: np.ndarray) -> tuple[np.ndarray, np
     rows: list[np.ndarray] = []
     jac: list[np.ndarray] = []
     if g.end_effector is not None:
-        phi = np.cumsum(q)
-        W = sc.dem.W
-        p = np.array([np.dot(W, np.cos(phi)), np.dot(W, np.sin(phi))])
-        rows.append((p - g.end_effector) / g.tolerance)
-        # d p / d q_j = sum_{k >= j} W_k e_perp(phi_k)
+        rows.append((end_effector(sc.dem, q) - g.end_effector) / g.tolerance)
         J = np.zeros((2, nx))
-        J[0, :n1] = np.cumsum((-W * np.sin(phi))[::-1])[::-1]
-        J[1, :n1] = np.cumsum((W * np.cos(phi))[::-1])[::-1]
+        J[:, :n1] = end_effector_jacobian(sc.dem, q)
         jac.append(J / g.tolerance)
     else:
         target = np.array(g.q, dtype=float)
