@@ -12,8 +12,12 @@ call them), and wrapped below for batches of configurations:
   chain): body-frame origins, body-fixed points in the inertial frame and the Jacobian of
   a point fixed in a body (every joint moves it, the base attitude included).
 
+The DEM joints and the end-effector Jacobian are the CoM formulas at ``lc = W`` (joint
+i+1 is the point ``W_i`` along link i).
+
 Users: :mod:`ffplanner.dynamics` (the fd kernel: mass matrix and bias from the CoM
-Jacobians), :mod:`ffplanner.kinematics` (the batched Python API),
+Jacobians), :mod:`ffplanner.kinematics` (the batched Python API: DEM joints, end-effector
+and its Jacobian), :mod:`ffplanner.momentum` (the zero-momentum attitude gradient),
 :mod:`ffplanner.collision.world` and :mod:`ffplanner.collision.distance` (SAT and signed
 distances of the placed bodies), :mod:`ffplanner.refine.clearance` (distance gradients).
 
