@@ -82,24 +82,15 @@ RATE_INSET_S = 1.0
 def dem_angular_momentum(dem: DEMParameters, X: np.ndarray) -> np.ndarray:
     """z angular momentum of the DEM about its fixed origin (the system CoM) [kg m^2/s].
 
-    ``X`` (..., 2(n+1)) DEM states.  Equals the first row of M(q) dq (the passive joint's
-    generalized momentum) and the SM's angular momentum about its CoM; conserved.
+    ``X`` (..., 2(n+1)) DEM states.  The first row of M(q) dq (the passive joint's
+    generalized momentum; M from the kinematics core's CoM Jacobians), which equals the
+    SM's angular momentum about its CoM; conserved.
     """
+    from .dynamics import mass_matrix
+
     X = np.asarray(X, dtype=float)
     n1 = dem.n_joints
-    phi = np.cumsum(X[..., :n1], axis=-1)
-    w = np.cumsum(X[..., n1:], axis=-1)  # absolute rates
-    e = np.stack([np.cos(phi), np.sin(phi)], axis=-1)
-    ep = np.stack([-np.sin(phi), np.cos(phi)], axis=-1)
-    seg_p = dem.W[:, None] * e
-    seg_v = (dem.W * w)[..., None] * ep
-    # joint i: sum over k < i (exclusive cumulative sums); CoM i = joint i + lc_i e_i
-    p = np.cumsum(seg_p, axis=-2) - seg_p
-    v = np.cumsum(seg_v, axis=-2) - seg_v
-    c = p + dem.lc[:, None] * e
-    cv = v + (dem.lc * w)[..., None] * ep
-    cross = c[..., 0] * cv[..., 1] - c[..., 1] * cv[..., 0]
-    return np.sum(dem.mass * cross + dem.inertia * w, axis=-1)
+    return np.einsum("...j,...j->...", mass_matrix(dem, X[..., :n1])[..., 0, :], X[..., n1:])
 
 
 def goal_region(sc: Scenario) -> tuple[np.ndarray, float]:
