@@ -262,16 +262,16 @@ def test_dropped_ompl_problems_are_freed_and_nothing_leaks_at_exit(tmp_path):
 def test_a_solution_that_fails_the_verification_is_demoted(small, monkeypatch):
     """As our planner does, OMPL's search goes on after a solution that fails the DOP853
     check (here the first one, by a spy), and the next solution is verified afresh."""
-    import ffplanner.baselines.ompl_control as oc_mod
+    import ffplanner.planner.verify as verify_mod
 
-    real, calls = oc_mod.continuous_check, []
+    real, calls = verify_mod.continuous_check, []
 
     def first_fails(*args, **kwargs):
         out = real(*args, **kwargs)
         calls.append(out["ok"])
         return {**out, "ok": False, "missed": ["spy"]} if len(calls) == 1 else out
 
-    monkeypatch.setattr(oc_mod, "continuous_check", first_fails)
+    monkeypatch.setattr(verify_mod, "continuous_check", first_fails)
     r = solve_ompl(small, "RRT", seed=1, time_budget=60.0, dt=DT, steps=STEPS,
                    max_speed=MAX_SPEED)
     assert r.status == "solved" and r.stats["demoted"] == 1 and len(calls) == 2

@@ -50,9 +50,10 @@ import numpy as np
 from ..collision.world import SATWorld
 from ..errors import InputError
 from ..integrators import BatchPropagator
-from ..planner.checks import continuous_check, goal_error, goal_met_steps, resimulate
+from ..planner.checks import goal_error, goal_met_steps
 from ..planner.options import DEFAULTS
 from ..planner.result import Control, PlanResult
+from ..planner.verify import verify_plan
 from ..scenario import Scenario, load_scenario
 from .ompl_spaces import (
     SETUPS,
@@ -426,31 +427,23 @@ def _termination(wall_left: float, cpu_deadline: float | None):
 
 
 def _verify(problem: OmplProblem, result: PlanResult) -> bool:
-    """Whether OMPL's exact solution passes our verification (into ``result``): the
-    forward re-simulation (every step, every goal condition), then the DOP853
-    re-simulation and the clearance certificate (as :meth:`KinodynamicRRT.verify`)."""
+    """Whether OMPL's exact solution passes our verification (into ``result``): the one
+    every solved plan passes (:func:`~ffplanner.planner.verify.verify_plan`, as our
+    planner's)."""
     scenario, planner = problem.scenario, problem.planner_name
     controls, _ = problem.solution()
-    sim = resimulate(scenario, problem.world, controls, problem.dt, problem.integrator,
-                     max_speed=problem.max_speed)
-    result.controls, result.states = controls, sim.states
-    result.checks = sim.checks(problem.world)
-    why = None
-    if not sim.valid:
-        why = f"invalid at step {sim.first_invalid_step}"
-    elif not sim.reached:
-        why = "; ".join(sim.report.missed())
-    else:
-        cont = continuous_check(scenario, problem.world, controls, problem.dt)
-        result.checks["continuous"] = cont
-        result.checks["certified_clearance_m"] = cont.get("certified_clearance_m")
-        if not cont["ok"]:
-            why = "DOP853 check: " + ", ".join(cont.get("missed", []))
-    if why is None:
+    v = verify_plan(scenario, controls, problem.world, problem.world, problem.dt,
+                    problem.integrator, max_speed=problem.max_speed)
+    result.controls, result.states = controls, v.sim.states
+    result.checks = v.sim.checks(problem.world)
+    if v.continuous is not None:
+        result.checks["continuous"] = v.continuous
+        result.checks["certified_clearance_m"] = v.continuous.get("certified_clearance_m")
+    if v.ok:
         result.status = "solved"
         return True
     result.status = "failed"
     result.controls, result.states = [], None
-    result.message = f"OMPL {planner} solution fails the verification ({why})"
+    result.message = f"OMPL {planner} solution fails the verification ({'; '.join(v.reasons)})"
     log.debug("%s", result.message)
     return False

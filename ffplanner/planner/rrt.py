@@ -37,7 +37,7 @@ from ..errors import InputError
 from ..kinematics import end_effector
 from ..scenario import Scenario
 from .arrive import ArrivalSteer
-from .checks import collision_report, continuous_check, resimulate
+from .checks import collision_report
 from .inputs import draw_untried, input_indices, input_table, sample_input_sets
 from .options import PlannerOptions
 from .parts import PlannerParts, PointTarget, default_parts
@@ -45,6 +45,7 @@ from .result import Control, PlanResult
 from .samplers import StateSampler, configuration_bounds
 from .steering import Steering
 from .tree import Tree
+from .verify import verify_plan
 
 log = logging.getLogger(__name__)
 
@@ -312,23 +313,23 @@ class KinodynamicRRT:
         return None
 
     def verify(self, controls: list[Control]):
-        """The plan passes only if its forward re-simulation is valid (every step, in the
-        world grown by ``clearance``) and meets every goal condition, and then its
-        independent DOP853 re-simulation does too in the true world, with a positive
-        continuous-time clearance certificate (a plan that fails the second is demoted:
-        the search goes on)."""
+        """The plan passes only if it passes :func:`~.verify.verify_plan`: its forward
+        re-simulation with the injected propagator is valid (every step, in the world grown
+        by ``clearance``) and meets every goal condition, and then its independent DOP853
+        re-simulation does too in the true world, with a positive continuous-time
+        clearance certificate (a plan that fails the second is demoted: the search goes
+        on).  Returns the re-simulation, or None."""
         opts = self.opts
-        sim = resimulate(self.scenario, self.world, controls, opts.dt, opts.integrator,
-                         opts.max_speed, propagator=self._verify_prop, goal=self.goal)
-        if not (sim.valid and sim.reached):
+        v = verify_plan(self.scenario, controls, self.world, self.true_world, opts.dt,
+                        opts.integrator, opts.max_speed, propagator=self._verify_prop,
+                        goal=self.goal)
+        if not v.ok:
+            if "continuous" in v.kinds:
+                self.stats["demoted"] += 1
+                log.debug("candidate demoted by the DOP853 check: %s", v.reasons)
             return None
-        cont = continuous_check(self.scenario, self.true_world, controls, opts.dt)
-        if not cont["ok"]:
-            self.stats["demoted"] += 1
-            log.debug("candidate demoted by the DOP853 check: %s", cont.get("missed"))
-            return None
-        sim.continuous = cont
-        return sim
+        v.sim.continuous = v.continuous
+        return v.sim
 
     # ------------------------------------------------------------------ search
     def on_new_node(self, tree: Tree, k: int, fwd: Tree, bwd: Tree | None):

@@ -11,7 +11,8 @@ plan's integrator
   clearance certificate (:func:`~ffplanner.planner.checks.continuous_check`, which runs
   :func:`ffplanner.collision.certificate.certify_clearance`: ``certified_clearance_m``),
 
-the very checks a solved plan of the planner passes (``KinodynamicRRT.verify``).
+the very checks a solved plan of the planner passes: :func:`certify` runs
+:func:`ffplanner.planner.verify.verify_plan`, as the planner and the OMPL baselines do.
 
 ``kinds`` says what failed, so the driver knows what to tighten: ``goal``, ``collision``
 (including a non-positive clearance certificate), ``limits`` (joint limits or rate bound),
@@ -25,8 +26,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..collision.world import SATWorld, inflate_polygon
-from ..planner.checks import continuous_check, goal_report, resimulate
 from ..planner.result import Control
+from ..planner.verify import verify_plan
 from ..scenario import Scenario
 
 __all__ = ["Certificate", "certify"]
@@ -62,39 +63,23 @@ def certify(scenario: Scenario, controls: list[Control], dt: float, integrator: 
     world = SATWorld(scenario.model, scenario.dem, obstacles)
     true_world = (world if clearance == 0 else
                   SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons))
-    sim = resimulate(scenario, world, controls, dt, integrator, max_speed, start_state)
+    # the verification of every solved plan (ffplanner.planner.verify), torques included
+    v = verify_plan(scenario, controls, world, true_world, dt, integrator, max_speed,
+                    start_state=start_state, torque_limits=scenario.model.torque_limits,
+                    continuous=continuous)
+    sim = v.sim
     checks = sim.checks(true_world)
-    report = goal_report(scenario, sim.trajectory[-1])
-    checks.update(report.checks())
-    reasons: list[str] = []
-    kinds: set[str] = set()
-    if not sim.valid:
+    checks.update(sim.report.checks())
+    checks["torque_within_limits"] = "torque" not in v.kinds
+    kinds, reasons = set(v.kinds) - {"step"}, list(v.reasons)
+    if "step" in v.kinds:  # say what failed at the step, and when
         step = sim.first_invalid_step
         kind, why = _step_failure(scenario, world, sim.trajectory[step], max_speed)
         kinds.add(kind)
-        reasons.append(f"{why} at t = {step * dt:.3f} s")
-    if not report.met:
-        kinds.add("goal")
-        reasons += report.missed()
-    lim = scenario.model.torque_limits
-    over = [c for c in controls if np.any(np.abs(c.tau) > lim * (1 + 1e-12))]
-    checks["torque_within_limits"] = not over
-    if over:
-        kinds.add("torque")
-        reasons.append(f"{len(over)} controls beyond the torque limits")
-    if continuous and not kinds:
-        # as the planner: DOP853 in the true world, with the continuous-time clearance
-        # certificate (ffplanner.collision.certificate) of that motion
-        cont = continuous_check(scenario, true_world, controls, dt)
-        checks["continuous"] = cont
-        if "certified_clearance_m" in cont:
-            checks["certified_clearance_m"] = cont["certified_clearance_m"]
-        if not cont["ok"]:
-            if not cont["collision_free"] or cont.get("certified_clearance_m", 1.0) <= 0:
-                kinds.add("collision")
-            if not cont["reached_goal"]:
-                kinds.add("goal")
-            kinds.add("continuous")
-            reasons.append("the DOP853 re-simulation: " + "; ".join(cont.get("missed", [])))
+        reasons[0] = f"{why} at t = {step * dt:.3f} s"
+    if v.continuous is not None:
+        checks["continuous"] = v.continuous
+        if "certified_clearance_m" in v.continuous:
+            checks["certified_clearance_m"] = v.continuous["certified_clearance_m"]
     return Certificate(ok=not kinds, checks=checks, reasons=reasons, kinds=kinds,
                        states=sim.states, trajectory=sim.trajectory)

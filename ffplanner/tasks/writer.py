@@ -15,7 +15,8 @@ import yaml
 
 from ..collision.world import SATWorld, min_clearance
 from ..integrators import BatchPropagator
-from ..planner.checks import continuous_check, goal_report, resimulate
+from ..planner.options import DEFAULTS
+from ..planner.verify import verify_plan
 from ..planner.options import PlannerOptions
 from ..planner.result import Control, PlanResult
 from ..scenario import Scenario, scenario_from_dict
@@ -52,10 +53,10 @@ def verify_task(scenario: Scenario, controls: list[Control], dt: float, margin: 
     * DOP853 re-simulation (:func:`~ffplanner.planner.checks.continuous_check`) passes.
     """
     world = SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons)
-    sim = resimulate(scenario, world, controls, dt, "rk4", PlannerOptions().max_speed)
-    report = goal_report(scenario, sim.trajectory[-1])
-    problems = [] if sim.valid else [f"replay invalid at step {sim.first_invalid_step}"]
-    problems += report.missed()
+    # the verification of every solved plan (re-simulation, then DOP853 + certificate)
+    v = verify_plan(scenario, controls, world, world, dt, "rk4", DEFAULTS.max_speed)
+    sim, report = v.sim, v.sim.report
+    problems = [("replay " + r) if r.startswith("invalid") else r for r in v.reasons]
     if report.final_max_rate > rest_bound:
         problems.append(f"final rate {report.final_max_rate:.3g} rad/s > {rest_bound:g}")
     dense = dense_configurations(scenario, sim.trajectory, controls, dt, sub)
@@ -63,9 +64,7 @@ def verify_task(scenario: Scenario, controls: list[Control], dt: float, margin: 
     dense_clear = min_clearance(world, dense) if dense_ok else 0.0
     if dense_clear < margin:
         problems.append(f"clearance {dense_clear:.4f} m < margin {margin:g} m")
-    cont = continuous_check(scenario, world, controls, dt)
-    if not cont["ok"]:
-        problems.append("DOP853 re-simulation fails")
+    cont = v.continuous
     if problems:
         raise TaskCheckError(f"{scenario.source}: " + "; ".join(problems))
     return {**sim.checks(world), **report.checks(), "dense_clearance_m": dense_clear,
