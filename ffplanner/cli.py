@@ -339,37 +339,9 @@ def _add_check_and_new(sub, scenarios: str) -> None:
     n.set_defaults(func=_cmd_new)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    from . import __version__
+def _add_plan_command(sub, scenarios: str) -> None:
+    """``ffplanner plan``: its arguments (docs/cli.md)."""
     from .cli_support import nonneg_int
-    from .export import add_export_command
-    from .model import MODEL_NAMES
-    from .planners import planner_names
-    from .scenario import BUILTIN_SCENARIOS
-    from .viewer.cli import add_view_command
-
-    models = ", ".join(MODEL_NAMES)
-    scenarios = ", ".join(BUILTIN_SCENARIOS)
-    p = _Parser(prog="ffplanner", description="Plan collision-free, dynamically feasible "
-                "motions (torque sequences) for free-floating planar space manipulators.",
-                epilog=f"built-in models: {models}; built-in scenarios: {scenarios}.  "
-                "Exit status: 0 solved / done, 1 searched and found no path, 2 bad input.  "
-                "`ffplanner COMMAND -h` for a command's options; docs/cli.md.")
-    p.add_argument("-v", "--verbose", action="store_true", help="debug logging")
-    p.add_argument("--version", action="version", version=f"ffplanner {__version__}")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-
-    d = sub.add_parser("dem", help="print the DEM table (the paper's Table 3 for UARM-E)")
-    d.add_argument("model", nargs="?", default="uarm-e",
-                   help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
-    d.add_argument("--decimals", type=int, default=4)
-    d.set_defaults(func=_cmd_dem)
-
-    u = sub.add_parser("urdf", help="write the SM and DEM URDFs of a model")
-    u.add_argument("model", nargs="?", default="uarm-e",
-                   help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
-    u.add_argument("--out-dir", default=".", help="folder for <name>_sm.urdf, <name>_dem.urdf")
-    u.set_defaults(func=_cmd_urdf)
 
     pl = sub.add_parser("plan", help="plan a torque sequence (default: the paper task)")
     pl.add_argument("scenario", nargs="?", default=None,
@@ -395,10 +367,16 @@ def build_parser() -> argparse.ArgumentParser:
                     help="a registered planner, as for bench (default birrt with the "
                     "scenario's options; ompl-* take no planner options)")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
-    from .refine.cli import add_plan_refine_options, add_refine_command
+    from .refine.cli import add_plan_refine_options
 
     add_plan_refine_options(pl)
     pl.set_defaults(func=_cmd_plan)
+
+
+def _add_bench_command(sub) -> None:
+    """``ffplanner bench``: its arguments (docs/cli.md)."""
+    from .cli_support import nonneg_int
+    from .planners import planner_names
 
     b = sub.add_parser("bench", help="a benchmark campaign of seeded trials, stored in SQLite")
     b.add_argument("scenario", nargs="*", default=None,
@@ -439,12 +417,47 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     b.set_defaults(func=_cmd_bench)
 
+
+def build_parser() -> argparse.ArgumentParser:
+    from . import __version__
+    from .export import add_export_command
+    from .model import MODEL_NAMES
+    from .scenario import BUILTIN_SCENARIOS
+    from .viewer.cli import add_view_command
+
+    models = ", ".join(MODEL_NAMES)
+    scenarios = ", ".join(BUILTIN_SCENARIOS)
+    p = _Parser(prog="ffplanner", description="Plan collision-free, dynamically feasible "
+                "motions (torque sequences) for free-floating planar space manipulators.",
+                epilog=f"built-in models: {models}; built-in scenarios: {scenarios}.  "
+                "Exit status: 0 solved / done, 1 searched and found no path, 2 bad input.  "
+                "`ffplanner COMMAND -h` for a command's options; docs/cli.md.")
+    p.add_argument("-v", "--verbose", action="store_true", help="debug logging")
+    p.add_argument("--version", action="version", version=f"ffplanner {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    d = sub.add_parser("dem", help="print the DEM table (the paper's Table 3 for UARM-E)")
+    d.add_argument("model", nargs="?", default="uarm-e",
+                   help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
+    d.add_argument("--decimals", type=int, default=4)
+    d.set_defaults(func=_cmd_dem)
+
+    u = sub.add_parser("urdf", help="write the SM and DEM URDFs of a model")
+    u.add_argument("model", nargs="?", default="uarm-e",
+                   help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
+    u.add_argument("--out-dir", default=".", help="folder for <name>_sm.urdf, <name>_dem.urdf")
+    u.set_defaults(func=_cmd_urdf)
+
+    _add_plan_command(sub, scenarios)
+    _add_bench_command(sub)
     _add_check_and_new(sub, scenarios)
 
     pt = sub.add_parser("plot", help="the paper's figures (Figs. 6-9) from a plan file")
     pt.add_argument("plan")
     pt.add_argument("--out", default=".", help="folder for trees.png, path.png, timeseries.png")
     pt.set_defaults(func=_cmd_plot)
+
+    from .refine.cli import add_refine_command
 
     add_view_command(sub)
     add_export_command(sub)
