@@ -254,7 +254,9 @@ def test_refined_rest_plan_is_certified_smoother_and_cheaper(rest_files):
     assert STATS_KEYS <= set(st)
     assert st["effort_after"] < 0.5 * st["effort_before"]
     assert st["max_torque_jump_after"] < st["max_torque_jump_before"]
-    assert st["duration_after"] == pytest.approx(st["duration_before"], abs=0.05)
+    # the plan's duration to the nearest optimiser step
+    assert st["duration_after"] == pytest.approx(st["duration_before"],
+                                                 abs=st["step_s"] / 2 + 1e-9)
     assert after["stats"]["nodes"] == before["stats"]["nodes"]  # the planner's stats kept
     assert after["refined_from"]["controls"] == before["controls"]
 

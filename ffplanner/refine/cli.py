@@ -79,7 +79,7 @@ def add_refine_command(subparsers) -> argparse.ArgumentParser:
                    "duration tried (time); default: the plan's")
     r.add_argument("--scenario", help="refine for this scenario (same model and start; "
                    "default: the plan's own)")
-    r.add_argument("--step", type=float, help="optimiser step [s] (default 0.05)")
+    r.add_argument("--step", type=float, help="optimiser step [s] (default 0.1)")
     r.add_argument("--margin", type=float, help="clearance [m] the optimiser keeps beyond "
                    "the planner's (default 0.005)")
     r.set_defaults(func=_cmd_refine)

@@ -51,13 +51,13 @@ class RefineOptions:
     objective: str = "effort"  # "effort" (fixed duration) or "time" (shortest duration)
     duration: float | None = None  # s: the motion's duration (effort) or the longest one
     #                                tried (time); None: the plan's
-    step: float = 0.05  # s: optimiser step (rounded to a multiple of the plan's dt)
-    integration_step: float = 0.025  # s: the optimiser's RK4 step for RK4 plans
+    step: float = 0.1  # s: optimiser step (rounded to a multiple of the plan's dt)
+    integration_step: float = 0.05  # s: the optimiser's RK4 step for RK4 plans
     coarse: tuple[int, ...] = (4,)  # coarse levels first: this many times fewer steps
     margin: float = 0.005  # m: clearance the costs keep beyond the planner's clearance
     max_iterations: int = 200  # per solve
     chunk: int = 10  # iterations between two convergence checks
-    rtol: float = 0.02  # stop when a chunk lowers the cost by less than this share
+    rtol: float = 0.05  # stop when a chunk lowers the cost by less than this share
     attempts: int = 4  # fine solves at one duration (tightening the failed penalties)
     time_solves: int = 8  # objective "time": durations tried after the first
     w_goal: float = 10.0
@@ -143,9 +143,13 @@ def _solve(spec: ProblemSpec, x0: np.ndarray, us0: np.ndarray, xs0: np.ndarray,
     feasible = False
     prev = math.inf
     done = 0
+    reg = solver.reg_min
     while done < opts.max_iterations:
         n = min(opts.chunk, opts.max_iterations - done)
-        converged = solver.solve(xs, us, n, feasible)
+        # the regularisation carries over from chunk to chunk (a restart at reg_min would
+        # cost several rejected iterations, ten rollouts each, to climb back)
+        converged = solver.solve(xs, us, n, feasible, reg)
+        reg = float(solver.preg)
         done += max(int(solver.iter), 1)
         xs, us = list(solver.xs), list(solver.us)
         feasible = bool(solver.isFeasible)
