@@ -23,7 +23,7 @@ from ffplanner.refine.problem import ProblemSpec, build_problem, terminal_residu
 from ffplanner.refine.stats import effort, max_torque_jump
 from ffplanner.refine.warmstart import Guess
 from ffplanner.rollout import plan_view, read_plan
-from ffplanner.scenario import load_scenario, scenario_from_dict
+from ffplanner.scenario import fly_through, load_scenario, scenario_from_dict
 
 STATS_KEYS = {"solver", "iterations", "time_s", "effort_before", "effort_after",
               "duration_before", "duration_after", "max_torque_jump_before",
@@ -269,6 +269,25 @@ def test_plan_refine_fly_through(fly_files):
     _independent_check(data)
     st = data["stats"]["refine"]
     assert st["effort_after"] < 0.5 * st["effort_before"]
+    assert data["checks"]["certified_clearance_m"] > 0
+
+
+def test_fly_through_plan_refined_onto_the_rest_goal(tmp_path):
+    """A plan that arrives moving (fly-through task) becomes a rest-to-rest one: ``refine
+    --scenario`` with the rest task, at the plan's duration (the way OMPL's RRT, which
+    solves no rest-to-rest task, gets its rows in bench:refine)."""
+    rest = load_scenario("paper_task")
+    result = plan(fly_through(rest), seed=1)
+    assert result.solved
+    arrival = np.abs(result.states[-1][rest.model.n_bodies:]).max()
+    assert arrival > 10 * rest.goal.max_rate  # it arrives moving
+    src, out = tmp_path / "fly.json", tmp_path / "rest.json"
+    src.write_text(result.to_json())
+    assert main(["refine", str(src), "--scenario", "paper_task", "--out", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert data["scenario"]["goal"]["max_rate"] == rest.goal.max_rate
+    _independent_check(data)  # the rest goal met by the planner's own re-simulation
+    assert data["checks"]["final_max_rate"] <= rest.goal.max_rate
     assert data["checks"]["certified_clearance_m"] > 0
 
 
