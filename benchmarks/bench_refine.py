@@ -91,7 +91,7 @@ def trial(scenario, planner: str, seed: int, args: argparse.Namespace) -> dict:
     return row
 
 
-def _median(rows: list[dict], key: str, fmt: str = "{:.3g}") -> str:
+def _median(rows: list[dict], key: str, fmt: str = "{:.3f}") -> str:
     vals = [r[key] for r in rows if r.get(key) is not None]
     return fmt.format(statistics.median(vals)) if vals else "-"
 
@@ -109,12 +109,20 @@ def table(rows: list[dict]) -> list[str]:
     lines = ["| map | planner | solved | refined | effort | jump | duration | refine [s] "
              "| plan [s] |",
              "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
-    for (scenario, planner), rs in groups.items():
+    maps = ["paper_task", "two_obstacles", "narrow_passage"]
+    planners = ["birrt", "rrt"]
+
+    def order(key: tuple[str, str]) -> tuple:
+        (m, pl) = key
+        return (maps.index(m) if m in maps else len(maps), m,
+                planners.index(pl) if pl in planners else len(planners), pl)
+
+    for (scenario, planner), rs in sorted(groups.items(), key=lambda kv: order(kv[0])):
         solved = [r for r in rs if r["solved"]]
         ok = [r for r in solved if r.get("refined")]
         lines.append(f"| {scenario} | {planner} | {len(solved)}/{len(rs)} | "
                      f"{len(ok)}/{len(solved)} | {_median(ok, 'effort')} | "
-                     f"{_median(ok, 'jump')} | {_median(ok, 'duration')} | "
+                     f"{_median(ok, 'jump')} | {_median(ok, 'duration', '{:.2f}')} | "
                      f"{_times(solved, 'refine')} | {_times(rs, 'plan')} |")
     return lines
 
