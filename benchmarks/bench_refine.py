@@ -184,7 +184,8 @@ def main(argv: list[str] | None = None) -> int:
         metas, rows = [args.meta], run(args)
     text = "\n".join([
         BEGIN, f"## Refinement ({args.objective})", "",
-        *[f"Command: `{m['command']}`  " for m in metas],
+        "Commands (from the repository root; each stores its trials, `--report FILES` "
+        "tabulates them together):", "", "```sh", *[m["command"] for m in metas], "```", "",
         f"Machine: {metas[0]['machine']}  ",
         "Load average before: " + "; ".join(", ".join(f"{v:.2f}" for v in m["load_before"])
                                             for m in metas), "",
