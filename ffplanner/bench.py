@@ -226,6 +226,20 @@ def _run_trial(scenario: Scenario, planner: str, options: dict[str, Any], seed: 
     }
 
 
+_warm = False
+
+
+def _warm_up() -> None:
+    """Load the compiled kernels into this process once (one small solved plan, ~0.5 s of
+    CPU), before its first trial or before it forks workers that inherit them: otherwise
+    the first trial of every process pays numba's cache load (~0.5 s) inside its time and
+    CPU caps and its measured times."""
+    global _warm
+    if not _warm:
+        _warm = True
+        plan("paper_task_attitude", seed=1, options={"max_nodes": 2000})
+
+
 def _maybe_float(value: Any) -> float | None:
     return None if value is None else float(value)
 
@@ -435,6 +449,8 @@ def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[s
             results[(trial["planner"], trial["seed"])] = trial
             bar.update(trial)
 
+        if pending and client is None:
+            _warm_up()
         try:
             if client is not None and pending:
                 _run_dask(client, scenario, pending, options, finish)

@@ -105,3 +105,24 @@ def test_bench_cli_passes_the_cpu_limit_to_every_trial(monkeypatch, tmp_path, ca
                  "--db", str(tmp_path / "x.sqlite"), "-q"]) == 2
     assert "--cpu-limit" in capsys.readouterr().err
     assert not (tmp_path / "x.sqlite").exists()
+
+
+def test_the_kernels_are_loaded_before_the_first_trial(monkeypatch, tmp_path):
+    """The first trial of a process must not pay numba's cache load inside its cap: one
+    warm-up plan runs before it (once per process), none when nothing is left to run."""
+    import ffplanner.bench as bench
+
+    calls = []
+    real = bench.plan
+
+    def spy(scenario, **kw):
+        calls.append(getattr(scenario, "name", scenario))
+        return real(scenario, **kw)
+
+    monkeypatch.setattr(bench, "plan", spy)
+    monkeypatch.setattr(bench, "_warm", False)
+    db = tmp_path / "w.sqlite"
+    for _ in range(2):
+        run_campaign("narrow_passage", ["birrt"], 1, db_path=db, max_nodes=50, progress=False)
+    run_campaign("narrow_passage", ["birrt"], 2, db_path=db, max_nodes=50, progress=False)
+    assert calls == ["paper_task_attitude", "narrow_passage", "narrow_passage"]
