@@ -1,6 +1,7 @@
 """Ablation: our default planner with each of its extras switched off in turn.
 
-    python benchmarks/bench_ablation.py --trials 20 --n-tasks 20 --workers 2 \\
+    python benchmarks/bench_ablation.py --trials 20 --n-tasks 20 --task-trials 1 \\
+        --workers 2 --tasks-dir benchmarks/tasks100 --cpu-limit 5 \\
         --db benchmarks/results/ablation.sqlite --write BENCHMARKS.md
     python benchmarks/bench_ablation.py --trials 3 --n-tasks 2      # a smoke run
 
@@ -75,15 +76,16 @@ def scenarios(args: argparse.Namespace, tmp: Path) -> tuple[list, list]:
     return paper, tasks
 
 
-def run(scenario_list: list, names: list[str], args: argparse.Namespace) -> list[dict]:
+def run(scenario_list: list, names: list[str], args: argparse.Namespace, trials: int
+        ) -> list[dict]:
     from ffplanner.bench import run_campaign
 
     rows: list[dict] = []
     for sc in scenario_list:
-        log.info("%s: %d variants x %d trials", sc.name, len(names), args.trials)
-        rows += run_campaign(sc, names, args.trials, db_path=args.db, workers=args.workers,
+        log.info("%s: %d variants x %d trials", sc.name, len(names), trials)
+        rows += run_campaign(sc, names, trials, db_path=args.db, workers=args.workers,
                              max_nodes=args.max_nodes, seed0=args.seed0, progress=False,
-                             time_limit=args.time_limit)
+                             time_limit=args.time_limit, cpu_limit=args.cpu_limit)
     return rows
 
 
@@ -122,8 +124,10 @@ def report(paper_rows: list[dict], task_rows: list[dict], names: list[str],
     return "\n".join([
         BEGIN, "## Ablation: each extra of our planner switched off", "",
         f"Command: `{command}`  ", f"Machine: {machine_line()}  ",
-        f"{args.trials} seeds per variant and scenario (from {args.seed0}); budget "
+        f"{args.trials} seeds per variant on the paper task, "
+        f"{args.task_trials or args.trials} per random task (from {args.seed0}); budget "
         f"{args.max_nodes} nodes" + (f", {args.time_limit:g} s" if args.time_limit else "")
+        + (f", {args.cpu_limit:g} s of CPU time" if args.cpu_limit else "")
         + "; nodes over solved trials, times and steps over all trials.", "",
         f"### The paper task ({', '.join(paper)})", "", table(paper_rows, names), "",
         f"### Random tasks ({len(tasks)} from `ffplanner tasks`)", "",
@@ -133,6 +137,8 @@ def report(paper_rows: list[dict], task_rows: list[dict], names: list[str],
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--trials", type=int, default=3, help="seeds per variant and scenario")
+    p.add_argument("--task-trials", dest="task_trials", type=int, default=None,
+                   help="seeds per variant and random task (default: --trials)")
     p.add_argument("--seed0", type=int, default=0)
     p.add_argument("--n-tasks", dest="n_tasks", type=int, default=2)
     p.add_argument("--tasks-dir", dest="tasks_dir", help="existing tasks (task_*.yaml)")
@@ -142,6 +148,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--variants", nargs="+", choices=list(VARIANTS), default=list(VARIANTS))
     p.add_argument("--max-nodes", dest="max_nodes", type=int, default=25000)
     p.add_argument("--time-limit", dest="time_limit", type=float, default=None)
+    p.add_argument("--cpu-limit", dest="cpu_limit", type=float, default=None,
+                   help="process CPU-time cap per trial [s] (load-independent)")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--db", help="SQLite results file (resumable)")
     p.add_argument("--write", type=Path, help="replace the ablation section of this file")
@@ -154,7 +162,8 @@ def main(argv: list[str] | None = None) -> int:
     PLANNERS.update({f"ablate-{k}": opts for k, (opts, _) in VARIANTS.items()})
     with tempfile.TemporaryDirectory() as tmp:
         paper, tasks = scenarios(args, Path(tmp))
-        paper_rows, task_rows = run(paper, names, args), run(tasks, names, args)
+        paper_rows = run(paper, names, args, args.trials)
+        task_rows = run(tasks, names, args, args.task_trials or args.trials)
     command = "python benchmarks/bench_ablation.py " + " ".join(argv or sys.argv[1:])
     return emit(report(paper_rows, task_rows, names, args, command), args.write, BEGIN, END)
 
