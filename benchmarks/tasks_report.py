@@ -75,9 +75,13 @@ def section(rows: list[dict]) -> str:
            "witness, 1-3 boxes 2 cm clear of it blocking the straight joint path); *rest*: "
            "the task's goal (`max_rate: 0.01`), *fly*: the same with `max_rate` dropped.  "
            f"Every trial has the same cap: {_cap(rows)} of process CPU time "
-           "(`--cpu-limit`, load-independent: the machine was shared, wall times ran up to "
-           "3x the CPU times); ours also the 25,000-node budget.  Medians over all trials "
-           "(an unsolved one counts at its cap) except where *solved* says so.", "",
+           "(`--cpu-limit`, load-independent: the machine was shared with other jobs, and "
+           f"a trial's wall time was {_load(rows)} its CPU time); ours also the "
+           "25,000-node budget (5 s, not 10 s: at 10 s the 1,400 trials would not have "
+           "fitted in 80 minutes of two cores on the shared machine).  Medians over all "
+           "trials (an unsolved one counts at its cap) except where *solved* says so; Msteps: millions of integration steps of "
+           "one state (the unit of work shared with OMPL; RK4 at 5 ms for ours and OMPL's, "
+           "explicit Euler at 1 ms for the `-paper` ones).", "",
            "| planner | goal | solved | CPU s med | CPU s med solved | wall s med "
            "| Msteps med |", "|---|---|---:|---:|---:|---:|---:|"]
     for goal, name, mine, st in _groups(rows):
@@ -94,8 +98,31 @@ def section(rows: list[dict]) -> str:
                    f"{_f(st['final_max_rate_median'], d=4)} | "
                    f"{_f(st['goal_error_m_median'], 1e3, 2)} | "
                    f"{_f(st['certified_clearance_m_min'], 1e3, 3)} |")
-    out += ["", *_coverage(rows), "", END]
+    out += ["", *_coverage(rows), "", *OMPL_NOTE, "", END]
     return "\n".join(out)
+
+
+OMPL_NOTE = [
+    "What differs for OMPL (`ompl-*`, the fair setup of docs/ompl-fair.md): its RRT and EST "
+    "draw ONE random control per expansion where ours integrate 9 input sets and keep the "
+    "best (OMPL 2.0.1's Python bindings give `SimpleDirectedControlSampler` no constructor "
+    "and `DirectedControlSampler` no trampoline, so k cannot be raised; compare per step "
+    "with the Msteps column, or the ablation's `one-input`); its propagator, validity check, "
+    "goal and projection are our Python callbacks, one state at a time (the callback share), "
+    "where ours integrate in compiled batches.  The same for both: the dynamics, integrator, "
+    "dt, edge length, torque limits, rate bound, collision check, goal region (goal samples "
+    "from our IK roots, goals checked along edges) and the verification of the solution.  "
+    "`birrt-paper` / `rrt-paper` are the paper's Algorithms 2 / 1 as written "
+    "(docs/paper-preset.md), none of our extras.",
+]
+
+
+def _load(rows: list[dict]) -> str:
+    """The median and largest wall / CPU ratio of the trials, as words."""
+    ratios = sorted(r["time_s"] / r["cpu_s"] for r in rows if r.get("cpu_s"))
+    if not ratios:
+        return "unknown x"
+    return f"{statistics.median(ratios):.1f}x (median; up to {ratios[-1]:.1f}x)"
 
 
 def _coverage(rows: list[dict]) -> list[str]:
@@ -111,6 +138,10 @@ def _coverage(rows: list[dict]) -> list[str]:
         none = sorted(t for t, got in by_task.items() if not got)
         lines.append(f"- {goal}: {len(by_task) - len(none)} of {len(by_task)} tasks solved "
                      "by at least one planner; by none: " + (", ".join(none) or "—") + ".")
+    ours = [f"{r['scenario']} `{r['planner']}` ({r['nodes']} nodes, {r['cpu_s']:.1f} s CPU)"
+            for r in rows if r["planner"] in ("birrt", "rrt") and r["status"] != "solved"]
+    lines.append("- unsolved by ours (nodes of the 25,000 budget, CPU time): "
+                 + (", ".join(ours) or "none") + ".")
     return lines
 
 
