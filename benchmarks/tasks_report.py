@@ -79,7 +79,8 @@ def section(rows: list[dict]) -> str:
            f"a trial's wall time was {_load(rows)} its CPU time); ours also the "
            "25,000-node budget (5 s, not 10 s: at 10 s the 1,400 trials would not have "
            "fitted in 80 minutes of two cores on the shared machine).  Medians over all "
-           "trials (an unsolved one counts at its cap) except where *solved* says so; Msteps: millions of integration steps of "
+           "trials (an unsolved one counts at its cap) except where *solved* says so; "
+           "Msteps: millions of integration steps of "
            "one state (the unit of work shared with OMPL; RK4 at 5 ms for ours and OMPL's, "
            "explicit Euler at 1 ms for the `-paper` ones).", "",
            "| planner | goal | solved | CPU s med | CPU s med solved | wall s med "
