@@ -187,6 +187,8 @@ def _warm_up() -> None:
     CPU caps and its measured times."""
     global _warm
     if not _warm:
+        from .planner import plan
+
         _warm = True
         plan("paper_task_attitude", seed=1, options={"max_nodes": 2000})
 

@@ -111,15 +111,17 @@ def test_the_kernels_are_loaded_before_the_first_trial(monkeypatch, tmp_path):
     """The first trial of a process must not pay numba's cache load inside its cap: one
     warm-up plan runs before it (once per process), none when nothing is left to run."""
     import ffplanner.bench as bench
+    import ffplanner.planner as planner_pkg
 
     calls = []
-    real = bench.plan
+    real = planner_pkg.plan
 
     def spy(scenario, **kw):
         calls.append(getattr(scenario, "name", scenario))
         return real(scenario, **kw)
 
-    monkeypatch.setattr(bench, "plan", spy)
+    # the warm-up and every trial of ours (the registry's run) plan through this function
+    monkeypatch.setattr(planner_pkg, "plan", spy)
     monkeypatch.setattr(bench, "_warm", False)
     db = tmp_path / "w.sqlite"
     for _ in range(2):
