@@ -7,12 +7,12 @@ called, and the integration-step counter must add up to Euler edges of 400 steps
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import benchmark_module
 
 from ffplanner import cli
 from ffplanner.bench import PLANNERS
@@ -125,11 +125,7 @@ def test_bench_names(paper):
 
 
 def _ablation_module():
-    spec = importlib.util.spec_from_file_location("bench_ablation",
-                                                  ROOT / "benchmarks" / "bench_ablation.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return benchmark_module("bench_ablation")
 
 
 def test_ablation_switches_off_one_extra_each():
