@@ -97,7 +97,8 @@ def _plan_baseline(args: argparse.Namespace, scenario, entry):
     10 s), no options of ours."""
     from .planners import Budget, solve
 
-    given = [f for f in ("set", "preset", *_OPTION_FLAGS[:-1]) if getattr(args, f, None)]
+    ours = [f for f in _OPTION_FLAGS if f != "time_limit"]  # --time-limit: OMPL's budget
+    given = [f for f in ("set", "preset", *ours) if getattr(args, f, None)]
     if given:
         raise InputError(f"{entry.name} is an {entry.family} planner: it takes no planner "
                          f"options (got --{given[0].replace('_', '-')})", field="--planner")

@@ -23,7 +23,8 @@ from ..scenario import Goal, Scenario
 from .result import Control
 
 __all__ = ["collision_report", "Resimulation", "GoalReport", "goal_report", "goal_error",
-           "in_goal", "goal_met_steps", "resimulate", "continuous_check", "wrap_angle"]
+           "position_error", "in_goal", "goal_met_steps", "resimulate", "continuous_check",
+           "wrap_angle"]
 
 
 def collision_report(world, q: np.ndarray) -> str:
@@ -53,15 +54,24 @@ def wrap_angle(a):
     return (np.asarray(a) + math.pi) % (2 * math.pi) - math.pi
 
 
-def goal_error(scenario: Scenario, state: np.ndarray) -> float:
-    """Distance to the goal point [m] (end-effector goals) or max joint error [rad]."""
+def position_error(scenario: Scenario, states: np.ndarray) -> np.ndarray:
+    """The goal's position error of states (..., 2(n+1)) or poses (..., n+1): distance to
+    the goal point [m] (end-effector goals) or the largest joint error [rad, base attitude
+    wrapped] (q goals); shape (...)."""
     g: Goal = scenario.goal
     n1 = scenario.model.n_bodies
+    states = np.asarray(states, dtype=float)
     if g.end_effector is not None:
-        return float(np.hypot(*(end_effector(scenario.dem, state[:n1]) - g.end_effector)))
-    d = np.asarray(state[:n1]) - g.q
-    d[0] = wrap_angle(d[0])
-    return float(np.abs(d).max())
+        ee = end_effector(scenario.dem, states[..., :n1])
+        return np.hypot(*np.moveaxis(ee - g.end_effector, -1, 0))
+    d = states[..., :n1] - g.q
+    d[..., 0] = wrap_angle(d[..., 0])
+    return np.abs(d).max(axis=-1)
+
+
+def goal_error(scenario: Scenario, state: np.ndarray) -> float:
+    """Distance to the goal point [m] (end-effector goals) or max joint error [rad]."""
+    return float(position_error(scenario, state))
 
 
 @dataclass(frozen=True)
@@ -142,13 +152,7 @@ def goal_met_steps(scenario: Scenario, traj: np.ndarray, margin: float = 1.0) ->
     g = scenario.goal
     n1 = scenario.model.n_bodies
     traj = np.asarray(traj, dtype=float)
-    if g.end_effector is not None:
-        ee = end_effector(scenario.dem, traj[:, :n1])
-        ok = np.hypot(*(ee - g.end_effector).T) <= margin * g.tolerance
-    else:
-        d = traj[:, :n1] - g.q
-        d[:, 0] = wrap_angle(d[:, 0])
-        ok = np.abs(d).max(axis=1) <= margin * g.q_tolerance
+    ok = position_error(scenario, traj) <= margin * g.position_tolerance
     if g.max_rate is not None:
         ok &= np.abs(traj[:, n1:2 * n1]).max(axis=1) <= margin * g.max_rate
     if g.base_attitude is not None:

@@ -18,7 +18,7 @@ import numpy as np
 from ..errors import InputError
 from ..kinematics import end_effector, solve_ik
 from ..scenario import Scenario
-from .checks import GoalReport, collision_report, goal_report, wrap_angle
+from .checks import GoalReport, collision_report, goal_report, position_error, wrap_angle
 
 __all__ = ["ScenarioGoal"]
 
@@ -41,14 +41,7 @@ class ScenarioGoal:
     def hits(self, traj: np.ndarray, radius: float) -> tuple[int, int] | None:
         """First (candidate, step) of forward trajectories (B, S, 2(n+1)) within
         ``radius`` of the goal position (m, or rad for joint goals)."""
-        g, n1 = self.spec, self.n1
-        if g.end_effector is not None:
-            ee = end_effector(self.dem, traj[..., :n1])
-            inside = np.hypot(*np.moveaxis(ee - g.end_effector, -1, 0)) <= radius
-        else:
-            d = traj[..., :n1] - g.q
-            d[..., 0] = wrap_angle(d[..., 0])
-            inside = np.abs(d).max(axis=-1) <= radius
+        inside = position_error(self.scenario, traj) <= radius
         if not inside.any():
             return None
         first = np.where(inside.any(axis=1), inside.argmax(axis=1), inside.shape[1])

@@ -83,6 +83,11 @@ class KinodynamicRRT:
             raise InputError(f"k**n = {options.k}**{self.n} input sets overflow the int64 "
                              "indices of eq. 3", source="planner options", field="k")
         self.lo, self.hi = configuration_bounds(scenario)
+        self._state_sampler = StateSampler(self.world, self.lo, self.hi, options.sample_speed)
+        #: the goal point as a target (end-effector goals aimed at with the default metric)
+        self._goal_point = (PointTarget(self.goal.point)
+                            if self.goal.point is not None and options.metric == "default"
+                            else None)
         self.goal_tol = self.goal.position_tolerance
         #: the goal asks to arrive at rest: plans end by a connection to the backward
         #: tree (rooted at rest) or by the rest-steering repair, never in passing
@@ -132,7 +137,7 @@ class KinodynamicRRT:
 
     def sample_state(self) -> np.ndarray:
         """A random state of the configuration sampler (:class:`~.samplers.StateSampler`)."""
-        return StateSampler(self.world, self.lo, self.hi, self.opts.sample_speed).sample(self.rng)
+        return self._state_sampler.sample(self.rng)
 
     def target_features(self, state: np.ndarray, tau: np.ndarray | None = None) -> np.ndarray:
         if tau is None:
@@ -436,8 +441,7 @@ class KinodynamicRRT:
         u = self.rng.random()
         if u < opts.goal_bias:
             g = goals[self.rng.integers(len(goals))]
-            aim = (PointTarget(self.goal.point)
-                   if self.goal.point is not None and opts.metric == "default"
+            aim = (self._goal_point if self._goal_point is not None
                    else self.target_features(g, zeros))
             return (aim, self.target_features(self.scenario.start_state, zeros)), True
         if bwd is not None and u < opts.goal_bias + opts.connect_bias:
