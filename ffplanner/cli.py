@@ -158,6 +158,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     html = _writable(args.html, "--html")
     scenario = load_scenario(args.scenario)
     # validate before any search (bad options: exit 2, nothing written)
+    from .tracking.robust_cli import check_robust_options
+
+    check_robust_options(args)
     entry = _registered(args)
     t0 = time.perf_counter()
     if entry is not None and entry.family != "ffplanner":
@@ -199,6 +202,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     else:
         line += f": {result.message}"
     print(line)
+    if args.robust is not None and result.solved:
+        from .tracking.robust_cli import robust_planned
+
+        robust_planned(result, args)
     if out is not None:
         out.write_text(result.to_json() + "\n")
         log.info("wrote %s", out)
@@ -368,6 +375,9 @@ def _add_plan_command(sub, scenarios: str) -> None:
                     help="a registered planner, as for bench (default birrt with the "
                     "scenario's options; ompl-* take no planner options)")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    from .tracking.robust_cli import add_plan_robust_options
+
+    add_plan_robust_options(pl)
     from .refine.cli import add_plan_refine_options
 
     add_plan_refine_options(pl)

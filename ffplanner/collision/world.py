@@ -81,13 +81,19 @@ def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
 
 @numba.njit(cache=True, nogil=True)
 def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
-                  self_pairs, group, out):  # pragma: no cover - compiled
-    """out[g] = True if all ``group`` consecutive configurations of group g are valid."""
+                  self_pairs, self_shapes, grow_self, group, out):  # pragma: no cover
+    """out[g] = True if all ``group`` consecutive configurations of group g are valid.
+
+    Self pairs are tested on ``self_shapes`` (the bodies grown by half the self margin)
+    when ``grow_self``, else on ``shapes``."""
     K = Q.shape[0]
     n = W.shape[0]
     V = shapes.shape[1]
     # body polygons and their AABBs (for the obstacle prefilter)
     world, bmin, bmax, ox, oy, c, s = placement_scratch(n, V)
+    grown = np.empty_like(world) if grow_self else world
+    gmin = np.empty_like(bmin)
+    gmax = np.empty_like(bmax)
     scratch = np.empty((V + obst.shape[1] + V, 2))
     G = K // group
     for g in range(G):
@@ -113,10 +119,12 @@ def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, om
                     break
             if not ok:
                 break
+            if grow_self and self_pairs.shape[0] > 0:
+                place_bodies(self_shapes, shape_n, ox, oy, c, s, grown, gmin, gmax)
             for p in range(self_pairs.shape[0]):
                 a = self_pairs[p, 0]
                 b = self_pairs[p, 1]
-                if _sat_pair_nb(world[a], shape_n[a], world[b], shape_n[b], scratch, True):
+                if _sat_pair_nb(grown[a], shape_n[a], grown[b], shape_n[b], scratch, True):
                     ok = False
                     break
             if not ok:
@@ -128,12 +136,17 @@ def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, om
 class SATWorld:
     """Validity checker (OMPL's StateValidityChecker role) with the hand-written SAT.
 
-    ``obstacles`` are convex CCW polygons in the inertial frame [m].
+    ``obstacles`` are convex CCW polygons in the inertial frame [m].  ``self_margin`` [m]:
+    non-adjacent bodies must stay more than this apart (each is grown by half of it,
+    :func:`inflate_polygon`, for the self pairs only; 0: touching is the only
+    self-collision).  The obstacle checks use the true bodies: grow the obstacles for an
+    obstacle margin.
     """
 
     model: ArmModel
     dem: DEMParameters
     obstacles: Sequence[np.ndarray] = ()
+    self_margin: float = 0.0
 
     def __post_init__(self) -> None:
         m = self.model
@@ -142,6 +155,11 @@ class SATWorld:
         self._lo = np.ascontiguousarray(m.joint_lower, dtype=np.float64)
         self._hi = np.ascontiguousarray(m.joint_upper, dtype=np.float64)
         self._shapes, self._shape_n = pack_polygons([b.shape for b in m.bodies])
+        if not (math.isfinite(self.self_margin) and self.self_margin >= 0):
+            raise ValueError(f"self_margin must be finite and >= 0 (got {self.self_margin})")
+        self._self_shapes = (pack_polygons([inflate_polygon(b.shape, self.self_margin / 2)
+                                            for b in m.bodies])[0]
+                             if self.self_margin > 0 else self._shapes)
         obs = [np.asarray(o, dtype=float) for o in self.obstacles]
         self._obst, self._obst_n = pack_polygons(obs)
         self._omin = np.array([o.min(axis=0) for o in obs]).reshape(-1, 2)
@@ -178,7 +196,7 @@ class SATWorld:
     def _run(self, flat: np.ndarray, group: int, out: np.ndarray) -> None:
         _world_kernel(flat, self._W, self._lengths, self._lo, self._hi, self._shapes,
                       self._shape_n, self._obst, self._obst_n, self._omin, self._omax,
-                      self.self_pairs, group, out)
+                      self.self_pairs, self._self_shapes, self.self_margin > 0, group, out)
 
     def body_polygons(self, q: np.ndarray) -> list[np.ndarray]:
         return body_polygons(self.model, self.dem, q)

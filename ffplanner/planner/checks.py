@@ -228,7 +228,8 @@ def resimulate(scenario: Scenario, world, controls: list[Control], dt: float,
 
 
 def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
-                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True) -> dict:
+                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True,
+                     margin: float = 0.0) -> dict:
     """Re-simulate with DOP853 (adaptive, 8th order) under the same piecewise torques, in
     ``world`` (the true obstacles), sampled every ``dt``; with ``certify``, also the
     continuous-time clearance certificate of that motion
@@ -236,7 +237,8 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
     clearance to obstacles and between the checked body pairs, between samples too).
 
     ``ok`` holds when the motion is collision-free at every sample, meets every goal
-    condition at its end and, with ``certify``, its certified clearance is > 0."""
+    condition at its end and, with ``certify``, its certified clearance is > 0 and at
+    least ``margin`` [m] (the planner's ``clearance``: obstacles and self pairs alike)."""
     from scipy.integrate import solve_ivp
 
     from ..dynamics import DEMDynamics
@@ -288,9 +290,19 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         out["certified_clearance_m"] = float(cert.clearance)
         out["certified_weakest_pair"] = cert.weakest_pair
         out["certified_weakest_time_s"] = float(cert.weakest_interval * dt)
-        out["ok"] = bool(out["ok"] and cert.clearance > 0)
+        out["margin_m"] = float(margin)
+        out["ok"] = bool(out["ok"] and cert.clearance > 0 and cert.clearance >= margin)
     if not out["ok"]:
         out["missed"] = (([] if valid else ["collision"]) + report.missed()
-                         + (["certified clearance <= 0"]
-                            if out.get("certified_clearance_m", 1.0) <= 0 else []))
+                         + _certificate_missed(out.get("certified_clearance_m"), margin))
     return out
+
+
+def _certificate_missed(cert: float | None, margin: float) -> list[str]:
+    """Why the certificate fails (none when it proves the margin, or was not run)."""
+    if cert is None or (cert > 0 and cert >= margin):
+        return []
+    if cert <= 0:
+        return ["certified clearance <= 0"]
+    return [f"certified clearance {1000 * cert:.3f} mm < margin {1000 * margin:.3f} mm "
+            f"(short by {1000 * (margin - cert):.3f} mm)"]

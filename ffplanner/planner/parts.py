@@ -147,7 +147,8 @@ class GoalRegion(Protocol):
 class PlannerParts:
     """The parts one planning problem is assembled from (see the module docstring).
 
-    ``validity`` checks plans (obstacles grown by the ``clearance`` option),
+    ``validity`` checks plans (obstacles grown by the ``clearance`` option, and
+    non-adjacent bodies kept that far apart),
     ``true_validity`` the reported checks and the DOP853 verification (the true
     obstacles; the same object when ``clearance`` is 0).
     """
@@ -160,15 +161,17 @@ class PlannerParts:
     goal: GoalRegion
 
 
-def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray]
-                  ) -> ValidityChecker:
+def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray],
+                  self_margin: float = 0.0) -> ValidityChecker:
     """A validity checker by name: ``"sat"`` (the paper's SAT, compiled), ``"coal"``
     (Coal's GJK on the same prisms) or ``"pinocchio"`` (Coal through Pinocchio's
-    geometry model of the URDF)."""
+    geometry model of the URDF).  ``self_margin`` [m]: non-adjacent bodies must stay this
+    far apart (``"sat"`` only; the other two check touching, and the verification's
+    clearance certificate still holds every plan to the margin)."""
     if name == "sat":
         from ..collision.world import SATWorld
 
-        return SATWorld(scenario.model, scenario.dem, obstacles)
+        return SATWorld(scenario.model, scenario.dem, obstacles, self_margin=self_margin)
     if name == "coal":
         from ..collision.coal_world import CoalWorld
 
@@ -182,21 +185,33 @@ def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray]
     raise ValueError(f"unknown validity checker {name!r} (known: {VALIDITY_CHECKERS})")
 
 
+def planning_worlds(scenario: Scenario, clearance: float, validity: str = "sat"
+                    ) -> tuple[ValidityChecker, ValidityChecker]:
+    """The two validity checkers of a margin ``clearance`` [m]: the one plans are checked
+    in (the obstacles grown by it, :func:`~ffplanner.collision.world.inflate_polygon`, and
+    the arm's non-adjacent bodies kept that far apart) and the true one (the scenario's
+    obstacles, touching the only collision; the same object when ``clearance`` is 0)."""
+    from ..collision.world import inflate_polygon
+
+    grown = [inflate_polygon(o, clearance) for o in scenario.obstacle_polygons]
+    world = make_validity(validity, scenario, grown, self_margin=clearance)
+    true_world = (world if clearance == 0 else
+                  make_validity(validity, scenario, list(scenario.obstacle_polygons)))
+    return world, true_world
+
+
 def default_parts(scenario: Scenario, options: PlannerOptions) -> PlannerParts:
     """The default parts of ``scenario`` under ``options``: the DEM integrator of
     ``options.integrator`` at ``options.dt``, the ``options.validity`` checker with the obstacles
-    grown by ``options.clearance`` (and one for the true obstacles), the metric of
+    grown by ``options.clearance`` and the arm's non-adjacent bodies kept that far apart
+    (and one for the true obstacles), the metric of
     ``options.metric``, the sampler of ``options.sampling`` and the scenario's goal."""
-    from ..collision.world import inflate_polygon
     from ..integrators import BatchPropagator
     from .goal import ScenarioGoal
     from .metric import make_metric
     from .samplers import make_sampler
 
-    grown = [inflate_polygon(o, options.clearance) for o in scenario.obstacle_polygons]
-    world = make_validity(options.validity, scenario, grown)
-    true_world = (world if options.clearance == 0 else
-                  make_validity(options.validity, scenario, list(scenario.obstacle_polygons)))
+    world, true_world = planning_worlds(scenario, options.clearance, options.validity)
     return PlannerParts(
         propagator=BatchPropagator(scenario.dem, dt=options.dt, method=options.integrator),
         validity=world, true_validity=true_world,

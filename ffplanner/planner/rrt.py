@@ -39,6 +39,7 @@ from ..scenario import Scenario
 from .arrive import ArrivalSteer
 from .checks import collision_report
 from .inputs import draw_untried, input_indices, input_table, sample_input_sets
+from .margin import closest_pair, margin_advice, search_note
 from .options import PlannerOptions
 from .parts import PlannerParts, PointTarget, default_parts
 from .result import Control, PlanResult
@@ -99,18 +100,23 @@ class KinodynamicRRT:
         self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed,
                                     propagator=copy.copy(self.prop))
         self._verify_prop = copy.copy(self.prop)
+        #: the largest certificate of the candidates demoted for the margin [m]
+        self.best_short = -math.inf
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
                       "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0, "demoted": 0,
+                      "margin_demoted": 0,
                       "tree_nodes": [0, 0], "steps_propagated": 0}
 
     # ------------------------------------------------------------------ set-up checks
     def _why(self, q: np.ndarray) -> str:
-        why = collision_report(self.world, q)
-        if self.opts.clearance > 0 and "obstacle" in why:
-            why += f" grown by clearance = {self.opts.clearance:g} m"
-        return why
+        """Why ``q`` is invalid in the planning world: a limit or a collision, or (valid
+        in the true world) the margin it cannot keep, by how much, and the option."""
+        why = collision_report(self.true_world, q)
+        if why != "valid" or self.opts.clearance == 0:
+            return why
+        return margin_advice(*closest_pair(self.scenario, q), self.opts.clearance)
 
     def check_start(self) -> None:
         q0 = self.scenario.start_q
@@ -120,8 +126,24 @@ class KinodynamicRRT:
 
     def goal_states(self) -> np.ndarray:
         """Goal roots at rest (:meth:`~.parts.GoalRegion.roots`): ``goal_roots`` of them,
-        valid in the planning world."""
-        return self.goal.roots(self.rng, self.opts.goal_roots, self.world, why=self._why)
+        valid in the planning world.  When none keeps the clearance margin but some are
+        collision-free, the error says by how much the best of them falls short."""
+        try:
+            return self.goal.roots(self.rng, self.opts.goal_roots, self.world, why=self._why)
+        except InputError as exc:
+            if self.opts.clearance == 0 or self.true_world is self.world:
+                raise
+            try:  # collision-free goal configurations, if any (a separate generator)
+                free = self.goal.roots(np.random.default_rng(0), self.opts.goal_roots,
+                                       self.true_world)
+            except InputError:
+                raise exc from None
+            best = max((closest_pair(self.scenario, g[: self.n1]) for g in free),
+                       key=lambda dp: dp[0])
+            raise InputError(f"no goal configuration keeps the clearance margin: the best "
+                             f"of {len(free)} collision-free ones found: "
+                             f"{margin_advice(*best, self.opts.clearance)}",
+                             source=exc.source, field=exc.field) from None
 
     # ------------------------------------------------------------------ blocks
     def new_tree(self, direction: int) -> Tree:
@@ -327,11 +349,15 @@ class KinodynamicRRT:
         opts = self.opts
         v = verify_plan(self.scenario, controls, self.world, self.true_world, opts.dt,
                         opts.integrator, opts.max_speed, propagator=self._verify_prop,
-                        goal=self.goal)
+                        goal=self.goal, margin=opts.clearance)
         if not v.ok:
             if "continuous" in v.kinds:
                 self.stats["demoted"] += 1
                 log.debug("candidate demoted by the DOP853 check: %s", v.reasons)
+            if "margin" in v.kinds:  # certified clear, but closer than the margin
+                self.stats["margin_demoted"] += 1
+                self.best_short = max(self.best_short,
+                                      float(v.continuous["certified_clearance_m"]))
             return None
         v.sim.continuous = v.continuous
         return v.sim
@@ -530,9 +556,12 @@ class KinodynamicRRT:
                               message=f"no path within {budget}; closest forward node: "
                                       f"{missed}; the goal is reachable ({len(goals)} "
                                       "collision-free goal configurations, at rest, root "
-                                      "the backward tree)", **common)
+                                      "the backward tree)" + search_note(
+                                          opts.clearance, self.stats["margin_demoted"],
+                                          self.best_short), **common)
         controls, sim = found
         checks = sim.checks(self.true_world)
         checks["certified_clearance_m"] = sim.continuous["certified_clearance_m"]
+        checks["clearance_margin_m"] = opts.clearance  # what the certificate proved it keeps
         return PlanResult(status="solved", controls=controls, states=sim.states, checks=checks,
                           message="solved", **common)

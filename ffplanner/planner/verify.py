@@ -9,7 +9,8 @@ planners, the refinement): one function, one verdict.
 3. then (``continuous``) the independent DOP853 re-simulation in ``true_world`` (the true
    obstacles) with its continuous-time clearance certificate
    (:func:`~.checks.continuous_check`), which must be collision-free, meet every goal
-   condition and certify a clearance > 0.
+   condition and certify a clearance > 0 and >= ``margin`` (the planner's ``clearance``
+   option: obstacles and the arm's own bodies alike).
 
 The second stage runs only when the first passes (it costs far more).
 """
@@ -34,7 +35,8 @@ class Verdict:
 
     ``kinds`` names what failed: ``step`` (a re-simulated step: collision, joint limit or
     rate bound), ``goal``, ``torque``, ``continuous`` (the DOP853 stage; with
-    ``collision`` and/or ``goal`` saying what it found); ``reasons`` one line each."""
+    ``collision``, ``margin`` (a positive certificate below the margin) and/or ``goal``
+    saying what it found); ``reasons`` one line each."""
 
     ok: bool
     sim: Resimulation
@@ -46,11 +48,11 @@ class Verdict:
 def verify_plan(scenario: Scenario, controls: list[Control], world, true_world, dt: float,
                 integrator: str, max_speed: float = math.inf, *, propagator=None, goal=None,
                 start_state: np.ndarray | None = None, torque_limits: np.ndarray | None = None,
-                continuous: bool = True) -> Verdict:
+                continuous: bool = True, margin: float = 0.0) -> Verdict:
     """Verify ``controls`` (see the module): ``world`` / ``true_world`` validity checkers,
     ``dt`` [s] and ``integrator`` of the re-simulation, ``max_speed`` [rad/s] the rate
     bound; ``propagator`` and ``goal`` the planner's parts (default the DEM's integrator
-    and the scenario's goal)."""
+    and the scenario's goal); ``margin`` [m] the clearance the certificate must prove."""
     sim = resimulate(scenario, world, controls, dt, integrator, max_speed,
                      start_state=start_state, propagator=propagator, goal=goal)
     v = Verdict(ok=False, sim=sim)
@@ -66,11 +68,14 @@ def verify_plan(scenario: Scenario, controls: list[Control], world, true_world, 
             v.kinds.add("torque")
             v.reasons.append(f"{over} controls beyond the torque limits")
     if continuous and not v.kinds:
-        cont = v.continuous = continuous_check(scenario, true_world, controls, dt)
+        cont = v.continuous = continuous_check(scenario, true_world, controls, dt,
+                                                        margin=margin)
         if not cont["ok"]:
             v.kinds.add("continuous")
             if not cont["collision_free"] or cont.get("certified_clearance_m", 1.0) <= 0:
                 v.kinds.add("collision")
+            elif cont.get("certified_clearance_m", margin) < margin:
+                v.kinds.add("margin")
             if not cont["reached_goal"]:
                 v.kinds.add("goal")
             v.reasons.append("the DOP853 re-simulation: " + "; ".join(cont.get("missed", [])))

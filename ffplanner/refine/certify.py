@@ -7,15 +7,17 @@ plan's integrator
 * stays within the joint limits and the joint-rate bound and is collision-free at every step
   against the obstacles grown by the planner's ``clearance`` (self-collision included),
 * keeps every torque within its limit,
-* passes the DOP853 re-simulation in the true world with a positive continuous-time
-  clearance certificate (:func:`~ffplanner.planner.checks.continuous_check`, which runs
+* passes the DOP853 re-simulation in the true world with a continuous-time clearance
+  certificate of at least the planner's ``clearance`` (and > 0)
+  (:func:`~ffplanner.planner.checks.continuous_check`, which runs
   :func:`ffplanner.collision.certificate.certify_clearance`: ``certified_clearance_m``),
 
 the very checks a solved plan of the planner passes: :func:`certify` runs
 :func:`ffplanner.planner.verify.verify_plan`, as the planner and the OMPL baselines do.
 
 ``kinds`` says what failed, so the driver knows what to tighten: ``goal``, ``collision``
-(including a non-positive clearance certificate), ``limits`` (joint limits or rate bound),
+(including a non-positive clearance certificate), ``margin`` (a certificate below the
+``clearance``), ``limits`` (joint limits or rate bound),
 ``torque``, ``continuous``.
 """
 
@@ -25,7 +27,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..collision.world import SATWorld, inflate_polygon
+from ..collision.world import SATWorld
+from ..planner.parts import planning_worlds
 from ..planner.result import Control
 from ..planner.verify import verify_plan
 from ..scenario import Scenario
@@ -59,14 +62,11 @@ def certify(scenario: Scenario, controls: list[Control], dt: float, integrator: 
             clearance: float, max_speed: float, start_state: np.ndarray | None = None,
             continuous: bool = True) -> Certificate:
     """Check ``controls`` as the planner checks a solved plan (see the module)."""
-    obstacles = [inflate_polygon(o, clearance) for o in scenario.obstacle_polygons]
-    world = SATWorld(scenario.model, scenario.dem, obstacles)
-    true_world = (world if clearance == 0 else
-                  SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons))
+    world, true_world = planning_worlds(scenario, clearance)
     # the verification of every solved plan (ffplanner.planner.verify), torques included
     v = verify_plan(scenario, controls, world, true_world, dt, integrator, max_speed,
                     start_state=start_state, torque_limits=scenario.model.torque_limits,
-                    continuous=continuous)
+                    continuous=continuous, margin=clearance)
     sim = v.sim
     checks = sim.checks(true_world)
     checks.update(sim.report.checks())

@@ -11,6 +11,8 @@ import logging
 from pathlib import Path
 from typing import Any
 
+from .inputs import OBJECTIVES
+
 __all__ = ["add_refine_command", "add_plan_refine_options", "refine_planned", "summary"]
 
 log = logging.getLogger("ffplanner")
@@ -72,9 +74,11 @@ def add_refine_command(subparsers) -> argparse.ArgumentParser:
     r.add_argument("plan", help="a solved plan file (ffplanner.plan/1)")
     r.add_argument("--out", required=True, help="write the refined plan here (on failure: "
                    "the input plan, unchanged)")
-    r.add_argument("--objective", choices=("effort", "time"), default="effort",
+    r.add_argument("--objective", choices=OBJECTIVES, default="effort",
                    help="effort: least integral of squared torques at a fixed duration "
-                   "(default); time: the shortest duration within the torque limits")
+                   "(default); time: the shortest duration within the torque limits; "
+                   "robust: least effort with the clearance costs asking for 1 cm more "
+                   "(room for the tracking funnel)")
     r.add_argument("--duration", type=float, help="seconds of motion (effort) or the longest "
                    "duration tried (time); default: the plan's")
     r.add_argument("--scenario", help="refine for this scenario (same model and start; "
@@ -91,7 +95,7 @@ def add_plan_refine_options(plan_parser: argparse.ArgumentParser) -> None:
     plan_parser.add_argument("--refine", action="store_true",
                              help="refine the solved plan (ffplanner refine) before writing")
     plan_parser.add_argument("--refine-objective", dest="refine_objective",
-                             choices=("effort", "time"), default="effort",
+                             choices=OBJECTIVES, default="effort",
                              help="objective of --refine (default effort)")
 
 

@@ -23,6 +23,10 @@ from ..scenario import Scenario, load_scenario
 
 __all__ = ["RefineInput", "read_plan", "PlanLike"]
 
+#: the refinement's objectives (:class:`~.solver.RefineOptions`; here, away from Crocoddyl,
+#: for the command line)
+OBJECTIVES = ("effort", "time", "robust")
+
 PlanLike = PlanResult | Mapping[str, Any] | str | os.PathLike
 
 

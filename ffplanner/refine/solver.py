@@ -31,7 +31,7 @@ import numpy as np
 from ..errors import InputError
 from ..planner.result import Control
 from .certify import Certificate, certify
-from .inputs import RefineInput
+from .inputs import OBJECTIVES, RefineInput
 from .problem import ProblemSpec, build_problem
 from .warmstart import Guess
 
@@ -41,20 +41,22 @@ __all__ = ["RefineOptions", "Solution", "Attempts", "solve_duration", "attitude_
 log = logging.getLogger(__name__)
 
 SOLVER_NAME = "crocoddyl.SolverBoxFDDP"
-OBJECTIVES = ("effort", "time")
 
 
 @dataclass(frozen=True)
 class RefineOptions:
     """Options of a refinement (SI units)."""
 
-    objective: str = "effort"  # "effort" (fixed duration) or "time" (shortest duration)
+    objective: str = "effort"  # "effort" (fixed duration), "time" (shortest duration) or
+    #                            "robust" (effort, the clearance costs asking for
+    #                            robust_margin more: room for the tracking funnel)
     duration: float | None = None  # s: the motion's duration (effort) or the longest one
     #                                tried (time); None: the plan's
     step: float = 0.1  # s: optimiser step (rounded to a multiple of the plan's dt)
     integration_step: float = 0.05  # s: the optimiser's RK4 step for RK4 plans
     coarse: tuple[int, ...] = (4,)  # coarse levels first: this many times fewer steps
     margin: float = 0.005  # m: clearance the costs keep beyond the planner's clearance
+    robust_margin: float = 0.01  # m: objective "robust": asked for beyond ``margin`` too
     max_iterations: int = 200  # per solve
     chunk: int = 10  # iterations between two convergence checks
     rtol: float = 0.05  # stop when a chunk lowers the cost by less than this share
@@ -76,7 +78,8 @@ class RefineOptions:
         if self.duration is not None and not (math.isfinite(self.duration)
                                               and self.duration > 0):
             bad("duration", "must be finite and > 0")
-        for fld in ("step", "integration_step", "margin", "w_goal", "w_clearance", "w_bounds",
+        for fld in ("step", "integration_step", "margin", "robust_margin", "w_goal",
+                    "w_clearance", "w_bounds",
                     "th_stop", "rtol"):
             v = getattr(self, fld)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
@@ -178,9 +181,10 @@ def _integration(inp: RefineInput, opts: RefineOptions, k: int) -> tuple[str, fl
 def _base_spec(inp: RefineInput, opts: RefineOptions, nodes: int, k: int,
                target: float | None) -> ProblemSpec:
     method, dt, sub = _integration(inp, opts, k)
+    extra = opts.margin + (opts.robust_margin if opts.objective == "robust" else 0.0)
     return ProblemSpec(scenario=inp.scenario, dt=dt, integrator=method, substeps=sub,
-                       samples=k, nodes=nodes, margin=inp.clearance + opts.margin,
-                       self_margin=opts.margin, max_speed=inp.max_speed,
+                       samples=k, nodes=nodes, margin=inp.clearance + extra,
+                       self_margin=inp.clearance + extra, max_speed=inp.max_speed,
                        attitude_target=target, w_goal=opts.w_goal,
                        w_clearance=opts.w_clearance, w_bounds=opts.w_bounds,
                        softness=opts.softness)
@@ -191,9 +195,10 @@ def _tighten(spec: ProblemSpec, cert: Certificate, inp: RefineInput) -> ProblemS
     changes: dict = {}
     if "goal" in cert.kinds:
         changes["w_goal"] = spec.w_goal * 10
-    if "collision" in cert.kinds:
+    if cert.kinds & {"collision", "margin"}:
         extra = 2 * (spec.margin - inp.clearance)
-        changes.update(margin=inp.clearance + extra, self_margin=2 * spec.self_margin,
+        changes.update(margin=inp.clearance + extra,
+                       self_margin=inp.clearance + 2 * (spec.self_margin - inp.clearance),
                        w_clearance=spec.w_clearance * 10, band=spec.band + extra)
     if "limits" in cert.kinds:
         changes.update(w_bounds=spec.w_bounds * 10, limit_margin=2 * spec.limit_margin,

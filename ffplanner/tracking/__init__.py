@@ -13,7 +13,9 @@ only the nominal plan and model and measures the state:
   and :mod:`.ddp` — ``ddp`` (Crocoddyl's DDP feedback gains around the plan);
 * :mod:`.simulate` — :func:`execute` / :func:`simulate_trial`, the :class:`Trial` and its
   ``ffplanner.plan/1`` trial file;
-* :mod:`.trials` — seeded campaigns and their summary; :mod:`.cli` — ``ffplanner track``.
+* :mod:`.trials` — seeded campaigns and their summary; :mod:`.cli` — ``ffplanner track``;
+* :mod:`.robustness` — ``plan --robust E``: a few executions recorded in the plan's
+  ``checks.robustness``; :mod:`.funnel` — how far executions stray from the plan.
 
 Names are imported lazily (this package loads numba kernels, Crocoddyl only for ``ddp``).
 """
@@ -34,6 +36,8 @@ _EXPORTS = {
     "Trial": "simulate", "execute": "simulate", "simulate_trial": "simulate",
     "run_trials": "trials", "summarize": "trials", "format_table": "trials",
     "trial_perturbation": "trials",
+    "check_robustness": "robustness", "with_robustness": "robustness",
+    "body_deviation": "funnel", "clearance_loss": "funnel",
 }
 
 __all__ = sorted(_EXPORTS)

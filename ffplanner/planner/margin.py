@@ -1,0 +1,68 @@
+"""Saying why, and by how much, a configuration cannot keep the clearance margin.
+
+The planner's ``clearance`` option [m] is a margin every plan keeps from the obstacles and
+between the arm's own non-adjacent bodies (docs/options.md).  When the start or every goal
+configuration is closer than that, no plan can keep it: the error names the pair, its
+distance and the shortfall, and suggests the largest margin the configuration allows
+(``--set clearance=...``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..collision.distance import pair_distances, pair_labels
+from ..collision.world import SATWorld
+from ..scenario import Scenario
+
+__all__ = ["closest_pair", "margin_advice", "search_note", "suggested_clearance"]
+
+
+def closest_pair(scenario: Scenario, q: np.ndarray) -> tuple[float, str]:
+    """The smallest signed distance [m] of the checked pairs (each body with each true
+    obstacle, the non-adjacent body pairs) at configuration ``q`` (relative angles [rad]),
+    and the pair's name ("link3 / obstacle 0"); ``(inf, "")`` with nothing to check."""
+    world = SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons)
+    d = pair_distances(world, np.cumsum(np.asarray(q, dtype=float))[None])[0]
+    if d.size == 0:
+        return math.inf, ""
+    k = int(np.argmin(d))
+    return float(d[k]), pair_labels(world)[k]
+
+
+def suggested_clearance(distance: float) -> float:
+    """A margin [m] a configuration ``distance`` [m] from its nearest pair keeps: the
+    distance rounded down to 0.1 mm, less 0.1 mm (0 when nothing is left)."""
+    return max(0.0, math.floor(distance * 1e4) / 1e4 - 1e-4)
+
+
+def margin_advice(distance: float, pair: str, margin: float) -> str:
+    """The clause an error appends: the pair's distance, the margin and the shortfall, and
+    the option to change (e.g. ``"'link3 / obstacle 0' is 3.21 mm apart, less than the
+    clearance margin of 10 mm (short by 6.79 mm); plan with --set clearance=0.0031 or
+    less"``)."""
+    if distance <= 0:
+        return (f"'{pair}' touch or overlap; no clearance margin can be kept "
+                f"(the margin is {1000 * margin:g} mm)")
+    return (f"'{pair}' is {1000 * distance:.2f} mm apart, less than the clearance margin "
+            f"of {1000 * margin:g} mm (short by {1000 * (margin - distance):.2f} mm); plan "
+            f"with --set clearance={suggested_clearance(distance):g} or less (planner option "
+            "clearance, docs/options.md)")
+
+
+def search_note(clearance: float, demoted: int, best_certified: float) -> str:
+    """What the margin ``clearance`` [m] did to a search that found no plan (empty without
+    a margin): ``demoted`` paths reached the goal but their certificate (the largest
+    ``best_certified`` [m]) fell short of it."""
+    if clearance == 0:
+        return ""
+    note = (f"; every path was held {1000 * clearance:g} mm from the obstacles and between "
+            "the arm's bodies (planner option clearance)")
+    if demoted:
+        note += (f"; {demoted} paths reached the goal but fell short of the margin (the "
+                 f"best certified {1000 * best_certified:.2f} mm, short by "
+                 f"{1000 * (clearance - best_certified):.2f} mm)")
+    return note + (f"; a smaller margin may find one: --set clearance="
+                   f"{suggested_clearance(max(best_certified, clearance / 2)):g}")
