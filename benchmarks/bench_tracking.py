@@ -53,17 +53,33 @@ def the_plan(args: argparse.Namespace):
     return res, f"the planner's `paper_task` plan, seed {args.plan_seed}"
 
 
-def describe(ref, origin: str) -> str:
+def describe(ref, origin: str, quote: str | None = None) -> str:
+    """The plan's line; ``quote``: its figures as the marked snippet of
+    ``benchmarks/quoted_figures.py`` (checked against the planner by tests/test_quoted.py)."""
     c = ref.plan.checks
     smallest, cond = dynamic_conditioning(ref.scenario.dem, ref.x[ref.plan_steps, :3])
     cert = c.get("certified_clearance_m")
-    return (f"Plan: {origin}: {ref.duration:.2f} s, torques up to "
-            f"{100 * ref.plan_torque_share:.0f} % of the limits, sampled clearance "
-            f"{1000 * c.get('min_clearance_m', float('nan')):.1f} mm"
-            + (f" (certified {1000 * cert:.1f} mm)" if cert is not None else "")
+    figures = (f"{origin}: {ref.duration:.2f} s, torques up to "
+               f"{100 * ref.plan_torque_share:.0f} % of the limits, sampled clearance "
+               f"{1000 * c.get('min_clearance_m', float('nan')):.1f} mm"
+               + (f" (certified {1000 * cert:.1f} mm)" if cert is not None else ""))
+    if quote is not None:
+        figures = f"<!-- quoted:tracking-plan -->{quote}<!-- /quoted:tracking-plan -->"
+    return (f"Plan: {figures}"
             + f", goal error {1000 * c.get('goal_error_m', float('nan')):.2f} mm; at its end "
             f"the generalized Jacobian's smallest singular value is {1000 * smallest:.1f} "
             f"mm/rad (condition {cond:.0f}).")
+
+
+def the_quote(args: argparse.Namespace, source) -> str | None:
+    """The plan's figures as quote ``tracking-plan`` when it is that quote's plan."""
+    import quoted_figures as qf
+
+    q = qf.QUOTES["tracking-plan"]
+    if args.plan is not None or args.plan_seed != q["seed"]:
+        return None
+    sc = load_scenario(q["scenario"])
+    return qf.render("tracking-plan", {"figures": qf.figures(source, sc.model.torque_limits)})
 
 
 def run(args: argparse.Namespace) -> tuple[str, dict]:
@@ -98,7 +114,7 @@ def run(args: argparse.Namespace) -> tuple[str, dict]:
             f"{elapsed:.0f} s for {len(args.errors) * len(CONTROLLERS) * args.trials} "
             f"trials."
             + (" A check run: issue 12's table is `--trials 100`." if args.trials < 100 else "")
-            + f"\n\n{describe(ref, origin)}\n\n")
+            + f"\n\n{describe(ref, origin, the_quote(args, source))}\n\n")
     figure = ""
     if args.figure is not None:
         figure = (f"\n\n![funnel]({args.figure}) `{args.figure}`: the end-effector paths "

@@ -114,6 +114,37 @@ Inputs follow the paper's Table 1: for each actuated joint, `k` torques evenly s
 what the trees, the metric and the Reset block do.
 """
 
+_MARGIN = """\
+## The clearance margin
+
+`clearance` (default 0.01 m) is the distance every plan keeps from the obstacles **and**
+between the arm's own non-adjacent bodies: the planner checks each step against the
+obstacles grown by it and the bodies grown by half of it (for their pairs), and a plan is
+`solved` only when its continuous-time certificate proves the whole motion keeps it
+(`checks.certified_clearance_m >= checks.clearance_margin_m`; [certificate.md](certificate.md)).
+A plan made without a margin grazes: its certified clearance was down to micrometres, and
+executed closed-loop on a robot whose masses are off it collided in a quarter of the
+executions.
+
+Why 1 cm: the tracking funnel, measured (`python benchmarks/bench_robust.py funnel
+--seeds 3 --tasks 4 --trials 10 --set clearance=0 --workers 2`, BENCHMARKS.md, *Robust by
+default*).  Sixteen plans made without a margin (three seeds of each built-in map, four
+random tasks), each flown on ten robots with every mass and inertia off by up to 10 % and
+the start angles by up to 0.01 rad: wherever the plan passed within 5 cm of an obstacle,
+the DDP controller's executions came closer than the plan by a median 2.3 mm, 7.7 mm in
+95 % of them and more than 10 mm in 3 %; between the arm's own bodies, more than 10 mm in
+4 %.  The PD controller's, 10.7 mm at the 95th percentile, more than 10 mm in 7 %.  A
+larger margin costs planning time on the cluttered maps (two_obstacles needed up to three
+times the nodes at 1 cm) and cannot exceed what the start keeps (narrow_passage's start is
+21 mm from its lower box).
+
+`--set clearance=0` plans as before the margin (touching is the only collision);
+`--set clearance=0.02` keeps more.  When the start or every goal configuration is closer
+than the margin, planning stops at once (exit 2) naming the pair, its distance, the
+shortfall and the margin to use (`--set clearance=...`); a search that fails under a
+margin says so too, with how far short the best certified path fell.
+"""
+
 _TABLE = """\
 | option | type | default | unit | meaning |
 |---|---|---|---|---|
@@ -130,7 +161,7 @@ def options_markdown() -> str:
         rows = [f"| `{d.name}` | {d.type} | `{_default(d.default)}` | {d.unit or '—'} | "
                 f"{d.meaning.replace('|', '/')} |" for d in (docs[n] for n in names)]
         sections.append(f"## {group}: {what}\n\n" + _TABLE + "\n".join(rows) + "\n")
-    return _INTRO + "\n" + "\n".join(sections)
+    return _INTRO + "\n" + "\n".join(sections) + "\n" + _MARGIN
 
 
 if __name__ == "__main__":  # pragma: no cover - python -m ffplanner.docs_options

@@ -83,8 +83,12 @@ class PlannerOptions:
 
     # --- limits (GROUPS)
     max_speed: float = 2.0  # rad/s: joint-rate bound (a state constraint)
-    clearance: float = 0.0  # m: plan with the obstacles grown by this margin (0: touching
-    #                         is the only collision); checks report the true clearance
+    clearance: float = 0.01  # m: margin every plan keeps from the obstacles and between
+    #   the arm's own non-adjacent bodies, proven over the continuous motion (a plan is
+    #   solved only if checks.certified_clearance_m >= clearance); sized by the tracking
+    #   funnel: executions at 10 % mass and inertia error lose up to this much clearance
+    #   near obstacles in 97 % of trials (docs/options.md, *The clearance margin*); 0:
+    #   touching is the only collision (the default before issue 23)
     torque_headroom: float = 0.0  # share of every torque limit kept free for feedback:
     #   the plan's torques stay within (1 - torque_headroom) x the limits (tracking, docs)
     validity: str = "sat"  # the validity checker: "sat" (the paper's SAT, compiled), "coal"
