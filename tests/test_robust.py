@@ -27,7 +27,7 @@ from ffplanner.errors import InputError
 from ffplanner.kinematics import end_effector
 from ffplanner.planner import plan
 from ffplanner.planner.checks import continuous_check
-from ffplanner.planner.margin import closest_pair, suggested_clearance
+from ffplanner.planner.margin import closest_pair, largest_margin
 from ffplanner.planner.options import DEFAULTS
 from ffplanner.planner.verify import verify_plan
 from ffplanner.scenario import Goal, load_scenario
@@ -99,31 +99,28 @@ def test_a_certificate_below_the_margin_fails_verification(paper, default_plans)
 
 def test_a_start_inside_the_margin_fails_with_the_shortfall(paper):
     d, pair = closest_pair(paper, paper.start_q)
-    assert 0 < d < 0.1
+    keeps = largest_margin(paper, paper.start_q)
+    assert 0 < keeps <= d < 0.1
     with pytest.raises(InputError) as exc:
-        plan(paper, seed=0, options={"clearance": d + 0.005})
+        plan(paper, seed=0, options={"clearance": keeps + 0.005})
     msg = str(exc.value)
     assert exc.value.field == "start.q" and pair in msg
-    assert "short by 5.00 mm" in msg
-    assert f"--set clearance={suggested_clearance(d):g}" in msg
-    # the margin it suggests is kept by the start
-    assert plan(paper, seed=0, options={"clearance": suggested_clearance(d),
-                                        "max_nodes": 1}).status == "failed"
+    assert "short by 5.0 mm" in msg and f"--set clearance={keeps:g} or less" in msg
+    # the margin it suggests is kept by the start (the search starts, and stops at once)
+    r = plan(paper, seed=0, options={"clearance": keeps, "max_nodes": 1})
+    assert r.status == "failed" and "held" in r.message
 
 
 def test_a_goal_inside_the_margin_fails_with_the_shortfall(paper):
-    """A goal configuration 6 mm from the obstacle (the start far from it)."""
-    sc = load_scenario("paper_task")
+    """A goal configuration near the obstacle, the start far from it."""
     q = np.array([0.0, 1.2, 0.6])
-    d0, _ = closest_pair(sc, q)
-    sc = dataclasses.replace(sc, start_q=q + np.array([0.0, -0.6, 0.0]),
+    sc = dataclasses.replace(paper, start_q=q + np.array([0.0, -0.6, 0.0]),
                              goal=Goal(q=q, tolerance=0.01, max_rate=0.01))
-    margin = d0 + 0.002
-    if closest_pair(sc, sc.start_q)[0] <= margin:
-        pytest.fail("the test's start must keep the margin")
+    keeps = largest_margin(sc, q)
+    assert largest_margin(sc, sc.start_q) > keeps + 0.002  # the start keeps the margin
     with pytest.raises(InputError) as exc:
-        plan(sc, seed=0, options={"clearance": margin})
-    assert exc.value.field == "goal.q" and "short by 2.00 mm" in str(exc.value)
+        plan(sc, seed=0, options={"clearance": keeps + 0.002})
+    assert exc.value.field == "goal.q" and "short by 2.0 mm" in str(exc.value)
 
 
 def test_a_search_that_fails_under_a_margin_says_so(paper):

@@ -16,8 +16,10 @@ import numpy as np
 from ..collision.distance import pair_distances, pair_labels
 from ..collision.world import SATWorld
 from ..scenario import Scenario
+from .parts import planning_worlds
 
-__all__ = ["closest_pair", "margin_advice", "search_note", "suggested_clearance"]
+__all__ = ["closest_pair", "largest_margin", "margin_advice", "search_note",
+           "suggested_clearance"]
 
 
 def closest_pair(scenario: Scenario, q: np.ndarray) -> tuple[float, str]:
@@ -33,23 +35,42 @@ def closest_pair(scenario: Scenario, q: np.ndarray) -> tuple[float, str]:
 
 
 def suggested_clearance(distance: float) -> float:
-    """A margin [m] a configuration ``distance`` [m] from its nearest pair keeps: the
-    distance rounded down to 0.1 mm, less 0.1 mm (0 when nothing is left)."""
-    return max(0.0, math.floor(distance * 1e4) / 1e4 - 1e-4)
+    """``distance`` [m] rounded down to 0.1 mm (a margin to suggest on the command line)."""
+    return max(0.0, math.floor(distance * 1e4 + 1e-9) / 1e4)
 
 
-def margin_advice(distance: float, pair: str, margin: float) -> str:
-    """The clause an error appends: the pair's distance, the margin and the shortfall, and
-    the option to change (e.g. ``"'link3 / obstacle 0' is 3.21 mm apart, less than the
-    clearance margin of 10 mm (short by 6.79 mm); plan with --set clearance=0.0031 or
-    less"``)."""
+def largest_margin(scenario: Scenario, q: np.ndarray, validity: str = "sat") -> float:
+    """The largest clearance margin [m] (to 0.1 mm, rounded down) at which configuration
+    ``q`` is valid in the planning world (:func:`~.parts.planning_worlds`: the obstacles
+    grown with mitred corners, the bodies for their pairs; so at most the distance of the
+    nearest pair); 0 when it is invalid even without a margin."""
+    world, _ = planning_worlds(scenario, 0.0, validity)
+    if not world.is_valid(q):
+        return 0.0
+    lo, hi = 0.0, max(closest_pair(scenario, q)[0], 0.0) + 1e-4
+    while hi - lo > 1e-5:
+        mid = 0.5 * (lo + hi)
+        if planning_worlds(scenario, mid, validity)[0].is_valid(q):
+            lo = mid
+        else:
+            hi = mid
+    return suggested_clearance(lo)
+
+
+def margin_advice(distance: float, pair: str, margin: float, keeps: float) -> str:
+    """The clause an error appends: the nearest pair and its distance, the margin the
+    configuration keeps (``keeps`` [m], :func:`largest_margin`), the shortfall and the
+    option to change (e.g. ``"it keeps a margin of 3.2 mm (nearest: 'link3 / obstacle
+    0', 3.26 mm apart), less than the clearance margin of 10 mm (short by 6.8 mm); plan
+    with --set clearance=0.0032 or less"``)."""
     if distance <= 0:
         return (f"'{pair}' touch or overlap; no clearance margin can be kept "
                 f"(the margin is {1000 * margin:g} mm)")
-    return (f"'{pair}' is {1000 * distance:.2f} mm apart, less than the clearance margin "
-            f"of {1000 * margin:g} mm (short by {1000 * (margin - distance):.2f} mm); plan "
-            f"with --set clearance={suggested_clearance(distance):g} or less (planner option "
-            "clearance, docs/options.md)")
+    return (f"it keeps a margin of {1000 * keeps:.1f} mm (nearest: '{pair}', "
+            f"{1000 * distance:.2f} mm apart), less than the clearance margin of "
+            f"{1000 * margin:g} mm (short by {1000 * (margin - keeps):.1f} mm); plan with "
+            f"--set clearance={keeps:g} or less (planner option clearance, "
+            "docs/options.md)")
 
 
 def search_note(clearance: float, demoted: int, best_certified: float) -> str:

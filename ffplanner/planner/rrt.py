@@ -39,7 +39,7 @@ from ..scenario import Scenario
 from .arrive import ArrivalSteer
 from .checks import collision_report
 from .inputs import draw_untried, input_indices, input_table, sample_input_sets
-from .margin import closest_pair, margin_advice, search_note
+from .margin import closest_pair, largest_margin, margin_advice, search_note
 from .options import PlannerOptions
 from .parts import PlannerParts, PointTarget, default_parts
 from .result import Control, PlanResult
@@ -116,7 +116,8 @@ class KinodynamicRRT:
         why = collision_report(self.true_world, q)
         if why != "valid" or self.opts.clearance == 0:
             return why
-        return margin_advice(*closest_pair(self.scenario, q), self.opts.clearance)
+        return margin_advice(*closest_pair(self.scenario, q), self.opts.clearance,
+                             largest_margin(self.scenario, q, self.opts.validity))
 
     def check_start(self) -> None:
         q0 = self.scenario.start_q
@@ -138,11 +139,12 @@ class KinodynamicRRT:
                                        self.true_world)
             except InputError:
                 raise exc from None
-            best = max((closest_pair(self.scenario, g[: self.n1]) for g in free),
-                       key=lambda dp: dp[0])
+            keeps, q = max((largest_margin(self.scenario, g[: self.n1], self.opts.validity),
+                            tuple(g[: self.n1])) for g in free)
             raise InputError(f"no goal configuration keeps the clearance margin: the best "
                              f"of {len(free)} collision-free ones found: "
-                             f"{margin_advice(*best, self.opts.clearance)}",
+                             + margin_advice(*closest_pair(self.scenario, np.array(q)),
+                                             self.opts.clearance, keeps),
                              source=exc.source, field=exc.field) from None
 
     # ------------------------------------------------------------------ blocks
