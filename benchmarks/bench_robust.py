@@ -7,6 +7,9 @@ Two reports, one script:
   body vertex from where the plan puts it, over the whole execution) and how much
   clearance the trial lost against the plan.  This sizes the planner's default
   ``clearance`` margin (docs/options.md).
+* ``refine``: each plan and its refinements (``--objectives``, default ``effort`` and
+  ``robust``: least effort with the clearance costs asking for 1 cm more) flown alike:
+  which objective buys robustness, at what effort (the default of ``plan --refine``).
 * ``targets`` (the default): plans (no extra options, unless ``--set``) of ``--seeds``
   seeds of each built-in map and of ``--tasks`` random tasks (``benchmarks/tasks100``,
   one seed each), each flown by every ``--controller`` on ``--trials`` robots at every
@@ -67,14 +70,10 @@ def jobs(args: argparse.Namespace) -> list[dict]:
 
 
 def fly(job: dict, args: argparse.Namespace) -> dict:
-    """Plan one job and fly it: planning outcome and one record per trial."""
+    """Plan one job and fly it (mode ``refine``: its refinements too): the planning
+    outcome and one record per trial."""
     from ffplanner.planner import plan
     from ffplanner.scenario import load_scenario
-    from ffplanner.tracking.controllers import make_controller
-    from ffplanner.tracking.funnel import clearance_loss, max_body_deviation
-    from ffplanner.tracking.reference import make_reference
-    from ffplanner.tracking.simulate import simulate_trial
-    from ffplanner.tracking.trials import trial_perturbation
 
     sc = load_scenario(job["scenario"])
     opts = {**parse_set(args.set), "cpu_limit": args.cpu_limit}
@@ -88,8 +87,39 @@ def fly(job: dict, args: argparse.Namespace) -> dict:
     rec["certified_clearance_m"] = res.checks["certified_clearance_m"]
     rec["min_clearance_m"] = res.checks["min_clearance_m"]
     rec["duration_s"] = res.duration
-    ref = make_reference(res)
+    variants = {"plan": res}
+    if args.mode == "refine":
+        from ffplanner.refine import RefinementFailed, refine
+
+        for objective in args.objectives:
+            c1 = time.process_time()
+            try:
+                variants[objective] = r = refine(res, objective=objective)
+            except RefinementFailed as exc:
+                rec.setdefault("refined", {})[objective] = {"ok": False, "reason": exc.reason}
+                continue
+            st = r.stats["refine"]
+            rec.setdefault("refined", {})[objective] = {
+                "ok": True, "cpu_s": time.process_time() - c1,
+                "effort_share": st["effort_after"] / st["effort_before"],
+                "certified_clearance_m": r.checks["certified_clearance_m"]}
+    for variant, result in variants.items():
+        rec["trials"] += fly_plan(result, sc, job, args, variant, rec)
+    return rec
+
+
+def fly_plan(result, sc, job: dict, args: argparse.Namespace, variant: str, rec: dict
+             ) -> list[dict]:
+    """Every controller and level of ``args`` on ``result``: one record per trial."""
+    from ffplanner.tracking.controllers import make_controller
+    from ffplanner.tracking.funnel import clearance_loss, max_body_deviation
+    from ffplanner.tracking.reference import make_reference
+    from ffplanner.tracking.simulate import simulate_trial
+    from ffplanner.tracking.trials import trial_perturbation
+
+    ref = make_reference(result)
     n1 = sc.model.n_bodies
+    out = []
     for name in args.controller:
         c1 = time.process_time()
         ctrl = make_controller(name, ref)
@@ -98,15 +128,42 @@ def fly(job: dict, args: argparse.Namespace) -> dict:
                 p = trial_perturbation(args.robot_seed + 1000 * job["seed"], i, n1, level,
                                        args.state_error)
                 t = simulate_trial(ctrl, p)
-                rec["trials"].append({
-                    "controller": name, "error": level, "success": t.success,
-                    "collision_free": t.collision_free, "min_clearance_m": t.min_clearance,
-                    "goal_error_m": t.final_error,
-                    "deviation_m": max_body_deviation(ref, t) if args.mode == "funnel"
-                    else None,
-                    "loss_m": clearance_loss(ref, t) if args.mode == "funnel" else None})
-        rec.setdefault("fly_cpu_s", {})[name] = time.process_time() - c1
-    return rec
+                funnel = args.mode == "funnel"
+                out.append({
+                    "variant": variant, "controller": name, "error": level,
+                    "success": t.success, "collision_free": t.collision_free,
+                    "min_clearance_m": t.min_clearance, "goal_error_m": t.final_error,
+                    "deviation_m": max_body_deviation(ref, t) if funnel else None,
+                    "loss_m": clearance_loss(ref, t) if funnel else None})
+        if variant == "plan":
+            rec.setdefault("fly_cpu_s", {})[name] = time.process_time() - c1
+    return out
+
+
+def refine_table(records: list[dict], args: argparse.Namespace) -> str:
+    """Per variant (the plan, each refinement objective): refinements certified, effort
+    after / before, certified clearance, executions that succeed and collide."""
+    rows = ["| variant | certified | effort after / before, median | certified clearance "
+            "median / min [mm] | controller | executions ok | collisions |",
+            "|---|---:|---:|---:|---|---:|---:|"]
+    solved = [r for r in records if r["solved"]]
+    for variant in ("plan", *args.objectives):
+        if variant == "plan":
+            made = [{"certified_clearance_m": r["certified_clearance_m"],
+                     "effort_share": 1.0} for r in solved]
+        else:
+            made = [r["refined"][variant] for r in solved if r["refined"][variant]["ok"]]
+        cert = [1000 * m["certified_clearance_m"] for m in made]
+        effort = [m["effort_share"] for m in made]
+        for name in args.controller:
+            ts = [t for r in solved for t in r["trials"]
+                  if t["variant"] == variant and t["controller"] == name]
+            ok = sum(t["success"] for t in ts)
+            coll = sum(not t["collision_free"] for t in ts)
+            rows.append(f"| {variant} | {len(made)}/{len(solved)} | {_q(effort, .5):.3f} "
+                        f"| {_q(cert, .5):.1f} / {min(cert, default=np.nan):.1f} | {name} "
+                        f"| {ok}/{len(ts)} ({100 * ok / max(len(ts), 1):.1f} %) | {coll} |")
+    return "\n".join(rows)
 
 
 def _run(payload):
@@ -207,7 +264,10 @@ def targets_table(records: list[dict], args: argparse.Namespace) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mode", nargs="?", choices=("targets", "funnel"), default="targets")
+    ap.add_argument("mode", nargs="?", choices=("targets", "funnel", "refine"),
+                    default="targets")
+    ap.add_argument("--objectives", nargs="+", default=["effort", "robust"],
+                    help="mode refine: the refinement objectives compared")
     ap.add_argument("--maps", nargs="*", default=list(MAPS))
     ap.add_argument("--seeds", type=int, default=20, help="plan seeds per built-in map")
     ap.add_argument("--tasks", type=int, default=20, help="random tasks (one seed each)")
@@ -233,7 +293,9 @@ def main(argv: list[str] | None = None) -> int:
                                          [Path(sys.argv[0]).name, *(argv or sys.argv[1:])])
     section = f"robust-{args.mode}"
     begin, end = f"<!-- bench:{section} -->", f"<!-- /bench:{section} -->"
-    table = funnel_table(records) if args.mode == "funnel" else targets_table(records, args)
+    table = (funnel_table(records) if args.mode == "funnel" else
+             refine_table(records, args) if args.mode == "refine"
+             else targets_table(records, args))
     plan_cpu = [r["plan_cpu_s"] for r in records]
     fly_cpu = [v / (len(args.errors) * args.trials) for r in records
                for v in r.get("fly_cpu_s", {}).values()]
