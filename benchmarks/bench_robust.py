@@ -172,21 +172,27 @@ def _run(payload):
 
 
 def run_all(args: argparse.Namespace) -> list[dict]:
+    """Every job's record (``--json FILE``: also appended to ``FILE.jsonl`` as it ends)."""
     todo = [(j, args) for j in jobs(args)]
     out = []
+    if args.json is not None:
+        args.json.with_suffix(".jsonl").write_text("")
     if args.workers > 1:
         with mp.get_context("spawn").Pool(args.workers) as pool:
             for rec in pool.imap_unordered(_run, todo):
                 out.append(rec)
-                _progress(rec, len(out), len(todo))
+                _progress(rec, len(out), len(todo), args)
     else:
         for item in todo:
             out.append(_run(item))
-            _progress(out[-1], len(out), len(todo))
+            _progress(out[-1], len(out), len(todo), args)
     return out
 
 
-def _progress(rec: dict, done: int, total: int) -> None:
+def _progress(rec: dict, done: int, total: int, args: argparse.Namespace) -> None:
+    if args.json is not None:
+        with args.json.with_suffix(".jsonl").open("a") as fh:
+            fh.write(json.dumps(rec) + "\n")
     ok = sum(t["success"] for t in rec["trials"])
     sys.stderr.write(f"[{done}/{total}] {rec['map']} seed {rec['seed']}: "
                      f"{'solved' if rec['solved'] else 'FAILED'}, {ok}/{len(rec['trials'])} "

@@ -186,7 +186,7 @@ def test_model_names_cover_every_builtin_model_file_once():
 
 
 def test_check_summarises_a_valid_scenario(capsys):
-    rc, out, err = main(capsys, "check", "paper_task_attitude", "--set", "clearance=0.01")
+    rc, out, err = main(capsys, "check", "paper_task_attitude", "--set", "clearance=0.02")
     assert rc == 0, err
     lines = out.splitlines()
     assert lines[0].endswith("paper_task_attitude.yaml): valid, ready to plan")
@@ -196,7 +196,7 @@ def test_check_summarises_a_valid_scenario(capsys):
     assert ("end-effector within 0.01 m of [0.3766, 0.1142] m, at rest (every rate <= 0.01 "
             "rad/s), base attitude 1.55 +- 0.05 rad") in text
     assert "4 collision-free inverse-kinematics solutions" in text
-    assert "not default: clearance=0.01" in text
+    assert "not default: clearance=0.02" in text
 
 
 def test_check_agrees_with_plan_on_bad_scenarios(capsys, tmp_path):
@@ -215,7 +215,8 @@ def test_check_agrees_with_plan_on_bad_scenarios(capsys, tmp_path):
 def test_check_clearance_too_large_for_the_start(capsys):
     line = error_line(capsys, "check", "paper_task", "--set",
                                             "clearance=0.05")
-    assert "start.q" in line and "clearance = 0.05 m" in line
+    assert "start.q" in line and "clearance margin of 50 mm" in line
+    assert "short by" in line and "--set clearance=0.032 or less" in line
 
 
 # ----------------------------------------------------------------------------- new

@@ -112,9 +112,9 @@ def test_defaults_satisfy_the_protocols(paper):
     assert isinstance(parts.metric, DistanceMetric)
     assert isinstance(parts.sampler, TargetSampler)
     assert isinstance(parts.goal, GoalRegion)
-    assert parts.true_validity is parts.validity  # clearance 0: one world
-    grown = default_parts(paper, PlannerOptions(clearance=0.01))
-    assert grown.true_validity is not grown.validity
+    assert parts.true_validity is not parts.validity  # the default margin: two worlds
+    bare = default_parts(paper, PlannerOptions(clearance=0.0))
+    assert bare.true_validity is bare.validity  # clearance 0: one world
 
 
 def test_default_parts_are_the_plan_of_no_parts(fly):

@@ -208,3 +208,18 @@ def test_plan_robust_on_the_command_line(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "ffplanner.cli", "plan", "--robust", "1.5",
                           "--out", str(out) + "x"], capture_output=True, text=True)
     assert bad.returncode == 2 and "--robust" in bad.stderr
+
+
+# ------------------------------------------------------------------ refinement
+def test_the_robust_objective_asks_for_more_clearance(paper):
+    from ffplanner.refine.inputs import read_plan
+    from ffplanner.refine.solver import RefineOptions, _base_spec
+
+    inp = read_plan(short_plan(paper))
+    effort = _base_spec(inp, RefineOptions(), 10, 20, None)
+    robust_opts = RefineOptions(objective="robust")
+    robust_opts.validate()
+    robust = _base_spec(inp, robust_opts, 10, 20, None)
+    assert robust.margin - effort.margin == pytest.approx(robust_opts.robust_margin)
+    assert robust.self_margin - effort.self_margin == pytest.approx(robust_opts.robust_margin)
+    assert effort.self_margin == pytest.approx(inp.clearance + RefineOptions().margin)
