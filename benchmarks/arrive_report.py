@@ -20,7 +20,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _report import report_main  # noqa: E402
 
-from ffplanner.bench import campaign_stats  # noqa: E402
+from ffplanner.bench.campaign import campaign_stats  # noqa: E402
 
 BEGIN, END = "<!-- bench:arrive -->", "<!-- /bench:arrive -->"
 #: map -> solved wanted (of 100 / of 50)

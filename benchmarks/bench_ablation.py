@@ -8,7 +8,7 @@
 Every variant runs on the paper task (and, with ``--fly-through``, its fly-through twin)
 and on random tasks of ``ffplanner tasks`` (``--tasks-dir DIR`` takes the first
 ``--n-tasks`` ``task_*.yaml`` of DIR; without it they are made with ``--task-seed`` in a
-temporary folder).  The trials run through :func:`ffplanner.bench.run_campaign` (resumable
+temporary folder).  The trials run through :func:`ffplanner.bench.campaign.run_campaign` (resumable
 with ``--db``; planner names ``ablate-<variant>``), one search per worker process.  The
 tables give, per variant: solved trials, median nodes over solved trials, median wall and
 CPU time over all trials [s] and the median integration steps propagated [millions].
@@ -59,7 +59,7 @@ VARIANTS: dict[str, tuple[dict[str, Any], str]] = {
 
 def scenarios(args: argparse.Namespace, tmp: Path) -> tuple[list, list]:
     """(the paper task [and its fly-through twin], the random tasks)."""
-    from ffplanner.scenario import fly_through, load_scenario
+    from ffplanner.problem.scenario import fly_through, load_scenario
 
     paper = [load_scenario("paper_task")]
     if args.tasks_dir is not None:
@@ -78,7 +78,7 @@ def scenarios(args: argparse.Namespace, tmp: Path) -> tuple[list, list]:
 
 def run(scenario_list: list, names: list[str], args: argparse.Namespace, trials: int
         ) -> list[dict]:
-    from ffplanner.bench import run_campaign
+    from ffplanner.bench.campaign import run_campaign
 
     rows: list[dict] = []
     for sc in scenario_list:
@@ -156,7 +156,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
 
-    from ffplanner.planners import PlannerEntry, register_planner
+    from ffplanner.planners.registry import PlannerEntry, register_planner
 
     names = [f"ablate-{v}" for v in args.variants]
     for k, (opts, why) in VARIANTS.items():

@@ -35,10 +35,10 @@ from _report import write_section  # noqa: E402
 
 from ffplanner.collision import SATWorld, certify_clearance, pair_distances  # noqa: E402
 from ffplanner.collision.random_maps import cluttered_map  # noqa: E402
-from ffplanner.dynamics import DEMDynamics  # noqa: E402
-from ffplanner.planner import plan  # noqa: E402
-from ffplanner.planner.checks import resimulate  # noqa: E402
-from ffplanner.scenario import load_scenario  # noqa: E402
+from ffplanner.core.dynamics import DEMDynamics  # noqa: E402
+from ffplanner.planners.rrt import plan  # noqa: E402
+from ffplanner.plans.checks import resimulate  # noqa: E402
+from ffplanner.problem.scenario import load_scenario  # noqa: E402
 
 SECTION = "certificate"
 BEGIN = f"<!-- bench:{SECTION} -->"

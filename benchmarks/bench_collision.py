@@ -94,7 +94,7 @@ def per_call(world) -> Callable[[np.ndarray], list[bool]]:
 def run(args: argparse.Namespace) -> str:
     """Measure every checker on both maps; return the Markdown section (markers included)."""
     from ffplanner.collision import CoalWorld, PinocchioCollisionWorld, SATWorld
-    from ffplanner.scenario import load_scenario
+    from ffplanner.problem.scenario import load_scenario
 
     try:
         load = ", ".join(f"{x:.2f}" for x in os.getloadavg())

@@ -2,7 +2,7 @@
 
     python benchmarks/bench_nlinks.py [--nodes 2000] [--runs 3] [--write BENCHMARKS.md]
 
-For each arm (random chains of :func:`ffplanner.chains.random_chain` for n = 1..6 with the
+For each arm (random chains of :func:`ffplanner.core.chains.random_chain` for n = 1..6 with the
 paper task's box and a start bent like the paper task's, at rest; and the built-in UARM-E
 tasks with 2, 3 and 4 joints) a forward tree is grown with the planner's own blocks --
 workspace targets as the planner draws them, Closest Neighbor, Input Sampler, Model
@@ -40,13 +40,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _report import emit  # noqa: E402
 from bench_propagation import machine_line  # noqa: E402
 
-from ffplanner.chains import random_chain  # noqa: E402
 from ffplanner.collision import SATWorld  # noqa: E402
-from ffplanner.dem import compute_dem  # noqa: E402
-from ffplanner.kinematics import end_effector  # noqa: E402
-from ffplanner.planner import KinodynamicRRT, PlannerOptions, plan  # noqa: E402
-from ffplanner.planner.rrt import PointTarget  # noqa: E402
-from ffplanner.scenario import Scenario, load_scenario, scenario_from_dict  # noqa: E402
+from ffplanner.core.chains import random_chain  # noqa: E402
+from ffplanner.core.kinematics import end_effector  # noqa: E402
+from ffplanner.model.dem import compute_dem  # noqa: E402
+from ffplanner.planners.rrt import KinodynamicRRT, PlannerOptions, plan  # noqa: E402
+from ffplanner.planners.rrt.kinodynamic import PointTarget  # noqa: E402
+from ffplanner.problem.scenario import Scenario, load_scenario, scenario_from_dict  # noqa: E402
 
 log = logging.getLogger("bench_nlinks")
 

@@ -30,7 +30,7 @@ def markers(tag: str) -> tuple[str, str]:
 
 
 def one(args: tuple[str | None, int, dict]) -> dict:
-    from ffplanner.planner import plan
+    from ffplanner.planners.rrt import plan
 
     scenario, seed, options = args
     r = plan(scenario, seed=seed, options=options)

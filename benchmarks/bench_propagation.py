@@ -158,7 +158,7 @@ def aba_parallel_integrate(pool, threads: int, X0: np.ndarray, tau_full: np.ndar
     """Integrate a batch with ``pin.abaInParallel``; X0 (B, 2(n+1)), tau_full (n+1, B).
 
     The state is kept column-wise, (2(n+1), B); the stages are vectorized numpy as in
-    :func:`ffplanner.integrators.step`.  Returns the final states (B, 2(n+1)).
+    :func:`ffplanner.core.integrators.step`.  Returns the final states (B, 2(n+1)).
     """
     import pinocchio as pin
 
@@ -185,11 +185,11 @@ def run(repeats: int = 7, min_time: float = 0.2, dt: float = 0.001) -> list[Row]
     """Measure every path; returns the rows in table order."""
     import pinocchio as pin
 
-    from ffplanner.dem import compute_dem
-    from ffplanner.dynamics import DEMDynamics, PinocchioDEM
-    from ffplanner.integrators import BatchPropagator, simulate
-    from ffplanner.model import load_model
-    from ffplanner.pinocchio_models import dem_pin_model
+    from ffplanner.core.dynamics import DEMDynamics, PinocchioDEM
+    from ffplanner.core.integrators import BatchPropagator, simulate
+    from ffplanner.core.pinocchio_models import dem_pin_model
+    from ffplanner.model.dem import compute_dem
+    from ffplanner.model.loading import load_model
 
     model = load_model("uarm-e")
     dem = compute_dem(model)

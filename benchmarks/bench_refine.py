@@ -7,7 +7,7 @@ store every trial as JSON and print the table (``--write``: into BENCHMARKS.md).
         --write BENCHMARKS.md
 
 A planner named ``NAME:fly`` plans the *fly-through* version of the scenario (its goal
-without ``max_rate``, :func:`ffplanner.scenario.fly_through`) and the refinement takes
+without ``max_rate``, :func:`ffplanner.problem.scenario.fly_through`) and the refinement takes
 that plan onto the scenario's own goal, at rest (``refine(plan, scenario=scenario)``):
 how OMPL's control RRT, which solves no rest-to-rest task, gets rest-to-rest plans.
 
@@ -41,8 +41,8 @@ WARMUP_SEED = 10_000
 
 def make_plan(scenario, planner: str, seed: int, max_nodes: int, time_budget: float):
     """One planning trial with a registered planner (as ``ffplanner bench`` runs it)."""
-    from ffplanner.bench import _run_ompl_trial, planner_options
-    from ffplanner.planner import plan
+    from ffplanner.bench.campaign import _run_ompl_trial, planner_options
+    from ffplanner.planners.rrt import plan
 
     options = planner_options(planner, max_nodes, time_budget)
     if "ompl" in options:
@@ -52,8 +52,8 @@ def make_plan(scenario, planner: str, seed: int, max_nodes: int, time_budget: fl
 
 def trial(scenario, planner: str, seed: int, args: argparse.Namespace) -> dict:
     """Plan (on the fly-through task for ``NAME:fly``), then refine onto ``scenario``."""
-    from ffplanner.refine import RefinementFailed, refine
-    from ffplanner.scenario import fly_through
+    from ffplanner.problem.scenario import fly_through
+    from ffplanner.trajopt import RefinementFailed, refine
 
     name = planner.removesuffix(FLY)
     task = fly_through(scenario) if planner.endswith(FLY) else scenario
@@ -128,7 +128,7 @@ def table(rows: list[dict]) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> list[dict]:
-    from ffplanner.scenario import load_scenario
+    from ffplanner.problem.scenario import load_scenario
 
     scenarios = [load_scenario(n) for n in args.scenario]
     rows: list[dict] = []

@@ -30,12 +30,12 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _report import write_section  # noqa: E402
 
-from ffplanner.planner import plan  # noqa: E402
-from ffplanner.scenario import load_scenario  # noqa: E402
-from ffplanner.tracking.figures import funnel_figure  # noqa: E402
+from ffplanner.planners.rrt import plan  # noqa: E402
+from ffplanner.problem.scenario import load_scenario  # noqa: E402
 from ffplanner.tracking.jacobians import dynamic_conditioning  # noqa: E402
 from ffplanner.tracking.reference import make_reference  # noqa: E402
 from ffplanner.tracking.trials import run_trials, summarize  # noqa: E402
+from ffplanner.viz.tracking_figures import funnel_figure  # noqa: E402
 
 SECTION = "tracking"
 BEGIN = f"<!-- bench:{SECTION} -->"

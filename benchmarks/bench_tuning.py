@@ -5,7 +5,7 @@
 Every variant is the default planner (``birrt``, default metric) with the options shown
 changed, on the same seeds of the paper task, in one run (``--workers`` searches at a
 time).  Nodes are over the solved seeds; times over all seeds.  This is the evidence for
-the defaults in :class:`ffplanner.planner.PlannerOptions` (steps = 80, goal_steer = none,
+the defaults in :class:`ffplanner.planners.rrt.PlannerOptions` (steps = 80, goal_steer = none,
 reset_min_growth = 50, reset_patience = 500).
 """
 
@@ -45,7 +45,7 @@ VARIANTS: list[tuple[str, dict]] = [
 
 
 def one(job: tuple[str | None, int, dict]) -> dict:
-    from ffplanner.planner import plan
+    from ffplanner.planners.rrt import plan
 
     scenario, seed, options = job
     r = plan(scenario, seed=seed, options=options)

@@ -7,7 +7,7 @@
     python benchmarks/campaign_report.py --db benchmarks/results/campaign.sqlite \
         --write BENCHMARKS.md
 
-The campaign is read back through :func:`ffplanner.bench.run_campaign` (every trial is
+The campaign is read back through :func:`ffplanner.bench.campaign.run_campaign` (every trial is
 already stored, so nothing runs; the trial count of each map is what the database holds):
 one table per map, then issue 5's targets on the paper task, measured against the table.
 """
@@ -24,7 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _report import emit  # noqa: E402
 from bench_propagation import machine_line  # noqa: E402
 
-from ffplanner.bench import PLANNERS, campaign_stats, format_table, run_campaign  # noqa: E402
+from ffplanner.bench.campaign import PLANNERS, campaign_stats, format_table, run_campaign  # noqa: E402
 
 BEGIN, END = "<!-- bench:campaign -->", "<!-- /bench:campaign -->"
 SCENARIOS = ("paper_task", "two_obstacles", "narrow_passage")

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from hypothesis import settings
 
-from ffplanner.dem import compute_dem
-from ffplanner.model import load_model
+from ffplanner.model.dem import compute_dem
+from ffplanner.model.loading import load_model
 
 settings.register_profile("ffplanner", derandomize=True, deadline=None, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ffplanner"))
@@ -41,7 +41,7 @@ def plan_file(tmp_path_factory):
 @pytest.fixture(scope="module")
 def view(plan_file):
     """The viewer's reading of ``plan_file``."""
-    from ffplanner import viewer
+    from ffplanner.viz import viewer
 
     return viewer.plan_view(plan_file)
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from ffplanner import cli
-from ffplanner.bench import PLANNERS, campaign_stats, format_table, run_campaign
+from ffplanner.bench.campaign import PLANNERS, campaign_stats, format_table, run_campaign
 from ffplanner.errors import InputError
 
 BUDGET = 3000
@@ -121,7 +121,7 @@ def test_campaign_statistics(serial):
 
 
 def test_rerun_adds_nothing(serial, monkeypatch):
-    from ffplanner.planners import PlannerEntry
+    from ffplanner.planners.registry import PlannerEntry
 
     db, trials = serial
     before = _rows(db)
@@ -192,7 +192,7 @@ def test_json_output(serial, capsys):
     assert cli.main(["bench", "--trials", str(TRIALS), "--planner", *PLANNER_NAMES,
                      "--max-nodes", str(BUDGET), "--db", str(db), "--json", "-q"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert doc["format"] == "ffplanner.bench/1" and doc["scenario"] == "paper_task"
+    assert doc["format"] == "ffplanner.bench.campaign/1" and doc["scenario"] == "paper_task"
     assert set(doc["stats"]) == set(PLANNER_NAMES)
     assert len(doc["trials"]) == TRIALS * len(PLANNER_NAMES)
     assert doc["paper"]["nodes_mean"] == 3827
@@ -250,7 +250,7 @@ def test_progress_counter(caplog):
     import io
     import logging
 
-    from ffplanner.bench import _Progress
+    from ffplanner.bench.campaign import _Progress
 
     class _Tty(io.StringIO):
         def isatty(self) -> bool:
@@ -265,7 +265,7 @@ def test_progress_counter(caplog):
     assert text.count("\r") == 3 and text.endswith("3/3 trials, 2 solved, 0 s\n")
 
     pipe = io.StringIO()
-    with caplog.at_level(logging.INFO, logger="ffplanner.bench"):
+    with caplog.at_level(logging.INFO, logger="ffplanner.bench.campaign"):
         bar = _Progress(20, stream=pipe)
         for _ in range(20):
             bar.update({"status": "solved"})

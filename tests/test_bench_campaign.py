@@ -15,7 +15,7 @@ import json
 import pytest
 
 from ffplanner import cli
-from ffplanner.bench import PLANNERS
+from ffplanner.bench.campaign import PLANNERS
 
 ALL = list(PLANNERS)
 PAPER = ["birrt-paper", "rrt-paper"]

@@ -10,7 +10,7 @@ from pathlib import Path
 import distributed  # noqa: E402  (a test dependency: fail, never skip, when missing)
 import pytest
 
-from ffplanner.bench import run_campaign
+from ffplanner.bench.campaign import run_campaign
 from ffplanner.errors import InputError
 
 BUDGET = 3000

@@ -14,8 +14,8 @@ import pytest
 from ompl import _benchmark_statistics as stats_mod  # OMPL's own parser: a test dependency
 
 from ffplanner import __version__, cli
-from ffplanner.bench import run_campaign
-from ffplanner.bench_log import RUN_PROPERTIES, STATUSES, format_ompl_log, write_ompl_log
+from ffplanner.bench.campaign import run_campaign
+from ffplanner.bench.ompl_log import RUN_PROPERTIES, STATUSES, format_ompl_log, write_ompl_log
 from ffplanner.errors import InputError
 
 BUDGET = 1500
@@ -106,7 +106,7 @@ def test_campaign_log_parses(campaign, tmp_path):
             "SELECT * FROM plannerConfigs ORDER BY id").fetchall()]
         assert [c["name"] for c in configs] == [f"ffplanner_{p}" for p in PLANNER_NAMES]
         for c, name in zip(configs, PLANNER_NAMES, strict=True):
-            assert f"ffplanner.planner = {name}\n" in c["settings"]
+            assert f"ffplanner.planners.rrt = {name}\n" in c["settings"]
             assert f"max_nodes = {BUDGET}\n" in c["settings"]
         assert "algorithm = rrt\n" in configs[1]["settings"]
 
@@ -186,7 +186,7 @@ def test_unknown_status_and_bad_input(tmp_path):
 
 def test_atomic_write(tmp_path, monkeypatch):
     """An error while writing leaves the old file as it was and no temporary file."""
-    import ffplanner.bench_log as bl
+    import ffplanner.bench.ompl_log as bl
 
     log = tmp_path / "x.log"
     log.write_text("old\n")

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from ffplanner.bench import PLANNERS, format_table
-from ffplanner.bench_table import WIDTH, effort_table, outcome_table, table_notes
+from ffplanner.bench.campaign import PLANNERS, format_table
+from ffplanner.bench.tables import WIDTH, effort_table, outcome_table, table_notes
 
 
 def _row(name: str, trials: int = 100, solved: int = 100, collided: int = 0, missed: int = 0,

@@ -35,8 +35,8 @@ import pytest
 from PIL import Image
 from tornado.websocket import websocket_connect
 
-from ffplanner import viewer
-from ffplanner.kinematics import build_sm
+from ffplanner.core.kinematics import build_sm
+from ffplanner.viz import viewer
 
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",

@@ -29,9 +29,9 @@ from ffplanner.collision.enclosure import (
 from ffplanner.collision.random_maps import cluttered_map
 from ffplanner.collision.sat import sat_collide
 from ffplanner.collision.world import min_clearance, polygon_distance
-from ffplanner.dynamics import DEMDynamics, bias_forces, mass_matrix
-from ffplanner.integrators import BatchPropagator
-from ffplanner.model import model_from_dict
+from ffplanner.core.dynamics import DEMDynamics, bias_forces, mass_matrix
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.model.loading import model_from_dict
 
 DT = 0.005
 STEPS = 40  # per control: 0.2 s

@@ -11,10 +11,10 @@ from scipy.spatial import ConvexHull
 from ffplanner.collision.sat import sat_collide
 from ffplanner.collision.world import inflate_polygon, polygon_distance
 from ffplanner.errors import InputError
-from ffplanner.model import check_convex_ccw
-from ffplanner.planner import plan
-from ffplanner.planner.options import PlannerOptions
-from ffplanner.scenario import load_scenario
+from ffplanner.model.loading import check_convex_ccw
+from ffplanner.planners.rrt import plan
+from ffplanner.problem.options import PlannerOptions
+from ffplanner.problem.scenario import load_scenario
 
 few = settings(max_examples=200, derandomize=True, deadline=None, database=None)
 

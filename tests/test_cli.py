@@ -16,12 +16,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ffplanner.integrators import BatchPropagator
-from ffplanner.kinematics import end_effector
-from ffplanner.model import models_dir
-from ffplanner.planner import plan
-from ffplanner.planner.result import PLAN_FORMAT
-from ffplanner.scenario import load_scenario
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.kinematics import end_effector
+from ffplanner.model.loading import models_dir
+from ffplanner.planners.rrt import plan
+from ffplanner.plans.result import PLAN_FORMAT
+from ffplanner.problem.scenario import load_scenario
 
 PAPER_TASK = """\
 model: uarm-e

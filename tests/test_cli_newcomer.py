@@ -16,10 +16,10 @@ import yaml
 
 import ffplanner
 from ffplanner import cli
-from ffplanner.cli_support import PlanProgress, compile_notice, planner_overrides
+from ffplanner.cli.support import PlanProgress, compile_notice, planner_overrides
 from ffplanner.errors import InputError
-from ffplanner.model import BUILTIN_MODELS, MODEL_NAMES, builtin_model_path
-from ffplanner.scenario import BUILTIN_SCENARIOS, load_scenario
+from ffplanner.model.loading import BUILTIN_MODELS, MODEL_NAMES, builtin_model_path
+from ffplanner.problem.scenario import BUILTIN_SCENARIOS, load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER_TASK = (ROOT / "models" / "scenarios" / "paper_task.yaml").read_text()
@@ -305,7 +305,7 @@ def test_compile_notice_only_while_the_cache_is_cold(tmp_path):
     script = f"""
 import io, sys
 sys.path.insert(0, {str(tmp_path)!r})
-from ffplanner.cli_support import compile_notice
+from ffplanner.cli.support import compile_notice
 from tinykernel import twice
 s = io.StringIO()
 before = compile_notice(stream=s, kernels={{"twice": twice}})
@@ -341,7 +341,7 @@ def test_every_numba_kernel_of_the_package_is_cached():
         for name, obj in vars(module).items():
             if isinstance(obj, CPUDispatcher) and obj.__module__ == mod.name:
                 kernels[f"{mod.name}.{name}"] = obj
-    assert "ffplanner.integrators._propagate" in kernels
+    assert "ffplanner.core.integrators._propagate" in kernels
     assert "ffplanner.collision.world._world_kernel" in kernels
     assert len(kernels) >= 8
     uncached = [k for k, d in kernels.items() if type(d._cache).__name__ != "FunctionCache"]

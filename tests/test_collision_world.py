@@ -31,10 +31,10 @@ from ffplanner.collision import (
     validate_convex_polygon,
 )
 from ffplanner.collision.random_maps import cluttered_map as random_cluttered_map
+from ffplanner.core.kinematics import sm_body_frames
+from ffplanner.core.pinocchio_models import sm_geometry_models, sm_pin_model, sm_state_from_dem
 from ffplanner.errors import InputError
-from ffplanner.kinematics import sm_body_frames
-from ffplanner.pinocchio_models import sm_geometry_models, sm_pin_model, sm_state_from_dem
-from ffplanner.scenario import load_scenario, scenario_from_dict
+from ffplanner.problem.scenario import load_scenario, scenario_from_dict
 
 log = logging.getLogger(__name__)
 
@@ -318,7 +318,7 @@ def test_self_collision_folded_arm(uarm, uarm_dem, q):
     for name, w in _worlds(uarm, uarm_dem, []).items():
         assert not w.is_valid(q), name
         assert not w.valid(q[None])[0], name
-    from ffplanner.planner.rrt import collision_report
+    from ffplanner.planners.rrt.kinodynamic import collision_report
 
     assert "self-collision of 'base' and 'link3'" in collision_report(
         SATWorld(uarm, uarm_dem, []), q)
@@ -494,7 +494,7 @@ def _box_on(poly: np.ndarray, size: float = 0.03) -> dict:
 
 @pytest.fixture
 def no_search(monkeypatch):
-    from ffplanner.planner.rrt import KinodynamicRRT
+    from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT
 
     def boom(*_a, **_k):
         raise AssertionError("the search started")
@@ -503,7 +503,7 @@ def no_search(monkeypatch):
 
 
 def _plan_error(scenario) -> str:
-    from ffplanner.planner import plan
+    from ffplanner.planners.rrt import plan
 
     with pytest.raises(InputError) as exc:
         plan(scenario, seed=0)

@@ -13,12 +13,12 @@ import time
 import ompl  # noqa: F401  (a test dependency: fail, never skip, when missing)
 import pytest
 
-from ffplanner.baselines import solve_ompl
-from ffplanner.bench import planner_options, run_campaign
+from ffplanner.bench.campaign import planner_options, run_campaign
 from ffplanner.cli import main
 from ffplanner.errors import InputError
-from ffplanner.planner import PlannerOptions, plan
-from ffplanner.scenario import load_scenario
+from ffplanner.planners.ompl import solve_ompl
+from ffplanner.planners.rrt import PlannerOptions, plan
+from ffplanner.problem.scenario import load_scenario
 
 
 class FakeCPU:
@@ -96,7 +96,7 @@ def test_bench_cli_passes_the_cpu_limit_to_every_trial(monkeypatch, tmp_path, ca
         seen.append(kw["cpu_limit"])
         return []
 
-    monkeypatch.setattr("ffplanner.bench.run_campaign", spy)
+    monkeypatch.setattr("ffplanner.bench.campaign.run_campaign", spy)
     assert main(["bench", "paper_task", "--trials", "1", "--cpu-limit", "2.5", "-q"]) == 0
     assert seen == [2.5]
     assert "2.5 s of CPU time per trial" in capsys.readouterr().out
@@ -110,8 +110,8 @@ def test_bench_cli_passes_the_cpu_limit_to_every_trial(monkeypatch, tmp_path, ca
 def test_the_kernels_are_loaded_before_the_first_trial(monkeypatch, tmp_path):
     """The first trial of a process must not pay numba's cache load inside its cap: one
     warm-up plan runs before it (once per process), none when nothing is left to run."""
-    import ffplanner.bench as bench
-    import ffplanner.planner as planner_pkg
+    import ffplanner.bench.campaign as bench
+    import ffplanner.planners.rrt as planner_pkg
 
     calls = []
     real = planner_pkg.plan

@@ -9,8 +9,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ffplanner.dem import compute_dem
-from ffplanner.model import model_from_dict
+from ffplanner.model.dem import compute_dem
+from ffplanner.model.loading import model_from_dict
 
 TABLE3_W = [0.100, 0.191, 0.201]
 TABLE3_LC = [0.0, 0.096, 0.089]

@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 
 from ffplanner import cli
-from ffplanner.docs_options import _split_unit, option_docs, options_markdown
-from ffplanner.planner import PlannerOptions
+from ffplanner.cli.docs_options import _split_unit, option_docs, options_markdown
+from ffplanner.planners.rrt import PlannerOptions
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -24,9 +24,9 @@ README = (ROOT / "README.md").read_text()
 
 
 def test_options_md_is_generated_from_the_dataclass():
-    """``python -m ffplanner.docs_options > docs/options.md`` has been run."""
+    """``python -m ffplanner.cli.docs_options > docs/options.md`` has been run."""
     assert (DOCS / "options.md").read_text() == options_markdown(), \
-        "docs/options.md is stale: python -m ffplanner.docs_options > docs/options.md"
+        "docs/options.md is stale: python -m ffplanner.cli.docs_options > docs/options.md"
 
 
 def test_every_option_has_its_default_and_a_meaning():

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ffplanner.dynamics import DEMDynamics, PinocchioDEM
-from ffplanner.integrators import BatchPropagator, simulate, step
+from ffplanner.core.dynamics import DEMDynamics, PinocchioDEM
+from ffplanner.core.integrators import BatchPropagator, simulate, step
 
 
 @pytest.fixture(scope="module")
@@ -95,7 +95,7 @@ def test_mass_matrix_and_bias_equal_pinocchio(pin_dem, uarm_dem, s):
     """M(q) = pin.crba, h(q, dq) = pin.nonLinearEffects on the DEM URDF (zero gravity)."""
     import pinocchio as pin
 
-    from ffplanner.dynamics import bias_forces, mass_matrix
+    from ffplanner.core.dynamics import bias_forces, mass_matrix
 
     s = np.array(s)
     q, dq = s[:3], s[3:6]
@@ -109,7 +109,7 @@ def test_mass_matrix_and_bias_equal_pinocchio(pin_dem, uarm_dem, s):
 
 @given(state)
 def test_passive_inverse_dynamics_inverts_forward_dynamics(kernel, uarm_dem, s):
-    from ffplanner.dynamics import passive_inverse_dynamics
+    from ffplanner.core.dynamics import passive_inverse_dynamics
 
     s = np.array(s)
     q, dq, tau = s[:3], s[3:6], s[6:]
@@ -120,7 +120,7 @@ def test_passive_inverse_dynamics_inverts_forward_dynamics(kernel, uarm_dem, s):
 
 
 def test_mass_matrix_batches(uarm_dem):
-    from ffplanner.dynamics import mass_matrix
+    from ffplanner.core.dynamics import mass_matrix
 
     Q = np.random.default_rng(0).uniform(-2, 2, size=(4, 5, 3))
     M = mass_matrix(uarm_dem, Q)

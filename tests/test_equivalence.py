@@ -2,7 +2,7 @@
 
 Property tests over random DEM states (base attitude any, joint angles within the limits,
 rates in +-2 rad/s) and random torques within the limits, comparing the two Pinocchio
-models built from the generated URDFs, and the DEM kinematics of ffplanner.kinematics.
+models built from the generated URDFs, and the DEM kinematics of ffplanner.core.kinematics.
 """
 
 from __future__ import annotations
@@ -13,10 +13,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ffplanner.dynamics import PinocchioDEM
-from ffplanner.integrators import simulate
-from ffplanner.kinematics import build_sm, end_effector
-from ffplanner.pinocchio_models import (
+from ffplanner.core.dynamics import PinocchioDEM
+from ffplanner.core.integrators import simulate
+from ffplanner.core.kinematics import build_sm, end_effector
+from ffplanner.core.pinocchio_models import (
     dem_aba,
     dem_angular_momentum,
     dem_pin_model,

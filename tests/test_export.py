@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from ffplanner.cli import main
-from ffplanner.export import csv_columns, write_csv
-from ffplanner.rollout import rollout
+from ffplanner.plans.rollout import rollout
+from ffplanner.viz.export import csv_columns, write_csv
 
 HEADER = ("t [s],theta_1 [rad],theta_2 [rad],theta_3 [rad],dtheta_1 [rad/s],"
           "dtheta_2 [rad/s],dtheta_3 [rad/s],tau_2 [N m],tau_3 [N m]")

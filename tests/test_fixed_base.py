@@ -11,20 +11,20 @@ import ompl  # noqa: F401  (a test dependency: fail, never skip, when missing)
 import pytest
 
 from ffplanner import cli
-from ffplanner.baselines.fixed_base import (
+from ffplanner.bench.campaign import PLANNERS, campaign_stats, format_table, run_campaign
+from ffplanner.collision.world import SATWorld
+from ffplanner.core.dynamics import mass_matrix
+from ffplanner.core.kinematics import end_effector
+from ffplanner.errors import InputError
+from ffplanner.planners.fixed_base import (
     FixedBaseProblem,
     fixed_base_motion,
     interpolate_path,
     solve_fixed_base,
 )
-from ffplanner.bench import PLANNERS, campaign_stats, format_table, run_campaign
-from ffplanner.collision.world import SATWorld
-from ffplanner.dynamics import mass_matrix
-from ffplanner.errors import InputError
-from ffplanner.kinematics import end_effector
-from ffplanner.planner.checks import goal_error
-from ffplanner.planner.result import PlanResult
-from ffplanner.scenario import load_scenario, scenario_from_dict
+from ffplanner.plans.checks import goal_error
+from ffplanner.plans.result import PlanResult
+from ffplanner.problem.scenario import load_scenario, scenario_from_dict
 
 BUDGET = 2.0  # s; RRTConnect finds the paper task's fixed-base path in ~0.01-0.05 s
 RES = 0.005  # rad
@@ -211,7 +211,7 @@ def test_three_link_arm_samples_goal_states():
     """More than two links: the joints before the last two are drawn from the seed."""
     import yaml
 
-    from ffplanner.model import builtin_model_path
+    from ffplanner.model.loading import builtin_model_path
 
     model = yaml.safe_load(builtin_model_path("uarm-e").read_text())
     model["bodies"].append(dict(model["bodies"][2], name="link4"))

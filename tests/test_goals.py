@@ -17,15 +17,15 @@ import pytest
 import yaml
 
 from ffplanner.cli import main
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.kinematics import end_effector, solve_ik
+from ffplanner.core.momentum import attitude_along, attitude_gradient
 from ffplanner.errors import InputError
-from ffplanner.integrators import BatchPropagator
-from ffplanner.kinematics import end_effector, solve_ik
-from ffplanner.momentum import attitude_along, attitude_gradient
-from ffplanner.planner import PlannerOptions, plan
-from ffplanner.planner.arrive import ArrivalSteer
-from ffplanner.planner.checks import goal_report, wrap_angle
-from ffplanner.planner.rrt import KinodynamicRRT
-from ffplanner.scenario import BUILTIN_SCENARIOS, builtin_scenario_path, load_scenario
+from ffplanner.planners.rrt import PlannerOptions, plan
+from ffplanner.planners.rrt.arrive import ArrivalSteer
+from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT
+from ffplanner.plans.checks import goal_report, wrap_angle
+from ffplanner.problem.scenario import BUILTIN_SCENARIOS, builtin_scenario_path, load_scenario
 
 PAPER = {
     "model": "uarm-e",
@@ -144,7 +144,7 @@ def test_ik_with_an_asked_attitude_stays_in_the_band():
 
 # ----------------------------------------------------------------------------- zero momentum
 def test_compiled_attitude_gradient_equals_the_mass_matrix_row(uarm_dem):
-    from ffplanner.dynamics import mass_matrix
+    from ffplanner.core.dynamics import mass_matrix
 
     Q = np.random.default_rng(3).uniform(-2.5, 2.5, (50, 2))
     M = mass_matrix(uarm_dem, np.column_stack([np.zeros(50), Q]))

@@ -19,19 +19,19 @@ import pytest
 from test_nlinks import random_model
 from test_parts import NoEdgeValid, with_parts
 
-from ffplanner.dem import compute_dem
+from ffplanner.core.kinematics import end_effector
 from ffplanner.errors import InputError
-from ffplanner.kinematics import end_effector
-from ffplanner.planner import KinodynamicRRT, PlannerOptions, plan
-from ffplanner.planner.inputs import (
+from ffplanner.model.dem import compute_dem
+from ffplanner.planners.rrt import KinodynamicRRT, PlannerOptions, plan
+from ffplanner.planners.rrt.inputs import (
     ENUMERATE_LIMIT,
     draw_untried,
     input_indices,
     input_table,
     sample_input_sets,
 )
-from ffplanner.planner.tree import Tree
-from ffplanner.scenario import scenario_from_dict
+from ffplanner.planners.rrt.tree import Tree
+from ffplanner.problem.scenario import scenario_from_dict
 
 # ----------------------------------------------------------------------------- Input Sampler
 
@@ -298,8 +298,8 @@ BEFORE_PARTS = {
 
 @pytest.mark.parametrize("case", list(BEFORE_PARTS))
 def test_plans_are_those_before_the_parts(case):
-    from ffplanner.planner.presets import preset_options
-    from ffplanner.scenario import fly_through, load_scenario
+    from ffplanner.planners.rrt.presets import preset_options
+    from ffplanner.problem.scenario import fly_through, load_scenario
 
     name, fly, seed, extra, status, recorded = BEFORE_PARTS[case]
     sc = load_scenario(name)

@@ -1,4 +1,4 @@
-"""The compiled kinematics core (ffplanner.kincore) on random chains of 1..6 actuated joints.
+"""The compiled kinematics core (ffplanner.core.kincore) on random chains of 1..6 actuated joints.
 
 Its Jacobians are the derivatives of its positions (finite differences), Build SM keeps the
 system CoM at the origin, and its users agree with it: the fd kernel solves
@@ -17,28 +17,28 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ffplanner.chains import random_chain
 from ffplanner.collision.distance import pair_distances
 from ffplanner.collision.sat import sat_collide
 from ffplanner.collision.world import SATWorld, polygon_distance
-from ffplanner.dem import compute_dem
-from ffplanner.dynamics import DEMDynamics, mass_matrix
-from ffplanner.kincore import (
+from ffplanner.core.chains import random_chain
+from ffplanner.core.dynamics import DEMDynamics, mass_matrix
+from ffplanner.core.kincore import (
     dem_com_jacobians_batch,
     dem_com_positions_batch,
     sm_frames_batch,
     sm_lengths,
     sm_point_jacobian,
 )
-from ffplanner.kinematics import (
+from ffplanner.core.kinematics import (
     build_sm,
     dem_joint_positions,
     end_effector,
     end_effector_jacobian,
     sm_body_polygons,
 )
-from ffplanner.momentum import attitude_gradient
-from ffplanner.refine.clearance import ClearanceTerms
+from ffplanner.core.momentum import attitude_gradient
+from ffplanner.model.dem import compute_dem
+from ffplanner.trajopt.clearance import ClearanceTerms
 
 H = 1e-6  # central-difference step [rad]
 

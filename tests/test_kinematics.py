@@ -7,8 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ffplanner.errors import InputError
-from ffplanner.kinematics import (
+from ffplanner.core.kinematics import (
     build_sm,
     dem_joint_positions,
     end_effector,
@@ -16,6 +15,7 @@ from ffplanner.kinematics import (
     solve_ik,
     workspace_radii,
 )
+from ffplanner.errors import InputError
 
 angles = st.tuples(st.floats(-np.pi, np.pi), st.floats(-2.5, 2.5), st.floats(-2.5, 2.5))
 

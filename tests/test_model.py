@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from ffplanner.errors import InputError
-from ffplanner.model import load_model, models_dir
+from ffplanner.model.loading import load_model, models_dir
 
 UARM = models_dir() / "uarm_e.yaml"
 

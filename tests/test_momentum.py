@@ -6,8 +6,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ffplanner.integrators import BatchPropagator
-from ffplanner.momentum import attitude_along, base_rate
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.momentum import attitude_along, base_rate
 
 few = settings(max_examples=25, derandomize=True, deadline=None, database=None)
 

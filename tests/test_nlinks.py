@@ -1,9 +1,9 @@
 """n = 1..6 actuated joints: the DEM, the URDFs, Pinocchio's SM vs DEM, the compiled
 dynamics, the collision world, the IK and the zero-momentum gradient on random chains.
 
-Every model is a random serial chain (:func:`ffplanner.chains.random_chain`: masses,
+Every model is a random serial chain (:func:`ffplanner.core.chains.random_chain`: masses,
 inertias, lengths, CoM positions, widths and joint limits drawn per link, built through
-:func:`ffplanner.model.model_from_dict`), two per n; states are random (base attitude
+:func:`ffplanner.model.loading.model_from_dict`), two per n; states are random (base attitude
 any, joints within the limits, rates +-2 rad/s, torques within the limits).  The SM side
 is always Pinocchio on the generated SM URDF under a planar floating root; nothing here
 assumes two links.
@@ -19,15 +19,13 @@ import pytest
 from test_collision_world import margins
 from test_equivalence import Env, _wrap, _yaw
 
-from ffplanner.chains import random_chain
 from ffplanner.collision import COAL_TOUCH_BAND, CoalWorld, SATWorld
-from ffplanner.dem import compute_dem
-from ffplanner.dynamics import DEMDynamics, PinocchioDEM, mass_matrix
-from ffplanner.integrators import BatchPropagator, simulate
-from ffplanner.kinematics import build_sm, end_effector, solve_ik
-from ffplanner.model import ArmModel, load_model
-from ffplanner.momentum import attitude_gradient, base_rate
-from ffplanner.pinocchio_models import (
+from ffplanner.core.chains import random_chain
+from ffplanner.core.dynamics import DEMDynamics, PinocchioDEM, mass_matrix
+from ffplanner.core.integrators import BatchPropagator, simulate
+from ffplanner.core.kinematics import build_sm, end_effector, solve_ik
+from ffplanner.core.momentum import attitude_gradient, base_rate
+from ffplanner.core.pinocchio_models import (
     dem_aba,
     dem_angular_momentum,
     sm_aba,
@@ -36,10 +34,12 @@ from ffplanner.pinocchio_models import (
     sm_geometry_models,
     sm_state_from_dem,
 )
-from ffplanner.planner import KinodynamicRRT, PlannerOptions, plan
-from ffplanner.planner.arrive import ArrivalSteer
-from ffplanner.planner.checks import goal_report
-from ffplanner.scenario import box_polygon, load_scenario
+from ffplanner.model.dem import compute_dem
+from ffplanner.model.loading import ArmModel, load_model
+from ffplanner.planners.rrt import KinodynamicRRT, PlannerOptions, plan
+from ffplanner.planners.rrt.arrive import ArrivalSteer
+from ffplanner.plans.checks import goal_report
+from ffplanner.problem.scenario import box_polygon, load_scenario
 
 NS = (1, 2, 3, 4, 5, 6)
 CASES = [(n, s) for n in NS for s in (0, 1)]
@@ -47,7 +47,7 @@ N_STATES = 25
 
 
 def random_model(n: int, seed: int) -> ArmModel:
-    """A random chain with ``n`` actuated joints (:func:`ffplanner.chains.random_chain`)."""
+    """A random chain with ``n`` actuated joints (:func:`ffplanner.core.chains.random_chain`)."""
     return random_chain(n, np.random.default_rng(1000 * n + seed))
 
 

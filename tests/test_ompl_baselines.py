@@ -13,14 +13,14 @@ import numpy as np
 import ompl  # noqa: F401  (a test dependency: fail, never skip, when missing)
 import pytest
 
-from ffplanner.baselines import OMPL_PLANNERS, solve_ompl
-from ffplanner.baselines.ompl_control import GOAL_STOP_MARGIN, INVALID_RATE, OmplProblem
-from ffplanner.bench import run_campaign
-from ffplanner.integrators import BatchPropagator
-from ffplanner.kinematics import end_effector, solve_ik
-from ffplanner.planner.checks import goal_error, in_goal, resimulate, wrap_angle
-from ffplanner.planner.result import PlanResult
-from ffplanner.scenario import fly_through, load_scenario, scenario_from_dict
+from ffplanner.bench.campaign import run_campaign
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.kinematics import end_effector, solve_ik
+from ffplanner.planners.ompl import OMPL_PLANNERS, solve_ompl
+from ffplanner.planners.ompl.control import GOAL_STOP_MARGIN, INVALID_RATE, OmplProblem
+from ffplanner.plans.checks import goal_error, in_goal, resimulate, wrap_angle
+from ffplanner.plans.result import PlanResult
+from ffplanner.problem.scenario import fly_through, load_scenario, scenario_from_dict
 
 DT, STEPS, MAX_SPEED = 0.005, 30, 2.0
 
@@ -227,9 +227,9 @@ def test_bench_campaign_writes_rows(tmp_path, small):
 
 LEAK_SCRIPT = """
 import weakref
-from ffplanner.baselines.fixed_base import FixedBaseProblem
-from ffplanner.baselines.ompl_control import OmplProblem
-from ffplanner.scenario import load_scenario
+from ffplanner.planners.fixed_base import FixedBaseProblem
+from ffplanner.planners.ompl.control import OmplProblem
+from ffplanner.problem.scenario import load_scenario
 
 sc = load_scenario("paper_task")
 problems = [OmplProblem(sc, name, setup=setup) for name in ("RRT", "KPIECE1", "EST")
@@ -262,7 +262,7 @@ def test_dropped_ompl_problems_are_freed_and_nothing_leaks_at_exit(tmp_path):
 def test_a_solution_that_fails_the_verification_is_demoted(small, monkeypatch):
     """As our planner does, OMPL's search goes on after a solution that fails the DOP853
     check (here the first one, by a spy), and the next solution is verified afresh."""
-    import ffplanner.planner.verify as verify_mod
+    import ffplanner.plans.verify as verify_mod
 
     real, calls = verify_mod.continuous_check, []
 

@@ -9,16 +9,16 @@ import pytest
 
 from ffplanner import cli
 from ffplanner.errors import InputError
-from ffplanner.planner import plan
-from ffplanner.planner.metric import Metric, make_metric
-from ffplanner.planner.options import (
+from ffplanner.planners.rrt import plan
+from ffplanner.planners.rrt.metric import Metric, make_metric
+from ffplanner.problem.options import (
     DEFAULTS,
     GROUPS,
     PlannerOptions,
     ResetOptions,
     group_class,
 )
-from ffplanner.scenario import fly_through, load_scenario, scenario_from_dict
+from ffplanner.problem.scenario import fly_through, load_scenario, scenario_from_dict
 
 
 def test_every_option_is_in_exactly_one_group_in_field_order():

@@ -28,7 +28,7 @@ def test_the_planner_does_not_load_coal_until_it_is_used():
     """Coal is a cross-check: importing the planner must not load it."""
     import subprocess
 
-    code = ("import sys, ffplanner.planner, ffplanner.collision as c; "
+    code = ("import sys, ffplanner.planners.rrt, ffplanner.collision as c; "
             "assert 'coal' not in sys.modules, 'coal loaded by the planner import'; "
             "c.coal_collide; assert 'coal' in sys.modules")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

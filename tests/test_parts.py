@@ -9,10 +9,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from ffplanner.integrators import BatchPropagator
-from ffplanner.planner import PlannerOptions, default_parts, plan
-from ffplanner.planner.goal import ScenarioGoal
-from ffplanner.planner.parts import (
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.planners.parts import (
     DistanceMetric,
     GoalRegion,
     PointTarget,
@@ -21,8 +19,10 @@ from ffplanner.planner.parts import (
     ValidityChecker,
     make_validity,
 )
-from ffplanner.planner.samplers import StateSampler, WorkspaceSampler, make_sampler
-from ffplanner.scenario import fly_through, load_scenario
+from ffplanner.planners.rrt import PlannerOptions, default_parts, plan
+from ffplanner.planners.rrt.samplers import StateSampler, WorkspaceSampler, make_sampler
+from ffplanner.problem.goal import ScenarioGoal
+from ffplanner.problem.scenario import fly_through, load_scenario
 
 
 @pytest.fixture(scope="module")
@@ -153,7 +153,7 @@ def test_an_injected_validity_checker_shapes_the_plan_and_its_checks(fly):
     r = plan(fly, seed=2, parts=dataclasses.replace(base, validity=keep, true_validity=keep),
              options=opts.replace(max_nodes=6000))
     assert keep.calls > 0 and r.solved
-    from ffplanner.planner.checks import resimulate
+    from ffplanner.plans.checks import resimulate
 
     sim = resimulate(fly, keep, r.controls, opts.dt, opts.integrator, opts.max_speed)
     assert sim.valid and sim.trajectory[:, 1].min() >= bound

@@ -26,18 +26,18 @@ from test_parts import NoEdgeValid, with_parts
 
 from ffplanner.collision import SATWorld
 from ffplanner.collision.world import min_clearance
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.kinematics import end_effector, solve_ik
+from ffplanner.core.pinocchio_models import dem_pin_model
 from ffplanner.errors import InputError
-from ffplanner.integrators import BatchPropagator
-from ffplanner.kinematics import end_effector, solve_ik
-from ffplanner.pinocchio_models import dem_pin_model
-from ffplanner.planner import Control, KinodynamicRRT, PlannerOptions, PlanResult, plan
-from ffplanner.planner.checks import continuous_check, goal_error, in_goal, resimulate
-from ffplanner.planner.inputs import input_index, input_indices, input_table, sample_input_sets
-from ffplanner.planner.metric import make_metric, paper_weights
-from ffplanner.planner.result import PLAN_FORMAT, load_plan_json
-from ffplanner.planner.rrt import collision_report
-from ffplanner.planner.tree import Tree
-from ffplanner.scenario import BUILTIN_SCENARIOS, load_scenario, scenario_from_dict
+from ffplanner.planners.rrt import Control, KinodynamicRRT, PlannerOptions, PlanResult, plan
+from ffplanner.planners.rrt.inputs import input_index, input_indices, input_table, sample_input_sets
+from ffplanner.planners.rrt.kinodynamic import collision_report
+from ffplanner.planners.rrt.metric import make_metric, paper_weights
+from ffplanner.planners.rrt.tree import Tree
+from ffplanner.plans.checks import continuous_check, goal_error, in_goal, resimulate
+from ffplanner.plans.result import PLAN_FORMAT, load_plan_json
+from ffplanner.problem.scenario import BUILTIN_SCENARIOS, load_scenario, scenario_from_dict
 
 # ----------------------------------------------------------------------------- helpers
 
@@ -393,7 +393,7 @@ def test_paper_metric_zero_at_identity_and_growing_with_joint_distance(paper):
          for s in np.linspace(0.0, 0.5, 26)]
     assert d[0] == 0.0 and np.all(np.diff(d) > 0)
     # eq. (4) by hand: |x| over the DEM joint positions, then torques and rates
-    from ffplanner.kinematics import dem_joint_positions
+    from ffplanner.core.kinematics import dem_joint_positions
 
     y = x + 0.1 * direction
     y[3:] += [0.5, 0.0, -0.25]

@@ -10,12 +10,14 @@ from matplotlib.colors import to_rgb
 from matplotlib.image import imread
 
 from ffplanner.collision.world import body_polygons
-from ffplanner.integrators import BatchPropagator
-from ffplanner.kinematics import dem_joint_positions, end_effector
-from ffplanner.pinocchio_models import dem_angular_momentum as pin_momentum
-from ffplanner.pinocchio_models import dem_pin_model
-from ffplanner.planner.result import Control, PlanResult, load_plan_json
-from ffplanner.plotting import (
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.kinematics import dem_joint_positions, end_effector
+from ffplanner.core.pinocchio_models import dem_angular_momentum as pin_momentum
+from ffplanner.core.pinocchio_models import dem_pin_model
+from ffplanner.plans.result import Control, PlanResult, load_plan_json
+from ffplanner.plans.rollout import plan_view, read_plan
+from ffplanner.problem.scenario import load_scenario
+from ffplanner.viz.figures import (
     BACKWARD_COLOR,
     FORWARD_COLOR,
     OKABE_ITO,
@@ -25,10 +27,8 @@ from ffplanner.plotting import (
     plot_path,
     plot_time_series,
     plot_trees,
-    save_figures,
 )
-from ffplanner.rollout import plan_view, read_plan
-from ffplanner.scenario import load_scenario
+from ffplanner.viz.files import save_figures
 
 
 def scenario_from_plan(plan):

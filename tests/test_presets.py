@@ -15,15 +15,15 @@ import pytest
 from conftest import benchmark_module
 
 from ffplanner import cli
-from ffplanner.bench import PLANNERS
-from ffplanner.cli_support import planner_overrides
+from ffplanner.bench.campaign import PLANNERS
+from ffplanner.cli.support import planner_overrides
 from ffplanner.errors import InputError
-from ffplanner.planner import KinodynamicRRT, PlannerOptions, plan
-from ffplanner.planner.arrive import ArrivalSteer
-from ffplanner.planner.goal import ScenarioGoal
-from ffplanner.planner.presets import PRESETS, preset_options
-from ffplanner.planner.steering import Steering
-from ffplanner.scenario import fly_through, load_scenario
+from ffplanner.planners.rrt import KinodynamicRRT, PlannerOptions, plan
+from ffplanner.planners.rrt.arrive import ArrivalSteer
+from ffplanner.planners.rrt.presets import PRESETS, preset_options
+from ffplanner.planners.rrt.steering import Steering
+from ffplanner.problem.goal import ScenarioGoal
+from ffplanner.problem.scenario import fly_through, load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 

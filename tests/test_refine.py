@@ -1,4 +1,4 @@
-"""Trajectory optimisation (``ffplanner.refine``): the pieces against independent references,
+"""Trajectory optimisation (``ffplanner.trajopt``): the pieces against independent references,
 then seeded plans of the paper task (rest-to-rest and fly-through) refined end to end and
 re-checked here with the planner's own re-simulation, not the refiner's certificate."""
 
@@ -13,17 +13,17 @@ import pytest
 from ffplanner.cli import main
 from ffplanner.collision.sat import sat_collide
 from ffplanner.collision.world import SATWorld, body_polygons, polygon_distance
+from ffplanner.core.integrators import BatchPropagator
 from ffplanner.errors import InputError
-from ffplanner.integrators import BatchPropagator
-from ffplanner.planner import plan
-from ffplanner.planner.checks import goal_report, resimulate
-from ffplanner.planner.result import Control, PlanResult
-from ffplanner.refine.clearance import ClearanceTerms
-from ffplanner.refine.problem import ProblemSpec, build_problem, terminal_residuals
-from ffplanner.refine.stats import effort, max_torque_jump
-from ffplanner.refine.warmstart import Guess
-from ffplanner.rollout import plan_view, read_plan
-from ffplanner.scenario import fly_through, load_scenario, scenario_from_dict
+from ffplanner.planners.rrt import plan
+from ffplanner.plans.checks import goal_report, resimulate
+from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.rollout import plan_view, read_plan
+from ffplanner.problem.scenario import fly_through, load_scenario, scenario_from_dict
+from ffplanner.trajopt.clearance import ClearanceTerms
+from ffplanner.trajopt.problem import ProblemSpec, build_problem, terminal_residuals
+from ffplanner.trajopt.stats import effort, max_torque_jump
+from ffplanner.trajopt.warmstart import Guess
 
 STATS_KEYS = {"solver", "iterations", "time_s", "effort_before", "effort_after",
               "duration_before", "duration_after", "max_torque_jump_before",
@@ -111,7 +111,7 @@ def test_signed_distances_match_the_polygon_distance(rng):
 
 def test_penetration_depth_of_overlapping_squares():
     """Two unit-free squares overlapping by 0.03 m along x: d = -0.03."""
-    from ffplanner.refine.clearance import _signed_distance
+    from ffplanner.trajopt.clearance import _signed_distance
 
     a = np.array([[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]])
     b = a + [0.07, 0.02]
@@ -233,8 +233,8 @@ def test_effort_duration_and_jump_of_known_controls():
 def test_package_is_callable_and_loads_lazily():
     import ffplanner
 
-    assert callable(ffplanner.refine)
-    assert issubclass(ffplanner.refine.RefinementFailed, RuntimeError)
+    assert callable(ffplanner.trajopt)
+    assert issubclass(ffplanner.trajopt.RefinementFailed, RuntimeError)
 
 
 # ----------------------------------------------------------------------------- plans
@@ -292,7 +292,7 @@ def test_fly_through_plan_refined_onto_the_rest_goal(tmp_path):
 
 
 def test_original_plan_replays_the_input(rest_files):
-    from ffplanner.refine import original_plan
+    from ffplanner.trajopt import original_plan
 
     src, out = rest_files
     before = json.loads(src.read_text())
@@ -304,8 +304,8 @@ def test_original_plan_replays_the_input(rest_files):
 
 
 def test_refinement_figure_and_plot(rest_files, tmp_path):
-    from ffplanner.plotting import save_figures
-    from ffplanner.refine import refinement_figure
+    from ffplanner.trajopt import refinement_figure
+    from ffplanner.viz.files import save_figures
 
     data = json.loads(rest_files[1].read_text())
     fig = refinement_figure(data)
@@ -316,7 +316,7 @@ def test_refinement_figure_and_plot(rest_files, tmp_path):
 
 
 def test_time_objective_is_shorter_within_the_torque_limits(rest_files):
-    from ffplanner.refine import refine
+    from ffplanner.trajopt import refine
 
     result = refine(rest_files[0], objective="time", time_solves=1)
     st = result.stats["refine"]
@@ -363,7 +363,7 @@ def test_bad_input_exits_2_and_writes_nothing(case, rest_files, tmp_path, capsys
 
 
 def test_api_rejects_another_start(rest_files):
-    from ffplanner.refine import refine
+    from ffplanner.trajopt import refine
 
     data = json.loads(rest_files[0].read_text())
     sc = scenario_from_dict({"model": "uarm-e", "start": {"q": [0.0, 1.0, 0.6]},
@@ -384,7 +384,7 @@ def test_no_valid_refinement_exits_1_and_writes_the_input_unchanged(rest_files, 
 
 def test_api_takes_a_plan_result_and_raises_when_nothing_certifies(rest_files):
     """The API takes a PlanResult too and returns one (solved, certified)."""
-    from ffplanner.refine import RefinementFailed, refine
+    from ffplanner.trajopt import RefinementFailed, refine
 
     data = json.loads(rest_files[0].read_text())
     result = PlanResult(status="solved", scenario=data["scenario"], integrator="rk4",
@@ -398,8 +398,8 @@ def test_api_takes_a_plan_result_and_raises_when_nothing_certifies(rest_files):
 def test_plan_refine_keeps_the_planned_plan_when_refinement_fails(monkeypatch, rest_files):
     import argparse
 
-    from ffplanner.refine import RefinementFailed, api
-    from ffplanner.refine.cli import refine_planned
+    from ffplanner.cli.refine import refine_planned
+    from ffplanner.trajopt import RefinementFailed, api
 
     def fail(*args, **kwargs):
         raise RefinementFailed("nothing certified")

@@ -10,11 +10,9 @@ import pytest
 
 import ffplanner
 from ffplanner import cli
-from ffplanner.bench import PLANNERS, planner_options, run_campaign
+from ffplanner.bench.campaign import PLANNERS, planner_options, run_campaign
 from ffplanner.errors import InputError
-from ffplanner.planner import plan
-from ffplanner.planner.presets import preset_options
-from ffplanner.planners import (
+from ffplanner.planners.registry import (
     Budget,
     PlannerEntry,
     get_planner,
@@ -23,7 +21,9 @@ from ffplanner.planners import (
     solve,
     unregister_planner,
 )
-from ffplanner.scenario import fly_through, load_scenario
+from ffplanner.planners.rrt import plan
+from ffplanner.planners.rrt.presets import preset_options
+from ffplanner.problem.scenario import fly_through, load_scenario
 
 
 @pytest.fixture(scope="module")

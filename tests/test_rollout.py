@@ -1,4 +1,4 @@
-"""ffplanner.rollout: plan files read once, re-simulated once, by one function."""
+"""ffplanner.plans.rollout: plan files read once, re-simulated once, by one function."""
 
 from __future__ import annotations
 
@@ -9,13 +9,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-import ffplanner.rollout as rollout_mod
+import ffplanner.plans.rollout as rollout_mod
 from ffplanner.cli import main
+from ffplanner.core.integrators import BatchPropagator
 from ffplanner.errors import InputError
-from ffplanner.integrators import BatchPropagator
-from ffplanner.plotting import save_figures
-from ffplanner.rollout import PlanFile, PlanView, plan_view, read_plan, rollout
-from ffplanner.scenario import load_scenario
+from ffplanner.plans.rollout import PlanFile, PlanView, plan_view, read_plan, rollout
+from ffplanner.problem.scenario import load_scenario
+from ffplanner.viz.files import save_figures
 
 SC = load_scenario("paper_task")
 
@@ -97,7 +97,7 @@ def test_plan_view_forwards_the_plan_and_holds_the_torques(view):
 def test_planner_states_far_from_the_resimulation_are_logged(plan_file, caplog):
     d = json.loads(plan_file.read_text())
     d["states"][1][0] += 0.1
-    with caplog.at_level("WARNING", logger="ffplanner.rollout"):
+    with caplog.at_level("WARNING", logger="ffplanner.plans.rollout"):
         plan_view(d)
     assert "differ from the planner's by 0.1" in caplog.text
 

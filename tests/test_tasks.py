@@ -25,13 +25,13 @@ from hypothesis import strategies as st
 
 from ffplanner.cli import main
 from ffplanner.collision.world import SATWorld, min_clearance, polygon_distance
-from ffplanner.dynamics import DEMDynamics, PinocchioDEM, mass_matrix
-from ffplanner.integrators import simulate
-from ffplanner.model import models_dir
-from ffplanner.pinocchio_models import dem_pin_model
-from ffplanner.planner.checks import goal_report
-from ffplanner.planner.result import load_plan_json
-from ffplanner.scenario import load_scenario
+from ffplanner.core.dynamics import DEMDynamics, PinocchioDEM, mass_matrix
+from ffplanner.core.integrators import simulate
+from ffplanner.core.pinocchio_models import dem_pin_model
+from ffplanner.model.loading import models_dir
+from ffplanner.plans.checks import goal_report
+from ffplanner.plans.result import load_plan_json
+from ffplanner.problem.scenario import load_scenario
 from ffplanner.tasks.obstacles import Box, body_sweep, sweep_distance
 from ffplanner.tasks.witness import (
     JointPath,

@@ -20,18 +20,19 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import ffplanner
-from ffplanner.dynamics import DEMDynamics, passive_inverse_dynamics
+from ffplanner.core.dynamics import DEMDynamics, passive_inverse_dynamics
+from ffplanner.core.kinematics import end_effector, sm_body_frames
 from ffplanner.errors import InputError
-from ffplanner.kinematics import end_effector, sm_body_frames
-from ffplanner.planner.checks import goal_report
-from ffplanner.rollout import plan_view, read_plan
-from ffplanner.scenario import Goal, load_scenario
-from ffplanner.tracking.controllers import ComputedTorquePD, make_controller, passive_torques
+from ffplanner.plans.checks import goal_report
+from ffplanner.plans.rollout import plan_view, read_plan
+from ffplanner.problem.scenario import Goal, load_scenario
+from ffplanner.tracking.controllers import ComputedTorquePD, passive_torques
 from ffplanner.tracking.jacobians import (
     dynamic_conditioning,
     end_effector_jacobian,
     generalized_jacobian,
 )
+from ffplanner.tracking.make import make_controller
 from ffplanner.tracking.perturbation import Perturbation, perturbed_model, true_scenario
 from ffplanner.tracking.reference import HarmonicPath, make_reference, rest_to_rest_plan
 from ffplanner.tracking.simulate import simulate_trial, trial_outcome

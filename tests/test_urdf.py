@@ -9,9 +9,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from ffplanner.model import load_model, models_dir
-from ffplanner.pinocchio_models import dem_pin_model, sm_geometry_models, sm_pin_model
-from ffplanner.urdf import dem_urdf, shape_box, sm_urdf, urdf_stem, write_urdfs
+from ffplanner.core.pinocchio_models import dem_pin_model, sm_geometry_models, sm_pin_model
+from ffplanner.model.loading import load_model, models_dir
+from ffplanner.model.urdf_write import dem_urdf, shape_box, sm_urdf, urdf_stem, write_urdfs
 
 
 def test_committed_urdfs_are_fresh(uarm):

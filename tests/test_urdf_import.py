@@ -1,4 +1,4 @@
-"""URDF import of planar serial arms (ffplanner.urdf_import).
+"""URDF import of planar serial arms (ffplanner.model.urdf_read).
 
 The reference robot is example-robot-data's ``double_pendulum_simple.urdf``: a fixed
 ``base_link``, two revolute joints about x (``joint1``, ``joint2``) and a massless tip link
@@ -22,11 +22,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from ffplanner.dem import compute_dem
+from ffplanner.core.kinematics import build_sm, end_effector
 from ffplanner.errors import InputError
-from ffplanner.kinematics import build_sm, end_effector
-from ffplanner.model import Body, load_model
-from ffplanner.urdf_import import import_urdf, model_from_urdf
+from ffplanner.model.dem import compute_dem
+from ffplanner.model.loading import Body, load_model
+from ffplanner.model.urdf_read import import_urdf, model_from_urdf
 
 ROBOTS = "cmeel.prefix/share/example-robot-data/robots"
 
@@ -179,7 +179,7 @@ def test_double_pendulum_without_defaults_is_refused(pendulum_path):
 def test_continuous_joints_get_pi_limits_and_a_warning(pendulum_path, tmp_path, caplog):
     path = tmp_path / "continuous.urdf"
     path.write_text(pendulum_path.read_text().replace('type="revolute"', 'type="continuous"'))
-    with caplog.at_level(logging.WARNING, logger="ffplanner.urdf_import"):
+    with caplog.at_level(logging.WARNING, logger="ffplanner.model.urdf_read"):
         model = model_from_urdf(path, default_torque_limit=0.5)
     np.testing.assert_allclose(model.joint_lower, [-math.pi, -math.pi])
     np.testing.assert_allclose(model.joint_upper, [math.pi, math.pi])
@@ -476,7 +476,7 @@ def test_bad_number_names_the_joint(tmp_path):
 
 
 def test_round_trip_of_the_generated_sm_urdf(tmp_path):
-    from ffplanner import urdf
+    from ffplanner.model import urdf_write as urdf
 
     uarm = load_model("uarm-e")
     path = tmp_path / "uarm_sm.urdf"

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from PIL import Image, ImageSequence
 
-from ffplanner import viewer
 from ffplanner.cli import main
-from ffplanner.kinematics import build_sm
-from ffplanner.viewer.video import FRAME_SIZE, _FrameRenderer
+from ffplanner.core.kinematics import build_sm
+from ffplanner.viz import viewer
+from ffplanner.viz.viewer.video import FRAME_SIZE, _FrameRenderer
 
 W, H = FRAME_SIZE
 

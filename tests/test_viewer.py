@@ -18,13 +18,13 @@ import numpy as np
 import pytest
 import umsgpack
 
-from ffplanner import viewer
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.kinematics import build_sm
 from ffplanner.errors import InputError
-from ffplanner.integrators import BatchPropagator
-from ffplanner.kinematics import build_sm
-from ffplanner.planner.result import Control, PlanResult
-from ffplanner.scenario import load_scenario
-from ffplanner.viewer import server as vserver
+from ffplanner.plans.result import Control, PlanResult
+from ffplanner.problem.scenario import load_scenario
+from ffplanner.viz import viewer
+from ffplanner.viz.viewer import server as vserver
 
 #: (tau_2, tau_3) [N m] and steps of dt = 1 ms: 6 s of motion that swings the arm and
 #: turns the base by ~0.7 rad (well inside the 0.1 N m limits)
@@ -260,7 +260,7 @@ def test_overlay_titles_the_plan_and_lists_what_the_scene_draws(view):
     # the paper task asks for rest at the goal: the goal line says so, with units
     assert "within 10 mm of (0.377, 0.114) m" in goal and "rates ≤ 0.01 rad/s" in goal
     # the goal conditions at the re-simulated end, met or missed, with their values
-    from ffplanner.planner.checks import goal_report
+    from ffplanner.plans.checks import goal_report
 
     r = goal_report(view.scenario, view.states[-1])
     final = re.search(r'<div id="ffplanner-final">([^<]*)</div>', html).group(1)
@@ -292,7 +292,7 @@ def test_overlay_of_a_failed_plan_and_an_attitude_goal():
 
 
 def test_overlay_marks_the_goal_conditions_met(view):
-    from ffplanner.kinematics import end_effector
+    from ffplanner.core.kinematics import end_effector
 
     plan = hand_plan().to_dict()
     ee = end_effector(view.dem, view.states[-1, :3])
@@ -398,7 +398,7 @@ def test_cli_view_blocks_until_ctrl_c_then_stops_the_server(plan_file, signame):
     import time
 
     port = _free_port()
-    code = ("import argparse, logging, sys; from ffplanner import viewer; "
+    code = ("import argparse, logging, sys; from ffplanner.viz import viewer; "
             "logging.basicConfig(level=logging.INFO); "
             f"sys.exit(viewer.cli_view(argparse.Namespace(plan={str(plan_file)!r}, html=None, "
             f"no_block=False, port={port})))")

@@ -10,7 +10,7 @@ rates ``w = cumsum(dq)``; ``|.|`` is componentwise.
 
 (G) Geometry.  A body point is ``p = sum_i a_ji e(phi_i) + R(phi_j) s`` (``s`` in body j's
     polygon, body frame; ``a_ji = W_i - len_i [i >= j]``, ``len`` the CoM-to-joint /
-    joint-to-joint lengths, :func:`ffplanner.kinematics.sm_body_frames`).  Along the segment
+    joint-to-joint lengths, :func:`ffplanner.core.kinematics.sm_body_frames`).  Along the segment
     from ``phi`` to ``phi + delta`` in angle space every point of body j moves by at most
     ``N_j(delta) = sum_{i != j} |a_ji| |delta_i| + g_j |delta_j|``, ``g_j = max_s |s +
     a_jj x|`` (a maximum over the polygon's vertices: the norm is convex).  Distance to a
@@ -60,9 +60,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .distance import pair_bodies, pair_distances, pair_labels
-from .enclosure import accel_enclosure, generalized_forces
-from .world import SATWorld
+from ffplanner.collision.distance import pair_bodies, pair_distances, pair_labels
+from ffplanner.collision.enclosure import accel_enclosure, generalized_forces
+from ffplanner.collision.world import SATWorld
 
 __all__ = ["ANGLE_ERROR", "RATE_ERROR", "REFINE", "ROUNDOFF", "ClearanceCertificate",
            "certify_clearance", "certified_clearance", "interval_clearance_bounds",

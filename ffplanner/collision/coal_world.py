@@ -18,7 +18,7 @@ then every pair of non-adjacent bodies.  Touching counts as collision.
   added as universe-fixed ``GeometryObject``s (``coal.Box`` for rectangles, ``coal.Convex``
   prisms otherwise), collision pairs robot-vs-obstacle and non-adjacent self pairs, and
   ``pin.computeCollisions`` / ``pin.computeDistance`` at the SM configuration given by
-  :func:`~ffplanner.pinocchio_models.sm_state_from_dem`.  The URDF boxes are the bodies'
+  :func:`~ffplanner.core.pinocchio_models.sm_state_from_dem`.  The URDF boxes are the bodies'
   bounding boxes, which are the bodies themselves for rectangular shapes (UARM-E).
 
 Frames and units: inertial frame (origin = system CoM), metres, radians.  Agreement with
@@ -38,12 +38,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
-from ..dem import DEMParameters
-from ..kinematics import sm_body_frames
-from ..model import ArmModel
-from ..pinocchio_models import sm_geometry_models, sm_pin_model, sm_state_from_dem
-from ..urdf import shape_box
-from .coal_backend import (
+from ffplanner.collision.coal_backend import (
     GJK_TOLERANCE,
     PRISM_HALF_HEIGHT,
     CoalPolygonSet,
@@ -52,7 +47,12 @@ from .coal_backend import (
     make_collision_request,
     polygon_to_convex,
 )
-from .world import body_polygons
+from ffplanner.collision.world import body_polygons
+from ffplanner.core.kinematics import sm_body_frames
+from ffplanner.core.pinocchio_models import sm_geometry_models, sm_pin_model, sm_state_from_dem
+from ffplanner.model.dem import DEMParameters
+from ffplanner.model.loading import ArmModel
+from ffplanner.model.urdf_write import shape_box
 
 logger = logging.getLogger(__name__)
 

@@ -18,7 +18,7 @@ above the true distance, and above ``cutoff``).
 The pairs are, in this order (:func:`pair_labels` names them): every body with every
 obstacle (body-major: pair ``j * n_obstacles + o``), then ``SATWorld.self_pairs`` (the
 non-adjacent bodies).  The bodies are placed by the kinematics core
-(:mod:`ffplanner.kincore`: Build SM from the end-effector back, as the SAT world).
+(:mod:`ffplanner.core.kincore`: Build SM from the end-effector back, as the SAT world).
 """
 
 from __future__ import annotations
@@ -28,9 +28,9 @@ import math
 import numba
 import numpy as np
 
-from ..kincore import cos_sin_absolute, place_bodies, placement_scratch, sm_origins
-from .sat import edge_normal, ordered_pair
-from .world import SATWorld
+from ffplanner.collision.sat import edge_normal, ordered_pair
+from ffplanner.collision.world import SATWorld
+from ffplanner.core.kincore import cos_sin_absolute, place_bodies, placement_scratch, sm_origins
 
 __all__ = ["pair_distances", "pair_labels", "pair_bodies", "signed_distance"]
 

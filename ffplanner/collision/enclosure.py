@@ -12,7 +12,7 @@ gravity) has the equations of motion
     Q_k = tau_k - tau_{k+1}   (tau_1 = 0: the passive joint; tau_{n+2} = 0),
 
 the Lagrange equations of ``T = 1/2 sum_kl mu_kl cos(phi_k - phi_l) w_k w_l``; it is
-``M(q) ddq + C = tau`` of :mod:`ffplanner.dynamics` with ``phi = T q``, ``D = T^-T M T^-1``,
+``M(q) ddq + C = tau`` of :mod:`ffplanner.core.dynamics` with ``phi = T q``, ``D = T^-T M T^-1``,
 ``h = T^-T C``, ``Q = T^-T tau`` (``T`` the lower-triangular matrix of ones; the tests
 check the identity against the compiled dynamics).
 
@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..dem import DEMParameters
+from ffplanner.model.dem import DEMParameters
 
 __all__ = ["absolute_inertia", "absolute_dynamics", "generalized_forces", "accel_enclosure"]
 

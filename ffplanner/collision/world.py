@@ -21,13 +21,13 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from ..dem import DEMParameters
-from ..kincore import place_bodies, placement_scratch, sm_frames, sm_lengths
-from ..kinematics import sm_body_polygons
-from ..model import ArmModel
-from .sat import _sat_pair_nb, pack_polygons, sat_collide
+from ffplanner.collision.sat import _sat_pair_nb, pack_polygons, sat_collide
+from ffplanner.core.kincore import place_bodies, placement_scratch, sm_frames, sm_lengths
+from ffplanner.core.kinematics import sm_body_polygons
+from ffplanner.model.dem import DEMParameters
+from ffplanner.model.loading import ArmModel
 
-__all__ = ["SATWorld", "body_polygons", "inflate_polygon", "polygon_distance"]
+__all__ = ["SATWorld", "body_polygons", "collision_report", "inflate_polygon", "polygon_distance"]
 
 
 def body_polygons(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> list[np.ndarray]:
@@ -211,3 +211,23 @@ def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
             d2 = _vertex_edge_distance(o[None], poly)  # obstacle vertices to body edges
             best = min(best, float(np.minimum(d1, d2).min()))
     return best
+
+
+def collision_report(world, q: np.ndarray) -> str:
+    """Why configuration ``q`` is invalid in ``world`` (a validity checker with ``model``,
+    ``obstacles`` and ``self_pairs``, as the SAT and Coal worlds), in words: a joint limit,
+    an obstacle or a self-collision."""
+    model = world.model
+    lo, hi = model.joint_lower, model.joint_upper
+    for j in range(model.n_actuated):
+        if not lo[j] <= q[j + 1] <= hi[j]:
+            return f"joint {j + 2} angle {q[j + 1]:.4f} outside [{lo[j]}, {hi[j]}]"
+    polys = world.body_polygons(q)
+    for body, p in zip(model.bodies, polys):
+        for i, o in enumerate(world.obstacles):
+            if sat_collide(p, o):
+                return f"body '{body.name}' collides with obstacle {i}"
+    for a, b in world.self_pairs:
+        if sat_collide(polys[a], polys[b]):
+            return f"self-collision of '{model.bodies[a].name}' and '{model.bodies[b].name}'"
+    return "valid"

@@ -22,15 +22,15 @@ from typing import Any
 
 import numpy as np
 
-from ..dem import DEMParameters, compute_dem
-from ..errors import InputError
-from ..kinematics import end_effector
-from ..model import ArmModel, builtin_model_path, load_model
-from ..planner.result import PlanResult
-from .obstacles import Box, ObstacleOptions, place_obstacles, survey
-from .witness import Witness, WitnessOptions, build_witness, sample_path
-from .writer import TaskCheckError, load_task_text, model_reference, task_yaml, verify_task
-from .writer import witness_result as make_result
+from ffplanner.model.dem import DEMParameters, compute_dem
+from ffplanner.errors import InputError
+from ffplanner.core.kinematics import end_effector
+from ffplanner.model.loading import ArmModel, builtin_model_path, load_model
+from ffplanner.plans.result import PlanResult
+from ffplanner.tasks.obstacles import Box, ObstacleOptions, place_obstacles, survey
+from ffplanner.tasks.witness import Witness, WitnessOptions, build_witness, sample_path
+from ffplanner.tasks.writer import TaskCheckError, load_task_text, model_reference, task_yaml, verify_task
+from ffplanner.tasks.writer import witness_result as make_result
 
 log = logging.getLogger(__name__)
 

@@ -2,7 +2,7 @@
 
 The *straight path* is the naive motion: the actuated joints linearly from their start to
 their final angles, the base reacting with zero angular momentum
-(:func:`ffplanner.momentum.attitude_along`).  A box blocks it when some configuration of
+(:func:`ffplanner.core.momentum.attitude_along`).  A box blocks it when some configuration of
 that path collides with the box (touching counts, as everywhere in the project).
 
 Placement, for each box in turn: points inside the links of the straight path (its middle
@@ -24,12 +24,12 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from ..collision.world import SATWorld, inflate_polygon, polygon_distance
-from ..dem import DEMParameters
-from ..kinematics import sm_body_polygons
-from ..model import ArmModel
-from ..momentum import attitude_along
-from ..scenario import box_polygon
+from ffplanner.collision.world import SATWorld, inflate_polygon, polygon_distance
+from ffplanner.model.dem import DEMParameters
+from ffplanner.core.kinematics import sm_body_polygons
+from ffplanner.model.loading import ArmModel
+from ffplanner.core.momentum import attitude_along
+from ffplanner.problem.scenario import box_polygon
 
 __all__ = ["ObstacleOptions", "Box", "straight_path", "body_sweep", "sweep_distance",
            "blocks", "min_room", "Site", "survey", "place_obstacles"]

@@ -5,18 +5,18 @@ The actuated joints follow, in normalised time ``s = t / T`` in [0, 1],
     q_a(s) = q_0 + (q_f - q_0) p(s) + (q_via - (q_0 + q_f) / 2) b(s)
 
 with ``p(s) = 10 s^3 - 15 s^4 + 6 s^5`` (the minimum-jerk quintic) and the bump
-``b(s) = 64 s^3 (1 - s)^3`` (that of :mod:`ffplanner.planner.arrive`): zero rates and
+``b(s) = 64 s^3 (1 - s)^3`` (that of :mod:`ffplanner.planners.rrt.arrive`): zero rates and
 accelerations at both ends, and ``q_a(1/2) = q_via``, so the path bends away from the
 straight joint-space line through a via point.
-The base attitude follows from zero angular momentum (:mod:`ffplanner.momentum`).  The
+The base attitude follows from zero angular momentum (:mod:`ffplanner.core.momentum`).  The
 actuated torques come from the DEM inverse dynamics with the passive first joint free
-(:func:`ffplanner.dynamics.passive_inverse_dynamics`); they scale exactly as ``1 / T^2``
+(:func:`ffplanner.core.dynamics.passive_inverse_dynamics`); they scale exactly as ``1 / T^2``
 (the path's shape fixed), so ``T`` is chosen for the largest torque to be a given share
 of its limit.
 
 The smooth torques are averaged over controls of ``control_s`` seconds (3-point
 Gauss-Legendre), the controls replayed with the planner's integrator (RK4 at ``dt``,
-:class:`~ffplanner.integrators.BatchPropagator`), and the last few of them corrected by
+:class:`~ffplanner.core.integrators.BatchPropagator`), and the last few of them corrected by
 bounded least squares so that the replay ends at rest on the final joint angles: what is
 replayed is what is written, and the goal is defined from where the replay ends.
 
@@ -31,17 +31,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..collision.world import SATWorld
-from ..dem import DEMParameters
-from ..dynamics import passive_inverse_dynamics
-from ..integrators import BatchPropagator
-from ..kinematics import end_effector
-from ..model import ArmModel
-from ..momentum import attitude_along, base_rate
-from ..planner.arrive import bend_profile  # b(s) = 64 s^3 (1 - s)^3, b', b''
-from ..planner.lsq import least_squares_batched
-from ..planner.options import DEFAULTS
-from ..planner.result import Control
+from ffplanner.collision.world import SATWorld
+from ffplanner.model.dem import DEMParameters
+from ffplanner.core.dynamics import passive_inverse_dynamics
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.kinematics import end_effector
+from ffplanner.model.loading import ArmModel
+from ffplanner.core.momentum import attitude_along, base_rate
+from ffplanner.planners.rrt.arrive import bend_profile  # b(s) = 64 s^3 (1 - s)^3, b', b''
+from ffplanner.planners.rrt.lsq import least_squares_batched
+from ffplanner.problem.options import DEFAULTS
+from ffplanner.plans.result import Control
 
 __all__ = ["JointPath", "Witness", "WitnessOptions", "sample_path", "duration_for",
            "smooth_motion", "smooth_configurations", "discretise", "replay", "settle",

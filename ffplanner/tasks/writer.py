@@ -13,13 +13,13 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ..collision.world import SATWorld, min_clearance
-from ..integrators import BatchPropagator
-from ..planner.options import DEFAULTS
-from ..planner.verify import verify_plan
-from ..planner.options import PlannerOptions
-from ..planner.result import Control, PlanResult
-from ..scenario import Scenario, scenario_from_dict
+from ffplanner.collision.world import SATWorld, min_clearance
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.problem.options import DEFAULTS
+from ffplanner.plans.verify import verify_plan
+from ffplanner.problem.options import PlannerOptions
+from ffplanner.plans.result import Control, PlanResult
+from ffplanner.problem.scenario import Scenario, scenario_from_dict
 
 __all__ = ["TaskCheckError", "dense_configurations", "verify_task", "model_reference",
            "task_yaml", "load_task_text", "witness_result"]
@@ -47,10 +47,10 @@ def verify_task(scenario: Scenario, controls: list[Control], dt: float, margin: 
 
     * the RK4 re-simulation (the planner's, dt, joint-rate bound of the planner's default
       options) is valid at every step (joint limits, obstacles, self-collision) and meets
-      every goal condition (:func:`~ffplanner.planner.checks.goal_report`);
+      every goal condition (:func:`~ffplanner.plans.checks.goal_report`);
     * it ends with every DEM rate at most ``rest_bound`` [rad/s];
     * every body keeps at least ``margin`` [m] from every obstacle at every ``dt / sub``;
-    * DOP853 re-simulation (:func:`~ffplanner.planner.checks.continuous_check`) passes.
+    * DOP853 re-simulation (:func:`~ffplanner.plans.checks.continuous_check`) passes.
     """
     world = SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons)
     # the verification of every solved plan (re-simulation, then DOP853 + certificate)
@@ -74,7 +74,7 @@ def verify_task(scenario: Scenario, controls: list[Control], dt: float, margin: 
 def model_reference(model: str, out_dir: Path) -> str:
     """What the task file's ``model:`` says: a built-in name as given, a file as a path
     relative to the output folder (where the task file lives)."""
-    from ..model import builtin_model_path
+    from ffplanner.model.loading import builtin_model_path
 
     if builtin_model_path(model) is not None:
         return model

@@ -29,7 +29,7 @@ _EXPORTS = {
     "Perturbation": "perturbation", "sample_perturbation": "perturbation",
     "perturbed_model": "perturbation", "true_scenario": "perturbation",
     "Controller": "controllers", "OpenLoop": "controllers", "ComputedTorquePD": "controllers",
-    "make_controller": "controllers", "CONTROLLERS": "controllers",
+    "make_controller": "make", "CONTROLLERS": "controllers",
     "DDPController": "ddp", "DDPWeights": "ddp",
     "Trial": "simulate", "execute": "simulate", "simulate_trial": "simulate",
     "run_trials": "trials", "summarize": "trials", "format_table": "trials",

@@ -19,10 +19,10 @@ from typing import Any
 
 import numpy as np
 
-from ..dynamics import DEMDynamics, fd_kernel, fd_work
-from .reference import Reference
+from ffplanner.core.dynamics import DEMDynamics, fd_kernel, fd_work
+from ffplanner.tracking.reference import Reference
 
-__all__ = ["Controller", "OpenLoop", "ComputedTorquePD", "CONTROLLERS", "make_controller",
+__all__ = ["Controller", "OpenLoop", "ComputedTorquePD", "CONTROLLERS",
            "inverse_inertia", "passive_torques"]
 
 CONTROLLERS = ("open-loop", "pd", "ddp")
@@ -51,7 +51,7 @@ def _fd(dyn: DEMDynamics, q: np.ndarray, dq: np.ndarray, tau_full: np.ndarray) -
 def passive_torques(dyn: DEMDynamics, q: np.ndarray, dq: np.ndarray, a: np.ndarray
                     ) -> np.ndarray:
     """Actuated torques [N m] giving the actuated joints the accelerations ``a`` [rad/s^2]
-    with the first joint passive: :func:`ffplanner.dynamics.passive_inverse_dynamics`, from
+    with the first joint passive: :func:`ffplanner.core.dynamics.passive_inverse_dynamics`, from
     n + 2 calls of the compiled forward dynamics (``ddq = ddq_0 + M^-1[:, 1:] u``)."""
     q = np.ascontiguousarray(q, dtype=float)
     dq = np.ascontiguousarray(dq, dtype=float)
@@ -129,19 +129,3 @@ class ComputedTorquePD(Controller):
 
     def describe(self) -> dict[str, Any]:
         return {"name": self.name, "omega": self.omega, "zeta": self.zeta}
-
-
-def make_controller(name: str | Controller, reference: Reference, **options: Any
-                    ) -> Controller:
-    """A controller by name (``open-loop``, ``pd``, ``ddp``) for ``reference``."""
-    if isinstance(name, Controller):
-        return name
-    if name == "open-loop":
-        return OpenLoop(reference, **options)
-    if name == "pd":
-        return ComputedTorquePD(reference, **options)
-    if name == "ddp":
-        from .ddp import DDPController
-
-        return DDPController(reference, **options)
-    raise ValueError(f"unknown controller {name!r} (one of {', '.join(CONTROLLERS)})")

@@ -27,12 +27,12 @@ from typing import Any
 import crocoddyl
 import numpy as np
 
-from ..dem import DEMParameters
-from ..kinematics import end_effector
-from ..momentum import attitude_gradient
-from .controllers import Controller
-from .jacobians import end_effector_jacobian
-from .reference import Reference
+from ffplanner.core.kinematics import end_effector
+from ffplanner.core.momentum import attitude_gradient
+from ffplanner.model.dem import DEMParameters
+from ffplanner.tracking.controllers import Controller
+from ffplanner.tracking.jacobians import end_effector_jacobian
+from ffplanner.tracking.reference import Reference
 
 __all__ = ["DDPWeights", "DDPController", "ddp_gains", "EndEffectorResidual"]
 
@@ -86,7 +86,7 @@ def _state_weights(n1: int, angle: tuple[float, float], rate: tuple[float, float
 
 def ddp_gains(reference: Reference, weights: DDPWeights = DDPWeights()) -> np.ndarray:
     """Feedback gains (ticks, n, 2(n+1)) around ``reference`` [N m per rad, per rad/s]."""
-    from ..pinocchio_models import dem_pin_model
+    from ffplanner.core.pinocchio_models import dem_pin_model
 
     sc = reference.scenario
     n1 = sc.model.n_bodies

@@ -3,7 +3,7 @@
 ``q`` are relative angles [rad], base attitude first; positions in the inertial frame
 (origin = system CoM) [m].  The *generalized Jacobian* maps the actuated joint rates to the
 end-effector velocity with the base free and the angular momentum zero (the base turns by
-``dtheta_1 = -(M_1a / M_11) dq_a``, :func:`ffplanner.momentum.attitude_gradient`).  Where
+``dtheta_1 = -(M_1a / M_11) dq_a``, :func:`ffplanner.core.momentum.attitude_gradient`).  Where
 its smallest singular value is small the arm is near a *dynamic singularity*: an
 end-effector error in that direction costs large joint motions to correct.
 """
@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..dem import DEMParameters
-from ..kinematics import end_effector_jacobian
-from ..momentum import attitude_gradient
+from ffplanner.core.kinematics import end_effector_jacobian
+from ffplanner.core.momentum import attitude_gradient
+from ffplanner.model.dem import DEMParameters
 
 __all__ = ["end_effector_jacobian", "generalized_jacobian", "dynamic_conditioning"]
 

@@ -30,11 +30,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dem import compute_dem
-from ..errors import InputError
-from ..kinematics import sm_body_frames
-from ..model import ArmModel
-from ..scenario import Scenario
+from ffplanner.core.kinematics import sm_body_frames
+from ffplanner.errors import InputError
+from ffplanner.model.dem import compute_dem
+from ffplanner.model.loading import ArmModel
+from ffplanner.problem.scenario import Scenario
 
 __all__ = ["Perturbation", "sample_perturbation", "perturbed_model", "true_start",
            "world_offset", "true_scenario", "check_levels"]

@@ -20,12 +20,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..dynamics import passive_inverse_dynamics
-from ..errors import InputError
-from ..momentum import base_rate
-from ..planner.result import Control, PlanResult
-from ..rollout import PlanFile, PlanLike, read_plan, rollout
-from ..scenario import Scenario
+from ffplanner.core.dynamics import passive_inverse_dynamics
+from ffplanner.core.momentum import base_rate
+from ffplanner.errors import InputError
+from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.rollout import PlanFile, PlanLike, read_plan, rollout
+from ffplanner.problem.scenario import Scenario
 
 __all__ = ["Reference", "make_reference", "HarmonicPath", "min_jerk",
            "rest_to_rest_plan", "DEFAULT_PERIOD", "DEFAULT_DT", "DEFAULT_SETTLE"]
@@ -194,8 +194,8 @@ def rest_to_rest_plan(scenario: Scenario, path: HarmonicPath, duration: float,
     ``dt`` and checked like a planner's (collision at every step, goal, rest); ``status``
     is ``solved`` only if it passes.  Raises InputError if a torque exceeds its limit.
     """
-    from ..collision.world import SATWorld
-    from ..planner.checks import goal_report, resimulate
+    from ffplanner.collision.world import SATWorld
+    from ffplanner.plans.checks import goal_report, resimulate
 
     if not np.allclose(path.start, scenario.start_q[1:], atol=1e-12):
         raise InputError("the path must start at the scenario's start joint angles",

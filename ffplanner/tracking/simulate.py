@@ -8,7 +8,7 @@ and held over the tick (split where the plan's feed-forward changes inside a tic
 
 A trial **succeeds** when the motion is collision-free (obstacles, self-collision, joint
 limits) at every simulation step up to the judgement time and every goal condition holds
-then (:func:`ffplanner.planner.checks.goal_report`): the end-effector within the
+then (:func:`ffplanner.plans.checks.goal_report`): the end-effector within the
 tolerance, and for goals at rest every DEM rate within ``max_rate`` (and the base attitude
 if asked).  Goals at rest are judged at the end of the settle window, fly-through goals
 (no ``max_rate``) on the position only when the plan ends.
@@ -22,16 +22,17 @@ from typing import Any
 
 import numpy as np
 
-from ..collision.world import SATWorld, min_clearance
-from ..integrators import BatchPropagator
-from ..kinematics import end_effector
-from ..planner.checks import GoalReport, goal_report
-from ..planner.result import Control, PlanResult
-from ..rollout import PlanLike
-from ..scenario import Scenario
-from .controllers import Controller, make_controller
-from .perturbation import Perturbation, true_scenario
-from .reference import DEFAULT_PERIOD, Reference, make_reference
+from ffplanner.collision.world import SATWorld, min_clearance
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.kinematics import end_effector
+from ffplanner.plans.checks import GoalReport, goal_report
+from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.rollout import PlanLike
+from ffplanner.problem.scenario import Scenario
+from ffplanner.tracking.controllers import Controller
+from ffplanner.tracking.make import make_controller
+from ffplanner.tracking.perturbation import Perturbation, true_scenario
+from ffplanner.tracking.reference import DEFAULT_PERIOD, Reference, make_reference
 
 __all__ = ["Trial", "simulate_trial", "execute", "trial_outcome"]
 

@@ -17,10 +17,10 @@ from typing import Any
 
 import numpy as np
 
-from .controllers import make_controller
-from .perturbation import check_levels, sample_perturbation
-from .reference import Reference
-from .simulate import Trial, simulate_trial
+from ffplanner.tracking.make import make_controller
+from ffplanner.tracking.perturbation import check_levels, sample_perturbation
+from ffplanner.tracking.reference import Reference
+from ffplanner.tracking.simulate import Trial, simulate_trial
 
 __all__ = ["Outcome", "trial_perturbation", "run_trials", "summarize", "format_table",
            "trial_path"]

@@ -1,0 +1,5 @@
+"""``python -m ffplanner``: the command line."""
+
+from ffplanner.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,5 @@
+"""``python -m ffplanner.cli``: the command line."""
+
+from ffplanner.cli import main
+
+raise SystemExit(main())
