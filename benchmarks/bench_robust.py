@@ -72,8 +72,8 @@ def jobs(args: argparse.Namespace) -> list[dict]:
 def fly(job: dict, args: argparse.Namespace) -> dict:
     """Plan one job and fly it (mode ``refine``: its refinements too): the planning
     outcome and one record per trial."""
-    from ffplanner.planner import plan
-    from ffplanner.scenario import load_scenario
+    from ffplanner.planners.rrt import plan
+    from ffplanner.problem.scenario import load_scenario
 
     sc = load_scenario(job["scenario"])
     opts = {**parse_set(args.set), "cpu_limit": args.cpu_limit}
@@ -89,7 +89,7 @@ def fly(job: dict, args: argparse.Namespace) -> dict:
     rec["duration_s"] = res.duration
     variants = {"plan": res}
     if args.mode == "refine":
-        from ffplanner.refine import RefinementFailed, refine
+        from ffplanner.trajopt import RefinementFailed, refine
 
         for objective in args.objectives:
             c1 = time.process_time()
@@ -111,8 +111,8 @@ def fly(job: dict, args: argparse.Namespace) -> dict:
 def fly_plan(result, sc, job: dict, args: argparse.Namespace, variant: str, rec: dict
              ) -> list[dict]:
     """Every controller and level of ``args`` on ``result``: one record per trial."""
-    from ffplanner.tracking.controllers import make_controller
     from ffplanner.tracking.funnel import clearance_loss, max_body_deviation
+    from ffplanner.tracking.make import make_controller
     from ffplanner.tracking.reference import make_reference
     from ffplanner.tracking.simulate import simulate_trial
     from ffplanner.tracking.trials import trial_perturbation

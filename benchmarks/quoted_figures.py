@@ -47,7 +47,7 @@ QUOTES: dict[str, dict] = {
 
 
 def figures(result, torque_limits) -> dict:
-    """The quotable figures of a solved :class:`~ffplanner.planner.result.PlanResult`
+    """The quotable figures of a solved :class:`~ffplanner.plans.result.PlanResult`
     (``torque_limits`` [N m]: its model's)."""
     import numpy as np
 
@@ -70,8 +70,8 @@ def figures(result, torque_limits) -> dict:
 
 def make(name: str) -> dict:
     """Plan quote ``name`` and return its JSON entry (the plan's recipe and figures)."""
-    from ffplanner.planner import plan
-    from ffplanner.scenario import load_scenario
+    from ffplanner.planners.rrt import plan
+    from ffplanner.problem.scenario import load_scenario
 
     q = QUOTES[name]
     sc = load_scenario(q["scenario"])

@@ -23,14 +23,14 @@ import pytest
 
 from ffplanner.collision.distance import pair_distances
 from ffplanner.collision.world import SATWorld
+from ffplanner.core.kinematics import end_effector
 from ffplanner.errors import InputError
-from ffplanner.kinematics import end_effector
-from ffplanner.planner import plan
-from ffplanner.planner.checks import continuous_check
-from ffplanner.planner.margin import closest_pair, largest_margin
-from ffplanner.planner.options import DEFAULTS
-from ffplanner.planner.verify import verify_plan
-from ffplanner.scenario import Goal, load_scenario
+from ffplanner.planners.margin import closest_pair, largest_margin
+from ffplanner.planners.rrt import plan
+from ffplanner.plans.checks import continuous_check
+from ffplanner.plans.verify import verify_plan
+from ffplanner.problem.options import DEFAULTS
+from ffplanner.problem.scenario import Goal, load_scenario
 from ffplanner.tracking.controllers import OpenLoop
 from ffplanner.tracking.funnel import body_deviation, clearance_loss
 from ffplanner.tracking.reference import HarmonicPath, make_reference, rest_to_rest_plan
@@ -212,8 +212,8 @@ def test_plan_robust_on_the_command_line(tmp_path):
 
 # ------------------------------------------------------------------ refinement
 def test_the_robust_objective_asks_for_more_clearance(paper):
-    from ffplanner.refine.inputs import read_plan
-    from ffplanner.refine.solver import RefineOptions, _base_spec
+    from ffplanner.trajopt.inputs import read_plan
+    from ffplanner.trajopt.solver import RefineOptions, _base_spec
 
     inp = read_plan(short_plan(paper))
     effort = _base_spec(inp, RefineOptions(), 10, 20, None)

@@ -22,11 +22,11 @@ import math
 
 import numpy as np
 
-from ..collision.distance import pair_distances
-from ..collision.world import SATWorld
-from ..kinematics import sm_body_polygons
-from .reference import Reference
-from .simulate import Trial
+from ffplanner.collision.distance import pair_distances
+from ffplanner.collision.world import SATWorld
+from ffplanner.core.kinematics import sm_body_polygons
+from ffplanner.tracking.reference import Reference
+from ffplanner.tracking.simulate import Trial
 
 __all__ = ["body_deviation", "max_body_deviation", "clearance_loss", "NEAR"]
 

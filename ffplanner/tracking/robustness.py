@@ -24,13 +24,14 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from ..planner.result import PlanResult
-from ..rollout import PlanLike
-from .controllers import Controller, make_controller
-from .perturbation import check_levels
-from .reference import make_reference
-from .simulate import simulate_trial
-from .trials import trial_perturbation
+from ffplanner.plans.result import PlanResult
+from ffplanner.plans.rollout import PlanLike
+from ffplanner.tracking.controllers import Controller
+from ffplanner.tracking.make import make_controller
+from ffplanner.tracking.perturbation import check_levels
+from ffplanner.tracking.reference import make_reference
+from ffplanner.tracking.simulate import simulate_trial
+from ffplanner.tracking.trials import trial_perturbation
 
 __all__ = ["DEFAULT_CONTROLLER", "DEFAULT_TRIALS", "DEFAULT_STATE_ERROR",
            "check_robustness", "with_robustness"]
