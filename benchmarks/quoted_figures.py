@@ -12,6 +12,7 @@ To quote another plan: add an entry to :data:`QUOTES` (its template may use ever
 
     python benchmarks/quoted_figures.py            # plan, write docs/quoted.json, render
     python benchmarks/quoted_figures.py --check    # exit 1 when a snippet is stale
+    python benchmarks/quoted_figures.py --render   # re-render from the JSON (a new template)
 """
 
 from __future__ import annotations
@@ -32,8 +33,8 @@ _WORDS = {0: "no restart", 1: "one restart"}
 QUOTES: dict[str, dict] = {
     "readme-seed0": {
         "scenario": "paper_task", "seed": 0, "options": {},
-        "template": ("task, seed 0, at rest: {nodes:,} nodes, {restarts_words}, a "
-                     "{duration_s:.1f} s motion ending {goal_error_mm:.1f} mm from the goal "
+        "template": ("task, seed 0, at rest: {nodes:,} nodes, {restarts_words}, a motion "
+                     "of {duration_s:.1f} s ending {goal_error_mm:.1f} mm from the goal "
                      "with every rate under {final_rate_ceil:.4f} rad/s and a certified "
                      "clearance of {certified_mm:.1f} mm (margin {margin_mm:g} mm)"),
     },
@@ -122,11 +123,13 @@ def stale(data: dict) -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="only check the snippets")
+    ap.add_argument("--render", action="store_true",
+                    help="re-render the snippets from docs/quoted.json without planning")
     ap.add_argument("names", nargs="*", help="quotes to re-plan (default: all)")
     args = ap.parse_args(argv)
     data = json.loads(JSON.read_text()) if JSON.exists() else {}
     if not args.check:
-        for name in args.names or list(QUOTES):
+        for name in [] if args.render else args.names or list(QUOTES):
             data[name] = make(name)
             print(f"{name}: {render(name, data[name])}")
         JSON.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
