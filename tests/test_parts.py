@@ -113,7 +113,7 @@ def test_defaults_satisfy_the_protocols(paper):
     assert isinstance(parts.sampler, TargetSampler)
     assert isinstance(parts.goal, GoalRegion)
     assert parts.true_validity is not parts.validity  # the default margin: two worlds
-    bare = default_parts(paper, PlannerOptions(clearance=0.0))
+    bare = default_parts(paper, PlannerOptions(clearance=0.0, limit_margin=0.0))
     assert bare.true_validity is bare.validity  # clearance 0: one world
 
 

@@ -72,16 +72,19 @@ def test_self_margin_is_the_self_pair_distance(paper, rng):
     assert (d <= margin).sum() > 10 and (d > 2 * margin).sum() > 10  # both sides sampled
 
 
-def test_default_plans_certify_the_margin(default_plans):
+def test_default_plans_certify_the_margin(default_plans, paper):
+    lo, hi = paper.model.joint_lower, paper.model.joint_upper
     for r in default_plans:
         assert r.solved, r.message
+        q = np.asarray(r.states)[:, 1:3]
+        assert np.minimum(q - lo, hi - q).min() >= DEFAULTS.limit_margin  # control ends
         assert r.checks["clearance_margin_m"] == DEFAULTS.clearance
         assert r.checks["certified_clearance_m"] >= DEFAULTS.clearance
         assert r.checks["min_clearance_m"] >= DEFAULTS.clearance
 
 
 def test_zero_margin_keeps_the_old_check(paper):
-    r = plan(paper, seed=0, options={"clearance": 0.0})
+    r = plan(paper, seed=0, options={"clearance": 0.0, "limit_margin": 0.0})
     assert r.solved and r.checks["clearance_margin_m"] == 0.0
     assert r.checks["certified_clearance_m"] > 0
 

@@ -140,20 +140,24 @@ class SATWorld:
     non-adjacent bodies must stay more than this apart (each is grown by half of it,
     :func:`inflate_polygon`, for the self pairs only; 0: touching is the only
     self-collision).  The obstacle checks use the true bodies: grow the obstacles for an
-    obstacle margin.
+    obstacle margin.  ``limit_margin`` [rad]: the actuated joints must stay this far inside
+    their limits.
     """
 
     model: ArmModel
     dem: DEMParameters
     obstacles: Sequence[np.ndarray] = ()
     self_margin: float = 0.0
+    limit_margin: float = 0.0
 
     def __post_init__(self) -> None:
         m = self.model
         self._W = np.ascontiguousarray(self.dem.W, dtype=np.float64)
         self._lengths = sm_lengths(m)
-        self._lo = np.ascontiguousarray(m.joint_lower, dtype=np.float64)
-        self._hi = np.ascontiguousarray(m.joint_upper, dtype=np.float64)
+        if not (math.isfinite(self.limit_margin) and self.limit_margin >= 0):
+            raise ValueError(f"limit_margin must be finite and >= 0 (got {self.limit_margin})")
+        self._lo = np.ascontiguousarray(m.joint_lower, dtype=np.float64) + self.limit_margin
+        self._hi = np.ascontiguousarray(m.joint_upper, dtype=np.float64) - self.limit_margin
         self._shapes, self._shape_n = pack_polygons([b.shape for b in m.bodies])
         if not (math.isfinite(self.self_margin) and self.self_margin >= 0):
             raise ValueError(f"self_margin must be finite and >= 0 (got {self.self_margin})")

@@ -65,16 +65,18 @@ class PlannerParts:
 
 
 def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray],
-                  self_margin: float = 0.0) -> ValidityChecker:
+                  self_margin: float = 0.0, limit_margin: float = 0.0) -> ValidityChecker:
     """A validity checker by name: ``"sat"`` (the paper's SAT, compiled), ``"coal"``
     (Coal's GJK on the same prisms) or ``"pinocchio"`` (Coal through Pinocchio's
     geometry model of the URDF).  ``self_margin`` [m]: non-adjacent bodies must stay this
-    far apart (``"sat"`` only; the other two check touching, and the verification's
-    clearance certificate still holds every plan to the margin)."""
+    far apart, ``limit_margin`` [rad]: the joints this far inside their limits (``"sat"``
+    only; the other two check touching and the limits, and the verification's clearance
+    certificate still holds every plan to the clearance margin)."""
     if name == "sat":
         from ffplanner.collision.world import SATWorld
 
-        return SATWorld(scenario.model, scenario.dem, obstacles, self_margin=self_margin)
+        return SATWorld(scenario.model, scenario.dem, obstacles, self_margin=self_margin,
+                        limit_margin=limit_margin)
     if name == "coal":
         from ffplanner.collision.coal_world import CoalWorld
 
@@ -88,17 +90,19 @@ def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray],
     raise ValueError(f"unknown validity checker {name!r} (known: {VALIDITY_CHECKERS})")
 
 
-def planning_worlds(scenario: Scenario, clearance: float, validity: str = "sat"
-                    ) -> tuple[ValidityChecker, ValidityChecker]:
+def planning_worlds(scenario: Scenario, clearance: float, validity: str = "sat",
+                    limit_margin: float = 0.0) -> tuple[ValidityChecker, ValidityChecker]:
     """The two validity checkers of a margin ``clearance`` [m]: the one plans are checked
     in (the obstacles grown by it, :func:`~ffplanner.collision.world.inflate_polygon`, and
-    the arm's non-adjacent bodies kept that far apart) and the true one (the scenario's
-    obstacles, touching the only collision; the same object when ``clearance`` is 0)."""
+    the arm's non-adjacent bodies kept that far apart; the joints ``limit_margin`` [rad]
+    inside their limits) and the true one (the scenario's obstacles, touching the only
+    collision; the same object when both margins are 0)."""
     from ffplanner.collision.world import inflate_polygon
 
     grown = [inflate_polygon(o, clearance) for o in scenario.obstacle_polygons]
-    world = make_validity(validity, scenario, grown, self_margin=clearance)
-    true_world = (world if clearance == 0 else
+    world = make_validity(validity, scenario, grown, self_margin=clearance,
+                          limit_margin=limit_margin)
+    true_world = (world if clearance == 0 and limit_margin == 0 else
                   make_validity(validity, scenario, list(scenario.obstacle_polygons)))
     return world, true_world
 
@@ -114,7 +118,8 @@ def default_parts(scenario: Scenario, options: PlannerOptions) -> PlannerParts:
     from ffplanner.planners.rrt.samplers import make_sampler
     from ffplanner.problem.goal import ScenarioGoal
 
-    world, true_world = planning_worlds(scenario, options.clearance, options.validity)
+    world, true_world = planning_worlds(scenario, options.clearance, options.validity,
+                                        options.limit_margin)
     return PlannerParts(
         propagator=BatchPropagator(scenario.dem, dt=options.dt, method=options.integrator),
         validity=world, true_validity=true_world,

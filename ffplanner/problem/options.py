@@ -28,7 +28,7 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
                ("integrator", "dt", "steps", "k", "m", "max_input_sets", "delta_torque",
                 "cvf_exhausted_share")),
     "limits": ("state and torque constraints of every plan, and who checks them",
-               ("max_speed", "clearance", "torque_headroom", "validity")),
+               ("max_speed", "clearance", "limit_margin", "torque_headroom", "validity")),
     "reset": ("when an attempt restarts (the Reset block)",
               ("reset_iterations", "reset_distance", "reset_patience", "reset_min_growth")),
     "connection": ("joining the trees, and steering onto the goal",
@@ -89,6 +89,9 @@ class PlannerOptions:
     #   funnel: executions at 10 % mass and inertia error lose up to this much clearance
     #   near obstacles in 97 % of trials (docs/options.md, *The clearance margin*); 0:
     #   touching is the only collision (the default before issue 23)
+    limit_margin: float = 0.05  # rad: every actuated joint stays this far inside its limits
+    #   (closed-loop executions at 10 % model error move the joints by up to 0.025 rad near
+    #   a limit with the DDP controller, 0.08 rad at most; docs/options.md); 0: the limits
     torque_headroom: float = 0.0  # share of every torque limit kept free for feedback:
     #   the plan's torques stay within (1 - torque_headroom) x the limits (tracking, docs)
     validity: str = "sat"  # the validity checker: "sat" (the paper's SAT, compiled), "coal"
@@ -249,6 +252,8 @@ class PlannerOptions:
                 bad(fld, "must be finite and > 0")
         if not math.isfinite(self.clearance) or self.clearance < 0:
             bad("clearance", "must be finite and >= 0")
+        if not math.isfinite(self.limit_margin) or self.limit_margin < 0:
+            bad("limit_margin", "must be finite and >= 0")
         if not 0 <= self.torque_headroom < 1:
             bad("torque_headroom", "must be in [0, 1)")
         if not math.isfinite(self.time_limit) or self.time_limit < 0:

@@ -60,9 +60,10 @@ def _step_failure(scenario: Scenario, world: SATWorld, x: np.ndarray, max_speed:
 
 def certify(scenario: Scenario, controls: list[Control], dt: float, integrator: str,
             clearance: float, max_speed: float, start_state: np.ndarray | None = None,
-            continuous: bool = True) -> Certificate:
-    """Check ``controls`` as the planner checks a solved plan (see the module)."""
-    world, true_world = planning_worlds(scenario, clearance)
+            continuous: bool = True, limit_margin: float = 0.0) -> Certificate:
+    """Check ``controls`` as the planner checks a solved plan (see the module);
+    ``limit_margin`` [rad]: the joints kept that far inside their limits."""
+    world, true_world = planning_worlds(scenario, clearance, limit_margin=limit_margin)
     # the verification of every solved plan (ffplanner.plans.verify), torques included
     v = verify_plan(scenario, controls, world, true_world, dt, integrator, max_speed,
                     start_state=start_state, torque_limits=scenario.model.torque_limits,

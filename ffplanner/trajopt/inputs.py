@@ -44,6 +44,7 @@ class RefineInput:
     trajectory: np.ndarray  # (steps + 1, 2(n+1)): the re-simulated states at every dt
     clearance: float  # m: the planner's clearance option (kept by the refined plan)
     max_speed: float  # rad/s: the planner's joint-rate bound (kept)
+    limit_margin: float = 0.0  # rad: the planner's limit_margin (0 in plans made before it)
 
     @property
     def duration(self) -> float:
@@ -127,4 +128,6 @@ def read_plan(plan: PlanLike, scenario: Scenario | str | Path | None = None) -> 
                        integrator=view.integrator, start_state=x0, controls=controls,
                        trajectory=view.states,
                        clearance=_option(options, "clearance", src, positive=False),
+                       limit_margin=_option({"limit_margin": 0.0, **options}, "limit_margin",
+                                            src, positive=False),
                        max_speed=_option(options, "max_speed", src, positive=True))

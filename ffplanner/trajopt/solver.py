@@ -187,7 +187,8 @@ def _base_spec(inp: RefineInput, opts: RefineOptions, nodes: int, k: int,
                        self_margin=inp.clearance + extra, max_speed=inp.max_speed,
                        attitude_target=target, w_goal=opts.w_goal,
                        w_clearance=opts.w_clearance, w_bounds=opts.w_bounds,
-                       softness=opts.softness)
+                       softness=opts.softness,
+                       limit_margin=inp.limit_margin + ProblemSpec.limit_margin)
 
 
 def _tighten(spec: ProblemSpec, cert: Certificate, inp: RefineInput) -> ProblemSpec:
@@ -241,7 +242,7 @@ def solve_duration(inp: RefineInput, opts: RefineOptions, nodes: int, k: int,
         us, xs, cost = _solve(spec, x0, us, xs, opts, attempts)
         controls = [Control(np.array(u), k) for u in us]
         cert = certify(inp.scenario, controls, inp.dt, inp.integrator, inp.clearance,
-                       inp.max_speed, start_state=x0)
+                       inp.max_speed, start_state=x0, limit_margin=inp.limit_margin)
         log.debug("duration %.3f s: %s", T, "certified" if cert.ok else "; ".join(cert.reasons))
         if cert.ok:
             break

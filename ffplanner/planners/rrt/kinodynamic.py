@@ -120,8 +120,11 @@ class KinodynamicRRT:
         """Why ``q`` is invalid in the planning world: a limit or a collision, or (valid
         in the true world) the margin it cannot keep, by how much, and the option."""
         why = collision_report(self.true_world, q)
-        if why != "valid" or self.opts.clearance == 0:
+        if why != "valid" or self.true_world is self.world:
             return why
+        if not self.world.within_limits(np.asarray(q)[None])[0]:
+            return (f"a joint is within {self.opts.limit_margin:g} rad of its limit (planner "
+                    "option limit_margin)")
         return margin_advice(*closest_pair(self.scenario, q), self.opts.clearance,
                              largest_margin(self.scenario, q, self.opts.validity))
 
