@@ -144,11 +144,11 @@ had pushed a joint through its limit, where the plan had left 2 mrad (the DDP's
 corrections move a joint by up to 0.025 rad near a limit on that plan, 0.08 rad at most on
 another; PD's 0.01 rad).
 
-`--set clearance=0 --set limit_margin=0` plans as before the margins (touching is the
-only collision); `--set clearance=0.02` keeps more.  When the start or every goal configuration is closer
-than the margin, planning stops at once (exit 2) naming the pair, its distance, the
-shortfall and the margin to use (`--set clearance=...`); a search that fails under a
-margin says so too, with how far short the best certified path fell.
+`--set clearance=0 --set limit_margin=0` plans as before the margins (touching is the only
+collision); `--set clearance=0.02` keeps more. When the start or every goal configuration is
+closer than the margin, planning stops at once (exit 2) naming the pair, its distance, the
+shortfall and the margin to use (`--set clearance=...`); a search that fails under a margin
+says so too, with how far short the best certified path fell.
 """
 
 _TABLE = """\
