@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -230,11 +232,14 @@ def test_effort_duration_and_jump_of_known_controls():
     assert max_torque_jump(controls[:1]) == 0.0
 
 
-def test_package_is_callable_and_loads_lazily():
-    import ffplanner
-
-    assert callable(ffplanner.trajopt)
-    assert issubclass(ffplanner.trajopt.RefinementFailed, RuntimeError)
+def test_refine_is_a_function_of_the_api_and_crocoddyl_loads_lazily():
+    code = ("import sys, ffplanner, ffplanner.trajopt as t; "
+            "assert 'crocoddyl' not in sys.modules, 'crocoddyl loaded by import ffplanner'; "
+            "assert callable(ffplanner.refine) and not isinstance(ffplanner.refine, type(t)); "
+            "assert issubclass(t.RefinementFailed, RuntimeError); "
+            "assert 'crocoddyl' in sys.modules, 'RefinementFailed did not load the solver'")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
 
 
 # ----------------------------------------------------------------------------- plans
@@ -304,8 +309,8 @@ def test_original_plan_replays_the_input(rest_files):
 
 
 def test_refinement_figure_and_plot(rest_files, tmp_path):
-    from ffplanner.trajopt import refinement_figure
     from ffplanner.viz.files import save_figures
+    from ffplanner.viz.refine_figure import refinement_figure
 
     data = json.loads(rest_files[1].read_text())
     fig = refinement_figure(data)
