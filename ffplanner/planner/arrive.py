@@ -46,7 +46,7 @@ from .checks import goal_report, wrap_angle
 from .lsq import levenberg_marquardt_batched
 from .result import Control
 
-__all__ = ["ArrivalSteer", "Arrival", "bend_profile"]
+__all__ = ["ArrivalSteer", "Arrival", "bend_profile", "track_reference"]
 
 _S = np.linspace(0.0, 1.0, 97)  # path samples (quadrature of the attitude integral)
 
@@ -67,6 +67,36 @@ _GS, _GW = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
 _GB = bend_profile(_GS)
 #: inverse of the quintic's end conditions a(1), a'(1), a''(1) in c3, c4, c5
 _QUINTIC_INV = np.linalg.inv(np.array([[1.0, 1.0, 1.0], [3.0, 4.0, 5.0], [6.0, 12.0, 20.0]]))
+
+
+def track_reference(dem, prop, x0: np.ndarray, reference, n_track: int, n_hold: int,
+                    steps: int, h: float, limits: np.ndarray, gain: float, settled
+                    ) -> tuple[list[Control], np.ndarray, np.ndarray]:
+    """Computed-torque tracking of a joint reference through the DEM dynamics.
+
+    ``reference(t)`` gives the actuated joints' angles [rad], rates [rad/s] and
+    accelerations [rad/s^2] at time t [s]; every ``h = steps * dt`` s the torque of the
+    DEM's inverse dynamics (passive base) for the reference acceleration plus PD feedback
+    (natural frequency ``gain`` [rad/s], critically damped), clipped to ``limits`` [N m],
+    is held through ``prop``; ``n_track`` controls follow the reference, then up to
+    ``n_hold`` more hold its end until ``settled(x)``.  Returns the controls, the
+    trajectory (every step, ``x0`` first) and the final state."""
+    n1 = len(limits) + 1
+    kp, kd = gain * gain, 2.0 * gain
+    x = np.asarray(x0, dtype=float)
+    controls, pieces = [], [x[None]]
+    for k in range(n_track + n_hold):
+        a_d, da_d, dda_d = reference(k * h)
+        acc = dda_d + kd * (da_d - x[n1 + 1:]) + kp * (a_d - x[1:n1])
+        tau, _ = passive_inverse_dynamics(dem, x[:n1], x[n1:], acc)
+        tau = np.clip(tau, -limits, limits)
+        traj = prop.propagate(x, tau[None], steps)[0]
+        controls.append(Control(tau=tau, steps=steps))
+        pieces.append(traj)
+        x = traj[-1]
+        if k >= n_track and settled(x):
+            break
+    return controls, np.concatenate(pieces), x
 
 
 @dataclass(frozen=True)
@@ -198,31 +228,21 @@ class ArrivalSteer:
         """Computed-torque tracking of the timed path, then the hold; controls, the
         trajectory (every step, start included) and the final state."""
         n1, opts = self.n1, self.opts
-        wn = opts.arrive_gain
-        kp, kd = wn * wn, 2.0 * wn
         a0, v0 = x0[1:n1], x0[n1 + 1:] * T
-        c3, c4, c5 = self._coeffs(a0, v0, a1)
         g = self.sc.goal
         rate_goal = 0.3 * g.max_rate if g.max_rate is not None else math.inf
-        x = np.asarray(x0, dtype=float)
-        controls, pieces = [], [x[None]]
-        n_track = int(math.ceil(T / self.h))
-        n_hold = int(math.ceil(opts.arrive_settle / self.h))
-        for k in range(n_track + n_hold):
-            s = min(k * self.h / T, 1.0)
+
+        def reference(t: float):
+            s = min(t / T, 1.0)
             a_d, da_d, dda_d = self.path(a0, v0, a1, w, s=np.array([s]))
-            acc = dda_d[0] / T**2 + kd * (da_d[0] / T - x[n1 + 1:]) + kp * (a_d[0] - x[1:n1])
-            tau, _ = passive_inverse_dynamics(self.dem, x[:n1], x[n1:], acc)
-            tau = np.clip(tau, -self.limits, self.limits)
-            traj = self.prop.propagate(x, tau[None], self.steps)[0]
-            controls.append(Control(tau=tau, steps=self.steps))
-            pieces.append(traj)
-            x = traj[-1]
-            if k >= n_track and np.abs(x[n1:]).max() <= rate_goal and goal_report(
-                    self.sc, x).met:
-                break
-        trajectory = np.concatenate(pieces)
-        return controls, trajectory, x
+            return a_d[0], da_d[0] / T, dda_d[0] / T**2
+
+        def settled(x: np.ndarray) -> bool:
+            return bool(np.abs(x[n1:]).max() <= rate_goal and goal_report(self.sc, x).met)
+
+        return track_reference(self.dem, self.prop, x0, reference, int(math.ceil(T / self.h)),
+                               int(math.ceil(opts.arrive_settle / self.h)), self.steps,
+                               self.h, self.limits, opts.arrive_gain, settled)
 
     def steer(self, x0: np.ndarray, rng: np.random.Generator | None = None,
               tries: int = 1) -> Arrival | None:
