@@ -41,7 +41,7 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
                 ("goal_stop", "arrive", "arrive_radius", "arrive_stop", "arrive_every",
                  "arrive_tries", "arrive_period", "arrive_gain", "arrive_torque_share",
                  "arrive_min_time", "arrive_settle", "arrive_bump", "arrive_bump_weight",
-                 "arrive_iterations")),
+                 "arrive_iterations", "reorient", "reorient_every")),
 }
 
 
@@ -153,6 +153,11 @@ class PlannerOptions:
     arrive_bump: float = 1.0  # rad: largest random path bend of the later tries
     arrive_bump_weight: float = 0.05  # weight of the bend in the shape's least squares
     arrive_iterations: int = 12  # Jacobian evaluations of the shape's least squares
+    reorient: bool = True  # reorientation (planner/reorient.py): when no direct swing from
+    #   the start reaches the goal's position and attitude within the joint limits, joint
+    #   loops turn the base first (from the start, then from forward nodes near the goal);
+    #   false: never
+    reorient_every: int = 200  # forward nodes between two reorientations from tree nodes
 
     @classmethod
     def from_dict(cls, data: dict[str, Any] | None, source: str = "planner options"
@@ -259,7 +264,7 @@ class PlannerOptions:
             bad("k", "must be >= 2")
         if not 1 <= self.m < self.k:
             bad("m", "must satisfy 1 <= m < k")
-        for fld in ("arrive_every", "arrive_tries", "arrive_iterations",
+        for fld in ("arrive_every", "arrive_tries", "arrive_iterations", "reorient_every",
                     "steps", "max_nodes", "max_input_sets", "reset_iterations", "goal_roots",
                     "goal_tail_controls",
                     "repair_controls", "steer_knots", "bridge_segments", "bridge_iterations",

@@ -470,3 +470,14 @@ class ReorientSteer:
     def _fail(self, why: str) -> None:
         self.failures[why] += 1
         return None
+
+
+def direct_swing_reaches(arrival: ArrivalSteer, x0: np.ndarray) -> bool:
+    """Whether a direct (bent) swing from rest state ``x0`` meets the goal's position and
+    attitude conditions within the joint limits, obstacles ignored: the arrival's shape
+    solve (:meth:`~.arrive.ArrivalSteer.shape`) from each of its initial final angles,
+    with the smallest bend.  Reads nothing random and changes no counter."""
+    w0 = np.zeros(arrival.n)
+    T = arrival.opts.arrive_min_time
+    return any(arrival.shape(x0, T, w0, guess) is not None
+               for guess in arrival._initial_ends(x0))

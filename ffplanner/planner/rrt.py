@@ -41,6 +41,7 @@ from .checks import collision_report
 from .inputs import draw_untried, input_indices, input_table, sample_input_sets
 from .options import PlannerOptions
 from .parts import PlannerParts, PointTarget, default_parts
+from .reorient import ReorientSteer, direct_swing_reaches
 from .result import Control, PlanResult
 from .samplers import StateSampler, configuration_bounds
 from .steering import Steering
@@ -99,11 +100,18 @@ class KinodynamicRRT:
         self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed,
                                     propagator=copy.copy(self.prop))
         self._verify_prop = copy.copy(self.prop)
+        #: the reorientation steering (loops that turn the base, then the arrival)
+        self.reorient = ReorientSteer(self.arrival)
+        #: the goal needs the base turned (no direct swing from the start reaches it)
+        self.needs_reorient = False
+        #: its own stream (spawned: the search's stream is not advanced by it)
+        self._reorient_rng = rng.spawn(1)[0]
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
                       "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0, "demoted": 0,
-                      "tree_nodes": [0, 0], "steps_propagated": 0}
+                      "tree_nodes": [0, 0], "steps_propagated": 0, "reorient_attempts": 0,
+                      "reorient_successes": 0, "reorient_turns": 0}
 
     # ------------------------------------------------------------------ set-up checks
     def _why(self, q: np.ndarray) -> str:
@@ -266,15 +274,54 @@ class KinodynamicRRT:
         self.arrive_best = min(self.arrive_best, err)
         self.arrive_last = self.stats["nodes"]
         self.stats["arrive_attempts"] += 1
+        shapes = self.arrival.failures["shape"]
         arrival = self.arrival.steer(fwd.states[k], self.rng, tries=opts.arrive_tries)
         if arrival is None:
-            return None
+            # no direct swing from this node meets the goal: turn the base first
+            unshaped = self.arrival.failures["shape"] > shapes
+            return self.try_reorient(fwd, k) if self.needs_reorient and unshaped else None
         controls = self.forward_controls(fwd, k) + arrival.controls
         sim = self.verify(controls)
         if sim is None:
             return None
         self.stats["arrive_successes"] += 1
         return controls, sim
+
+    def try_reorient(self, fwd: Tree | None, k: int = 0):
+        """Reorientation (:mod:`.reorient`: loops that turn the base, then the arrival)
+        from forward node ``k`` (at most every ``reorient_every`` forward nodes), or from
+        the start (``fwd`` None); the joined plan must pass the verification."""
+        if fwd is not None:
+            if self.stats["nodes"] - self.reorient_last < self.opts.reorient_every:
+                return None
+            self.reorient_last = self.stats["nodes"]
+        self.stats["reorient_attempts"] += 1
+        x0 = self.scenario.start_state if fwd is None else fwd.states[k]
+        found = self.reorient.steer(x0, self.goal_roots, self._reorient_rng)
+        if found is None:
+            return None
+        controls = ([] if fwd is None else self.forward_controls(fwd, k)) + found.controls
+        sim = self.verify(controls)
+        if sim is None:
+            return None
+        self.stats["reorient_successes"] += 1
+        self.stats["reorient_turns"] = abs(found.loop.turns)
+        return controls, sim
+
+    def reorient_from_start(self):
+        """Before the search: when no direct swing from the start (at rest) reaches the
+        goal (:func:`.reorient.direct_swing_reaches`), reorient from the start; the plan
+        or None.  Then (and for goals asking a base attitude) forward nodes whose arrival
+        finds no path shape onto the goal reorient too (:meth:`try_arrive`)."""
+        x0, n1 = self.scenario.start_state, self.n1
+        if not (self.rest and self.opts.reorient and np.all(x0[n1:] == 0.0)):
+            return None
+        # goals that ask for an attitude: the nodes' arrivals may need the base turned
+        self.needs_reorient = self.scenario.goal.base_attitude is not None
+        if direct_swing_reaches(self.arrival, x0):
+            return None
+        self.needs_reorient = True
+        return self.try_reorient(None)
 
     def forward_controls(self, tree: Tree, i: int) -> list[Control]:
         """Controls from the forward tree's root to node i."""
@@ -411,7 +458,11 @@ class KinodynamicRRT:
         self._cpu_deadline = (time.process_time() + opts.cpu_limit if opts.cpu_limit > 0
                               else math.inf)
         self._last_report = t0
-        found, out_of_time = None, False
+        self.goal_roots = goals
+        self.reorient_last = -opts.reorient_every
+        found, out_of_time = self.reorient_from_start(), False
+        if found is not None:
+            fwd, bwd = self._new_trees(goals)
         while found is None and self.stats["nodes"] < opts.max_nodes and not out_of_time:
             fwd, bwd = self._new_trees(goals)
             found, out_of_time = self._attempt(fwd, bwd, goals, progress)
@@ -513,6 +564,8 @@ class KinodynamicRRT:
                                           + self.arrival.prop.steps_propagated)
         if self.rest:
             self.stats["arrive_failures"] = dict(sorted(self.arrival.failures.items()))
+            if self.needs_reorient:
+                self.stats["reorient_failures"] = dict(sorted(self.reorient.failures.items()))
         stats = {**self.stats, "time_s": time.perf_counter() - self._t0}
         trees = {"forward": fwd.ee[: fwd.size].copy()}
         if bwd is not None:
