@@ -472,12 +472,19 @@ class ReorientSteer:
         return None
 
 
-def direct_swing_reaches(arrival: ArrivalSteer, x0: np.ndarray) -> bool:
+def direct_swing(arrival: ArrivalSteer, x0: np.ndarray) -> str:
     """Whether a direct (bent) swing from rest state ``x0`` meets the goal's position and
-    attitude conditions within the joint limits, obstacles ignored: the arrival's shape
-    solve (:meth:`~.arrive.ArrivalSteer.shape`) from each of its initial final angles,
-    with the smallest bend.  Reads nothing random and changes no counter."""
+    attitude conditions within the joint limits: the arrival's shape solve
+    (:meth:`~.arrive.ArrivalSteer.shape`, smallest bend, shortest time) from each of its
+    initial final angles.  ``"valid"`` when one such path's poses are valid in the
+    planner's world, ``"collides"`` when all collide, ``"no shape"`` when none meets the
+    goal.  Reads nothing random and changes no counter."""
     w0 = np.zeros(arrival.n)
     T = arrival.opts.arrive_min_time
-    return any(arrival.shape(x0, T, w0, guess) is not None
-               for guess in arrival._initial_ends(x0))
+    shaped = [z for z in (arrival.shape(x0, T, w0, guess) for guess in
+                          arrival._initial_ends(x0)) if z is not None]
+    if not shaped:
+        return "no shape"
+    if any(arrival._poses_valid(x0, T, a1, w) for a1, w in shaped):
+        return "valid"
+    return "collides"

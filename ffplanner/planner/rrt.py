@@ -41,7 +41,7 @@ from .checks import collision_report
 from .inputs import draw_untried, input_indices, input_table, sample_input_sets
 from .options import PlannerOptions
 from .parts import PlannerParts, PointTarget, default_parts
-from .reorient import ReorientSteer, direct_swing_reaches
+from .reorient import ReorientSteer, direct_swing
 from .result import Control, PlanResult
 from .samplers import StateSampler, configuration_bounds
 from .steering import Steering
@@ -310,18 +310,17 @@ class KinodynamicRRT:
 
     def reorient_from_start(self):
         """Before the search: when no direct swing from the start (at rest) reaches the
-        goal (:func:`.reorient.direct_swing_reaches`), reorient from the start; the plan
+        goal (:func:`.reorient.direct_swing`), reorient from the start; the plan
         or None.  Then (and for goals asking a base attitude) forward nodes whose arrival
         finds no path shape onto the goal reorient too (:meth:`try_arrive`)."""
         x0, n1 = self.scenario.start_state, self.n1
         if not (self.rest and self.opts.reorient and np.all(x0[n1:] == 0.0)):
             return None
-        # goals that ask for an attitude: the nodes' arrivals may need the base turned
-        self.needs_reorient = self.scenario.goal.base_attitude is not None
-        if direct_swing_reaches(self.arrival, x0):
-            return None
-        self.needs_reorient = True
-        return self.try_reorient(None)
+        swing = direct_swing(self.arrival, x0)
+        # goals that ask for an attitude, or no valid direct swing from the start: the
+        # nodes' arrivals may need the base turned
+        self.needs_reorient = self.scenario.goal.base_attitude is not None or swing != "valid"
+        return self.try_reorient(None) if swing == "no shape" else None
 
     def forward_controls(self, tree: Tree, i: int) -> list[Control]:
         """Controls from the forward tree's root to node i."""
