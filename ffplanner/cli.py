@@ -318,6 +318,32 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_workspace(args: argparse.Namespace) -> int:
+    from .rollout import plan_view
+    from .scenario import load_scenario
+    from .workspace import attitude_range, workspace_figure, workspace_maps
+
+    out = _writable(args.out, "--out")
+    sc = load_scenario(args.scenario)
+    maps = workspace_maps(sc)
+    states = times = None
+    if args.plan:
+        _text_file(args.plan)
+        view = plan_view(args.plan)
+        states, times = view.states, view.times
+    workspace_figure(sc, maps, states, times).savefig(out, dpi=110)
+    r = maps.radii[1] - maps.radii[0]
+    pi = maps.radii[maps.path_independent]
+    print(f"path-independent workspace: {pi.min() - r / 2:.3f}..{pi.max() + r / 2:.3f} m"
+          if pi.size else "path-independent workspace: empty")
+    if sc.goal.end_effector is not None:
+        th = attitude_range(maps, sc.goal.end_effector)
+        print(f"goal {sc.goal.end_effector}: base attitudes {th.size} of {maps.angles.size} "
+              f"bins reach it" + (f" ({th.min():.2f}..{th.max():.2f} rad)" if th.size else ""))
+    print(out)
+    return 0
+
+
 def _add_check_and_new(sub, scenarios: str) -> None:
     """The ``check`` and ``new`` subcommands."""
     from .cli_support import nonneg_int
@@ -457,6 +483,15 @@ def build_parser() -> argparse.ArgumentParser:
     pt.add_argument("plan")
     pt.add_argument("--out", default=".", help="folder for trees.png, path.png, timeseries.png")
     pt.set_defaults(func=_cmd_plot)
+
+    ws = sub.add_parser("workspace", help="path-independent / path-dependent workspaces, the "
+                        "attitude range at the goal and the curvature map (docs/workspace.md)")
+    ws.add_argument("scenario", nargs="?", default=None,
+                    help=f"scenario YAML or built-in name ({scenarios}; default paper_task)")
+    ws.add_argument("--out", default="workspace.png", help="the figure (PNG)")
+    ws.add_argument("--plan", help="a plan file: its joint path over the curvature map and "
+                    "its base attitude over time")
+    ws.set_defaults(func=_cmd_workspace)
 
     from .refine.cli import add_refine_command
 
