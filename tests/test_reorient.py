@@ -1,0 +1,88 @@
+"""Reorientation: loops turn the base by the predicted angle and bring the joints back;
+goals that need the base turned are planned and verified."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from ffplanner.planner import PlannerOptions, default_parts, plan
+from ffplanner.planner.arrive import ArrivalSteer
+from ffplanner.planner.reorient import LoopSpec, ReorientSteer, direct_swing
+from ffplanner.scenario import load_scenario, scenario_from_dict
+from ffplanner.workspace import attitude_range, workspace_maps
+
+#: a free-space rest goal from a rest start that no direct swing reaches within the
+#: joint limits (task 2 of benchmarks/bench_reorient.py --targets free)
+FREE = {"model": "uarm-e", "obstacles": [],
+        "start": {"q": [-0.7488227396623852, -0.7140533116452652, 1.2380615853409553]},
+        "goal": {"end_effector": [0.1549236102706263, -0.4441770580742442],
+                 "tolerance": 0.01, "max_rate": 0.01}}
+
+
+def _steer(sc):
+    opts = PlannerOptions()
+    parts = default_parts(sc, opts)
+    arrival = ArrivalSteer(sc, parts.validity, opts, opts.max_speed,
+                           propagator=copy.copy(parts.propagator))
+    return ReorientSteer(arrival), parts
+
+
+@pytest.mark.parametrize("turns, radius, direction", [(1, 0.6, 1.0), (2, 0.9, -1.0)])
+def test_loops_return_the_joints_and_turn_the_base_as_predicted(turns, radius, direction):
+    """Loops executed through the dynamics (computed-torque tracking, zero-order hold):
+    the joints end where they started, at rest, the base turned by turns x the loop's
+    path integral of the connection."""
+    sc = scenario_from_dict(FREE)
+    reo, _ = _steer(sc)
+    x0 = sc.start_state
+    a0 = x0[1:3]
+    u, v = np.array([1.0, 0.0]), np.array([0.0, direction])
+    from ffplanner.curvature import circle_loop, loop_rotation
+
+    rho = loop_rotation(sc.dem, circle_loop(a0, u, v, radius, np.linspace(0, 2 * np.pi, 2001)))
+    spec = LoopSpec(base=a0, u=u, v=v, radius=radius, turns=turns, rotation=rho)
+    segs = reo.segments(x0, spec)
+    assert all(reo._time(s) for s in segs)
+    _, traj, x = reo.execute(x0, segs)
+    np.testing.assert_allclose(x[1:3], a0, atol=5e-3)
+    assert np.abs(x[3:]).max() < 0.02
+    assert abs(rho) > 0.005
+    assert abs((x[0] - x0[0]) - turns * rho) < 1e-3 + 0.01 * turns * abs(rho)
+
+
+def test_free_space_goal_beyond_a_direct_swing_is_planned_by_reorienting():
+    """No valid direct swing from the start reaches the goal (every path shape that
+    meets it collides with the arm itself); the planner reorients and the plan passes
+    the verification (re-simulation, DOP853, certificate)."""
+    sc = scenario_from_dict(FREE)
+    reo, _ = _steer(sc)
+    assert direct_swing(reo.arrival, sc.start_state) == "collides"
+    r = plan(sc, seed=0, options={"cpu_limit": 30})
+    assert r.solved, r.message
+    assert r.stats["reorient_successes"] == 1 and r.stats["reorient_turns"] >= 1
+    assert r.checks["continuous"]["ok"] and r.checks["certified_clearance_m"] > 0
+
+
+def test_reorient_off_keeps_the_search_alone():
+    """With reorient false no reorientation is tried."""
+    sc = scenario_from_dict(FREE)
+    r = plan(sc, seed=0, options={"reorient": False, "max_nodes": 200})
+    assert r.stats["reorient_attempts"] == 0
+
+
+def test_workspace_maps_of_uarm_e():
+    """UARM-E's joint limits leave a gap behind the base at every radius: no
+    path-independent workspace; the paper goal is reached from a band of attitudes that
+    holds the attitude its direct swing gives (1.55 rad)."""
+    sc = load_scenario("paper_task")
+    maps = workspace_maps(sc, grid=101)
+    assert maps.reachable.any() and not maps.path_independent.any()
+    th = attitude_range(maps, sc.goal.end_effector)
+    assert 0 < th.size < maps.angles.size
+    assert np.min(np.abs(th - 1.55)) < 0.1
+    assert np.min(np.abs(th - (-2.5))) > 0.5
+    # the curvature changes sign over the joint plane (loops turn either way)
+    assert maps.F.max() > 0.1 and maps.F.min() < -0.1
