@@ -40,10 +40,10 @@ from _report import emit  # noqa: E402
 from bench_propagation import cpu_model  # noqa: E402
 
 from ffplanner.collision import SATWorld  # noqa: E402
+from ffplanner.core.kinematics import end_effector, solve_ik  # noqa: E402
 from ffplanner.errors import InputError  # noqa: E402
-from ffplanner.kinematics import end_effector, solve_ik  # noqa: E402
-from ffplanner.planner import plan  # noqa: E402
-from ffplanner.scenario import load_scenario, scenario_from_dict  # noqa: E402
+from ffplanner.planners.rrt import plan  # noqa: E402
+from ffplanner.problem.scenario import load_scenario, scenario_from_dict  # noqa: E402
 
 BEGIN, END = "<!-- bench:reorient -->", "<!-- /bench:reorient -->"
 TARGETS = ("free", "boxes", "paper")

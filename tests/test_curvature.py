@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ffplanner.curvature import (
+from ffplanner.core.curvature import (
     area_integral,
     circle_loop,
     connection,
@@ -14,10 +14,10 @@ from ffplanner.curvature import (
     curvature_12,
     loop_rotation,
 )
-from ffplanner.dem import compute_dem
-from ffplanner.dynamics import mass_matrix, passive_inverse_dynamics
-from ffplanner.integrators import BatchPropagator
-from ffplanner.model import load_model
+from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.model.dem import compute_dem
+from ffplanner.model.loading import load_model
 
 few = settings(max_examples=20, derandomize=True, deadline=None, database=None)
 

@@ -8,11 +8,11 @@ import copy
 import numpy as np
 import pytest
 
-from ffplanner.planner import PlannerOptions, default_parts, plan
-from ffplanner.planner.arrive import ArrivalSteer
-from ffplanner.planner.reorient import LoopSpec, ReorientSteer, direct_swing
-from ffplanner.scenario import load_scenario, scenario_from_dict
-from ffplanner.workspace import attitude_range, workspace_maps
+from ffplanner.planners.rrt import PlannerOptions, default_parts, plan
+from ffplanner.planners.rrt.arrive import ArrivalSteer
+from ffplanner.planners.rrt.reorient import LoopSpec, ReorientSteer, direct_swing
+from ffplanner.problem.scenario import load_scenario, scenario_from_dict
+from ffplanner.viz.workspace import attitude_range, workspace_maps
 
 #: a free-space rest goal from a rest start that no direct swing reaches within the
 #: joint limits (task 2 of benchmarks/bench_reorient.py --targets free)
@@ -40,7 +40,7 @@ def test_loops_return_the_joints_and_turn_the_base_as_predicted(turns, radius, d
     x0 = sc.start_state
     a0 = x0[1:3]
     u, v = np.array([1.0, 0.0]), np.array([0.0, direction])
-    from ffplanner.curvature import circle_loop, loop_rotation
+    from ffplanner.core.curvature import circle_loop, loop_rotation
 
     rho = loop_rotation(sc.dem, circle_loop(a0, u, v, radius, np.linspace(0, 2 * np.pi, 2001)))
     spec = LoopSpec(base=a0, u=u, v=v, radius=radius, turns=turns, rotation=rho)
