@@ -455,6 +455,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     from ffplanner.cli.track import add_track_command
     add_track_command(sub)
+
+    from ffplanner.cli.workspace import add_workspace_command
+    add_workspace_command(sub, scenarios)
     return p
 
 

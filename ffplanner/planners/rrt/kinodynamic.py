@@ -44,6 +44,8 @@ from ffplanner.planners.rrt.inputs import (
     input_table,
     sample_input_sets,
 )
+from ffplanner.planners.rrt.reorient import ReorientSteer
+from ffplanner.planners.rrt.reorienting import ReorientingSearch
 from ffplanner.planners.rrt.samplers import StateSampler, configuration_bounds
 from ffplanner.planners.rrt.steering import Steering
 from ffplanner.planners.rrt.tree import Tree
@@ -58,7 +60,7 @@ log = logging.getLogger(__name__)
 __all__ = ["KinodynamicRRT", "PointTarget", "collision_report"]
 
 
-class KinodynamicRRT:
+class KinodynamicRRT(ReorientingSearch):
     """One planning problem: the scenario, the options and a seeded random generator."""
 
     def __init__(self, scenario: Scenario, options: PlannerOptions, rng: np.random.Generator,
@@ -105,11 +107,16 @@ class KinodynamicRRT:
         self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed,
                                     propagator=copy.copy(self.prop))
         self._verify_prop = copy.copy(self.prop)
+        #: the reorientation (.reorienting) and its own spawned stream (the search's
+        #: stream is not advanced by it); needs_reorient is set by reorient_from_start
+        self.reorient, self.needs_reorient = ReorientSteer(self.arrival), False
+        self._reorient_rng = rng.spawn(1)[0]
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
                       "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0, "demoted": 0,
-                      "tree_nodes": [0, 0], "steps_propagated": 0}
+                      "tree_nodes": [0, 0], "steps_propagated": 0, "reorient_attempts": 0,
+                      "reorient_successes": 0, "reorient_turns": 0}
 
     # ------------------------------------------------------------------ set-up checks
     def _why(self, q: np.ndarray) -> str:
@@ -272,9 +279,12 @@ class KinodynamicRRT:
         self.arrive_best = min(self.arrive_best, err)
         self.arrive_last = self.stats["nodes"]
         self.stats["arrive_attempts"] += 1
+        shapes = self.arrival.failures["shape"]
         arrival = self.arrival.steer(fwd.states[k], self.rng, tries=opts.arrive_tries)
         if arrival is None:
-            return None
+            # no direct swing from this node meets the goal: turn the base first
+            unshaped = self.arrival.failures["shape"] > shapes
+            return self.try_reorient(fwd, k) if self.needs_reorient and unshaped else None
         controls = self.forward_controls(fwd, k) + arrival.controls
         sim = self.verify(controls)
         if sim is None:
@@ -417,7 +427,11 @@ class KinodynamicRRT:
         self._cpu_deadline = (time.process_time() + opts.cpu_limit if opts.cpu_limit > 0
                               else math.inf)
         self._last_report = t0
-        found, out_of_time = None, False
+        self.goal_roots = goals
+        self.reorient_last = -opts.reorient_every
+        found, out_of_time = self.reorient_from_start(), False
+        if found is not None:
+            fwd, bwd = self._new_trees(goals)
         while found is None and self.stats["nodes"] < opts.max_nodes and not out_of_time:
             fwd, bwd = self._new_trees(goals)
             found, out_of_time = self._attempt(fwd, bwd, goals, progress)
@@ -519,6 +533,8 @@ class KinodynamicRRT:
                                           + self.arrival.prop.steps_propagated)
         if self.rest:
             self.stats["arrive_failures"] = dict(sorted(self.arrival.failures.items()))
+            if self.needs_reorient:
+                self.stats["reorient_failures"] = dict(sorted(self.reorient.failures.items()))
         stats = {**self.stats, "time_s": time.perf_counter() - self._t0}
         trees = {"forward": fwd.ee[: fwd.size].copy()}
         if bwd is not None:
