@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import detmath as dm
 from .dem import DEMParameters
 from .errors import InputError
 from .kincore import (
@@ -192,12 +193,12 @@ def ik_last_two(dem: DEMParameters, q_free: np.ndarray, goal: np.ndarray, elbow:
     k, nf = q_free.shape
     a, b = dem.W[-2], dem.W[-1]
     phi_free = np.cumsum(q_free, axis=1)
-    px = (dem.W[:nf] * np.cos(phi_free)).sum(axis=1)
-    py = (dem.W[:nf] * np.sin(phi_free)).sum(axis=1)
+    px = (dem.W[:nf] * dm.cos(phi_free)).sum(axis=1)
+    py = (dem.W[:nf] * dm.sin(phi_free)).sum(axis=1)
     dx, dy = goal[0] - px, goal[1] - py
     c = (dx * dx + dy * dy - a * a - b * b) / (2 * a * b)
-    t_last = np.asarray(elbow, dtype=float) * np.arccos(np.clip(c, -1.0, 1.0))
-    phi_a = np.arctan2(dy, dx) - np.arctan2(b * np.sin(t_last), a + b * np.cos(t_last))
+    t_last = np.asarray(elbow, dtype=float) * dm.arccos(np.clip(c, -1.0, 1.0))
+    phi_a = dm.arctan2(dy, dx) - dm.arctan2(b * dm.sin(t_last), a + b * dm.cos(t_last))
     prev = phi_free[:, -1] if nf else np.zeros(k)
     return np.column_stack([q_free, _wrap(phi_a - prev), t_last]), np.abs(c) <= 1.0
 
@@ -223,11 +224,11 @@ def _reachable_free_angles(dem: DEMParameters, goal: np.ndarray, rng: np.random.
             c_min = (D * D + W[i] ** 2 - r_hi**2) / (2 * W[i] * D)
             c_max = (D * D + W[i] ** 2 - r_lo**2) / (2 * W[i] * D)
             empty = ~((c_min <= 1.0) & (c_max >= -1.0))  # (NaN rows stay NaN)
-            b_lo = np.where(empty, 0.0, np.arccos(np.clip(c_max, -1.0, 1.0)))
-            b_hi = np.where(empty, 0.0, np.arccos(np.clip(c_min, -1.0, 1.0)))
+            b_lo = np.where(empty, 0.0, dm.arccos(np.clip(c_max, -1.0, 1.0)))
+            b_hi = np.where(empty, 0.0, dm.arccos(np.clip(c_min, -1.0, 1.0)))
             beta = rng.uniform(b_lo, b_hi) * rng.choice([-1.0, 1.0], size=k)
-            phi[:, i] = np.where(empty, np.nan, np.arctan2(v[:, 1], v[:, 0]) + beta)
-        p = p + W[i] * np.column_stack([np.cos(phi[:, i]), np.sin(phi[:, i])])
+            phi[:, i] = np.where(empty, np.nan, dm.arctan2(v[:, 1], v[:, 0]) + beta)
+        p = p + W[i] * np.column_stack([dm.cos(phi[:, i]), dm.sin(phi[:, i])])
     q = np.diff(phi, axis=1, prepend=0.0)
     q[:, 1:] = _wrap(q[:, 1:])
     return q

@@ -150,8 +150,11 @@ def box_polygon(center: np.ndarray, size: np.ndarray, angle: float = 0.0) -> np.
     frame], side lengths ``size`` [m] along its own axes, turned by ``angle`` [rad]."""
     hx, hy = np.asarray(size, dtype=float) / 2
     local = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
-    rot = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
-    return local @ rot.T + np.asarray(center, dtype=float)
+    c, s = math.cos(angle), math.sin(angle)
+    cx, cy = np.asarray(center, dtype=float)
+    # the rotation written out (a BLAS product's last bits depend on the CPU)
+    return np.column_stack([cx + (local[:, 0] * c - local[:, 1] * s),
+                            cy + (local[:, 0] * s + local[:, 1] * c)])
 
 
 def _obstacle(spec: Any, i: int, src: str) -> Obstacle:

@@ -54,19 +54,29 @@ _S = np.linspace(0.0, 1.0, 97)  # path samples (quadrature of the attitude integ
 def bend_profile(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """b(s) = 64 s^3 (1-s)^3 and its first two derivatives (b(1/2) = 1)."""
     u = 1.0 - s
-    b = 64.0 * s**3 * u**3
-    db = 192.0 * s**2 * u**2 * (u - s)
+    s2, u2 = s * s, u * u  # (products, not np.power: its loop depends on the CPU)
+    b = 64.0 * (s2 * s) * (u2 * u)
+    db = 192.0 * s2 * u2 * (u - s)
     ddb = 384.0 * s * u * (u * u - 3.0 * s * u + s * s)
     return b, db, ddb
 
 
 _B = bend_profile(_S)
-#: Gauss-Legendre nodes and weights on [0, 1] for the attitude integral of the shape solve
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+#: Gauss-Legendre nodes and weights on [-1, 1] (16 points; the positive half, as
+#: ``numpy.polynomial.legendre.leggauss(16)`` gives them), written out: leggauss solves an
+#: eigenproblem through LAPACK, whose last bits depend on the CPU
+_GL_X_POS = (0.09501250983763744, 0.2816035507792589, 0.45801677765722737, 0.6178762444026438,
+             0.755404408355003, 0.8656312023878318, 0.9445750230732326, 0.9894009349916499)
+_GL_W_POS = (0.18945061045506864, 0.18260341504492364, 0.16915651939500265,
+             0.1495959888165767, 0.12462897125553407, 0.0951585116824926,
+             0.062253523938647456, 0.027152459411754176)
+_GL_X = np.concatenate([-np.array(_GL_X_POS[::-1]), _GL_X_POS])
+_GL_W = np.concatenate([_GL_W_POS[::-1], _GL_W_POS])
+#: ... on [0, 1] for the attitude integral of the shape solve
 _GS, _GW = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
 _GB = bend_profile(_GS)
-#: inverse of the quintic's end conditions a(1), a'(1), a''(1) in c3, c4, c5
-_QUINTIC_INV = np.linalg.inv(np.array([[1.0, 1.0, 1.0], [3.0, 4.0, 5.0], [6.0, 12.0, 20.0]]))
+#: inverse of the quintic's end conditions a(1), a'(1), a''(1) in c3, c4, c5 (exact)
+_QUINTIC_INV = np.array([[10.0, -4.0, 0.5], [-15.0, 7.0, -1.0], [6.0, -3.0, 0.5]])
 
 
 @dataclass(frozen=True)
@@ -120,9 +130,12 @@ class ArrivalSteer:
         w = np.asarray(w)[..., None, :]
         b, db, ddb = (x[:, None] for x in (bend_profile(s) if bump is None else bump))
         S = s[:, None]
-        a = a0 + v0 * S + c3 * S**3 + c4 * S**4 + c5 * S**5 + w * b
-        da = v0 + 3 * c3 * S**2 + 4 * c4 * S**3 + 5 * c5 * S**4 + w * db
-        dda = 6 * c3 * S + 12 * c4 * S**2 + 20 * c5 * S**3 + w * ddb
+        S2 = S * S  # powers as products (np.power's loop depends on the CPU)
+        S3 = S2 * S
+        S4 = S3 * S
+        a = a0 + v0 * S + c3 * S3 + c4 * S4 + c5 * (S4 * S) + w * b
+        da = v0 + 3 * c3 * S2 + 4 * c4 * S3 + 5 * c5 * S4 + w * db
+        dda = 6 * c3 * S + 12 * c4 * S2 + 20 * c5 * S3 + w * ddb
         return a, da, dda
 
     def _residual(self, Z: np.ndarray, th0: float, a0: np.ndarray, v0: np.ndarray,

@@ -1,11 +1,18 @@
 """Bounded least squares with a batched forward-difference Jacobian (the shooting solves of
-the bridge, the goal steering and the arrival's path shape)."""
+the bridge, the goal steering and the arrival's path shape).
+
+Both solvers do their linear algebra in :mod:`ffplanner.detmath` (fixed order of
+operations, no BLAS / LAPACK): the same residuals give the same bits on any x86-64 CPU
+(docs/determinism.md)."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
 
 import numpy as np
+
+from .. import detmath as dm
+from .trf import trf_least_squares
 
 __all__ = ["least_squares_batched"]
 
@@ -14,13 +21,11 @@ def least_squares_batched(residual: Callable[[np.ndarray], np.ndarray], u0: np.n
                           lim: np.ndarray, max_jac: int, h: float = 1e-7,
                           lower: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Bounded least squares, ``lower <= u <= lim`` (``lower`` defaults to ``-lim``), with
-    scipy's trust-region reflective method.
+    the trust-region reflective method (scipy's, step for step: :mod:`.trf`).
 
     ``residual`` maps rows of U (B, P) to rows of r (B, M); the forward-difference
     Jacobian is one batched call with the rows u + h e_i.
     """
-    from scipy.optimize import least_squares
-
     P = len(u0)
     eye = h * np.eye(P)
 
@@ -35,9 +40,8 @@ def least_squares_batched(residual: Callable[[np.ndarray], np.ndarray], u0: np.n
     lo = -lim if lower is None else lower
     pad = 1e-9 * (lim - lo)
     u0 = np.clip(u0, lo + pad, lim - pad)
-    sol = least_squares(fun, u0, jac=jac, bounds=(lo, lim), method="trf", x_scale="jac",
-                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=max_jac * 2)
-    return sol.x, sol.fun
+    return trf_least_squares(fun, jac, u0, lo, lim, max_nfev=max_jac * 2,
+                             xtol=1e-12, ftol=1e-12, gtol=1e-12)
 
 
 def levenberg_marquardt_batched(residual: Callable[[np.ndarray], np.ndarray], u0: np.ndarray,
@@ -55,7 +59,7 @@ def levenberg_marquardt_batched(residual: Callable[[np.ndarray], np.ndarray], u0
     P = len(u0)
     u = np.clip(np.asarray(u0, dtype=float), lower, upper)
     r = residual(u[None])[0]
-    cost = float(r @ r)
+    cost = dm.dot(r, r)
     lam = 1e-3
     eye = h * np.eye(P)
     for _ in range(max_iter):
@@ -64,13 +68,13 @@ def levenberg_marquardt_batched(residual: Callable[[np.ndarray], np.ndarray], u0
         step = np.where(u + h > upper, -eye, eye)
         R = residual(np.vstack([u, u + step]))
         J = (R[1:] - R[0]).T / np.diag(step)  # (M, P)
-        H, g = J.T @ J, J.T @ r
+        H, g = dm.gram(J), dm.rmatvec(J, r)
         scale = np.diag(H) + 1e-12
         while lam < 1e8:
-            du = -np.linalg.solve(H + lam * np.diag(scale), g)
+            du = -dm.solve(H + lam * np.diag(scale), g)
             un = np.clip(u + du, lower, upper)
             rn = residual(un[None])[0]
-            cn = float(rn @ rn)
+            cn = dm.dot(rn, rn)
             if cn < cost:
                 u, r, cost = un, rn, cn
                 lam = max(lam / 4.0, 1e-9)

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import detmath as dm
 from ..dem import DEMParameters
 from ..kinematics import dem_joint_positions
 from .options import DEFAULTS
@@ -29,11 +30,11 @@ __all__ = ["Metric", "make_metric", "paper_weights"]
 
 
 def paper_weights(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Eq. (5): the sigmoid weights k1, k2, k3 for x = -sum |p_a - p_b| (x <= 0)."""
-    with np.errstate(over="ignore"):
-        k1 = 0.8 - 0.1 / (1.0 + np.exp(-5.0 - 100.0 * x))
-        k2 = 1.5e-3 / (1.0 + np.exp(-6.0 - 50.0 * x))
-        k3 = 5e-6 / (1.0 + np.exp(-5.0 - 120.0 * x))
+    """Eq. (5): the sigmoid weights k1, k2, k3 for x = -sum |p_a - p_b| (x <= 0).
+    (exp of :mod:`ffplanner.detmath`: the same bits on any CPU.)"""
+    k1 = 0.8 - 0.1 / (1.0 + dm.exp(-5.0 - 100.0 * x))
+    k2 = 1.5e-3 / (1.0 + dm.exp(-6.0 - 50.0 * x))
+    k3 = 5e-6 / (1.0 + dm.exp(-5.0 - 120.0 * x))
     return k1, k2, k3
 
 
@@ -59,7 +60,7 @@ class Metric:
             flat = pos.reshape(pos.shape[:-2] + (-1,))
             return np.concatenate([flat, taus, dq], axis=-1)
         th = states[..., :1]
-        chord = self.attitude_weight * np.concatenate([np.cos(th), np.sin(th)], axis=-1)
+        chord = self.attitude_weight * np.concatenate([dm.cos(th), dm.sin(th)], axis=-1)
         return np.concatenate([chord, states[..., 1:n1], self.velocity_weight * dq], axis=-1)
 
     def distance(self, feats: np.ndarray, target: np.ndarray) -> np.ndarray:
