@@ -5,24 +5,24 @@ An expansion integrates all ``m**n`` sampled sets only while there are at most
 at random; the tried sets are kept in memory proportional to what was tried, not as a
 ``k**n`` bitmap per node (15,625 bytes per node at six joints).  The dead-node rule counts
 tried sets in the Python-int index space ``k**n``.  With two joints the planner makes the
-same random draws and choices as before the change: plans recorded on main reproduce.
+same random draws and choices as before the change: plans recorded on main reproduce
+(the records: tests/plan_records.py).
 """
 
 from __future__ import annotations
 
-import hashlib
 import itertools
-import json
 
 import numpy as np
 import pytest
+from plan_records import RECORDS, plan_record
 from test_nlinks import random_model
 from test_parts import NoEdgeValid, with_parts
 
 from ffplanner.dem import compute_dem
 from ffplanner.errors import InputError
 from ffplanner.kinematics import end_effector
-from ffplanner.planner import KinodynamicRRT, PlannerOptions, plan
+from ffplanner.planner import KinodynamicRRT, PlannerOptions
 from ffplanner.planner.inputs import (
     ENUMERATE_LIMIT,
     draw_untried,
@@ -245,29 +245,18 @@ def test_index_space_overflow_and_bad_cap_are_input_errors():
 
 # ----------------------------------------------------------------------------- same plans, n = 2
 
-#: Recorded on main (fcb4bb2: before this input scheme, with the arrival's current shape
-#: solve) with ``max_nodes = 3000``:
-#: sha256 of the controls (torques rounded to 1e-12 N m, steps), nodes, iterations,
-#: expansions and the last trees' sizes.
-MAIN_PLANS = {
-    ("paper_task", 1): ("0cb4cf54e15ffce6", 2365, 1458, 3071, [54, 53]),
-    ("paper_task", 3): ("0933742407ef4f20", 663, 673, 872, [142, 119]),
-    ("narrow_passage", 0): ("a23718d3a04ad465", 603, 410, 865, [314, 289]),
-}
+#: The plan records (tests/plan_records.py: their table, history and how to re-record):
+#: with two joints the planner makes the same draws and choices as before the input scheme
+#: (the counts recorded on main at fcb4bb2), over the main code paths.
+MAIN_PLANS = ["paper_task-1", "paper_task-3", "narrow_passage-0"]
 
 
-def controls_hash(controls) -> str:
-    rows = [[round(float(t), 12) for t in c.tau] + [int(c.steps)] for c in controls]
-    return hashlib.sha256(json.dumps(rows).encode()).hexdigest()[:16]
-
-
-@pytest.mark.parametrize("name, seed", list(MAIN_PLANS))
-def test_two_joint_plans_are_those_of_main(name, seed):
-    r = plan(name, seed=seed, options={"max_nodes": 3000})
-    s = r.stats
-    got = (controls_hash(r.controls), s["nodes"], s["iterations"], s["expansions"],
-           s["tree_nodes"])
-    assert r.solved and got == MAIN_PLANS[name, seed]
+@pytest.mark.parametrize("case", MAIN_PLANS)
+def test_two_joint_plans_are_those_of_main(case):
+    """Exact: controls hash (torques to 1e-12 N m), nodes, iterations, expansions, trees;
+    the same on any x86-64 CPU with FMA and AVX2 (docs/determinism.md)."""
+    status, got = plan_record(case)
+    assert status == RECORDS[case][4] and got == RECORDS[case][5]
 
 
 def test_eq3_index_space_is_a_python_int():
@@ -277,38 +266,15 @@ def test_eq3_index_space_is_a_python_int():
     assert idx.dtype == np.int64 and np.array_equal(idx, np.arange(5**6))
 
 
-#: Recorded on main at c535f5c, before the planner was assembled from injected parts
-#: (planner/parts.py), the registry, the kinematics core and the option groups: the same
-#: controls hash, nodes, iterations, expansions and tree sizes as above, over the other
-#: code paths (fly-through, one tree, state sampling, the paper's algorithm with Euler,
-#: a base attitude goal).
-BEFORE_PARTS = {
-    "fly-birrt": ("paper_task", True, 2, {}, "solved",
-                  ("9d8bb8276a063f95", 1375, 855, 1801, [746, 629])),
-    "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
-            ("95eadf66b9d329a7", 95, 128, 139, [95, 0])),
-    "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "solved",
-                       ("7a34eafcb5a2497b", 2231, 1260, 2675, [230, 235])),
-    "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "failed",
-                     ("4f53cda18c2baa0c", 1500, 1084, 2106, [744, 756])),
-    "attitude": ("paper_task_attitude", False, 0, {}, "solved",
-                 ("445b22780175f65d", 851, 803, 1141, [225, 176])),
-}
+#: The other code paths (fly-through, one tree, state sampling, the paper's algorithm with
+#: Euler, a base attitude goal), whose counts were recorded on main at c535f5c, before the
+#: planner was assembled from injected parts (planner/parts.py), the registry, the
+#: kinematics core and the option groups.
+BEFORE_PARTS = [c for c in RECORDS if c not in MAIN_PLANS]
 
 
-@pytest.mark.parametrize("case", list(BEFORE_PARTS))
+@pytest.mark.parametrize("case", BEFORE_PARTS)
 def test_plans_are_those_before_the_parts(case):
-    from ffplanner.planner.presets import preset_options
-    from ffplanner.scenario import fly_through, load_scenario
-
-    name, fly, seed, extra, status, recorded = BEFORE_PARTS[case]
-    sc = load_scenario(name)
-    sc = fly_through(sc) if fly else sc
-    extra = dict(extra)
-    options = {"max_nodes": 3000, **(preset_options(extra.pop("preset"))
-                                     if "preset" in extra else {}), **extra}
-    r = plan(sc, seed=seed, options=options)
-    s = r.stats
-    got = (controls_hash(r.controls), s["nodes"], s["iterations"], s["expansions"],
-           s["tree_nodes"])
-    assert r.status == status and got == recorded
+    """Exact, as :func:`test_two_joint_plans_are_those_of_main`."""
+    status, got = plan_record(case)
+    assert status == RECORDS[case][4] and got == RECORDS[case][5]

@@ -1,0 +1,93 @@
+"""The plan records: seeded plans whose controls and counts must not change by accident.
+
+Each record is a scenario, a seed and options, the status, and what the plan was: the
+sha256 of its controls (every torque rounded to 1e-12 N m, then the steps), the nodes,
+iterations and expansions, and the last trees' sizes.  The comparison is exact: the search
+path computes the same bits on any x86-64 CPU with FMA and AVX2 (docs/determinism.md), so
+the same packages give these values on an AMD EPYC and an Intel Xeon alike, and
+tests/test_determinism.py plans them again under an emulated second CPU.
+
+Re-record (after a change that is meant to change plans), from the repository root::
+
+    python tests/plan_records.py            # prints RECORDS with the new values
+    python tests/plan_records.py --json rrt narrow_passage-0   # the values, as JSON
+
+History: the counts are those recorded on main at fcb4bb2 (the first three) and c535f5c
+(the others), before the input scheme and the injected parts; the controls hashes were
+re-recorded when the search path was made CPU-independent (their last bits had come from
+numpy's AVX-512 loops and OpenBLAS on an Intel Xeon), and with them the counts of
+narrow_passage-0 (603 nodes there: the goal's IK took another last bit of arccos).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+
+#: case -> (scenario, fly through, seed, options, status, (controls hash, nodes,
+#: iterations, expansions, [forward tree, backward tree]))
+RECORDS = {
+    "paper_task-1": ("paper_task", False, 1, {}, "solved",
+                     ("c4acb4d29b12bc46", 2365, 1458, 3071, [54, 53])),
+    "paper_task-3": ("paper_task", False, 3, {}, "solved",
+                     ("6477d7d0513c9e14", 663, 673, 872, [142, 119])),
+    "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
+                         ("f4b70863ee2bcead", 190, 121, 268, [100, 90])),
+    "fly-birrt": ("paper_task", True, 2, {}, "solved",
+                  ("5a27e83f377c0d50", 1375, 855, 1801, [746, 629])),
+    "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
+            ("3c8665a0e4022a17", 95, 128, 139, [95, 0])),
+    "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "solved",
+                       ("7a34eafcb5a2497b", 2231, 1260, 2675, [230, 235])),
+    "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "failed",
+                     ("4f53cda18c2baa0c", 1500, 1084, 2106, [744, 756])),
+    "attitude": ("paper_task_attitude", False, 0, {}, "solved",
+                 ("7148e98af0926eae", 851, 803, 1141, [225, 176])),
+}
+
+#: every record is planned with at most this many nodes (unless its options say otherwise)
+MAX_NODES = 3000
+
+
+def controls_hash(controls) -> str:
+    """sha256 (first 16 hex digits) of the controls: torques rounded to 1e-12 N m, steps."""
+    rows = [[round(float(t), 12) for t in c.tau] + [int(c.steps)] for c in controls]
+    return hashlib.sha256(json.dumps(rows).encode()).hexdigest()[:16]
+
+
+def plan_record(case: str) -> tuple[str, tuple]:
+    """Plan record ``case`` now: ``(status, (hash, nodes, iterations, expansions, trees))``."""
+    from ffplanner.planner import plan
+    from ffplanner.planner.presets import preset_options
+    from ffplanner.scenario import fly_through, load_scenario
+
+    name, fly, seed, extra, _, _ = RECORDS[case]
+    sc = load_scenario(name)
+    sc = fly_through(sc) if fly else sc
+    extra = dict(extra)
+    options = {"max_nodes": MAX_NODES, **(preset_options(extra.pop("preset"))
+                                          if "preset" in extra else {}), **extra}
+    r = plan(sc, seed=seed, options=options)
+    s = r.stats
+    return r.status, (controls_hash(r.controls), s["nodes"], s["iterations"],
+                      s["expansions"], list(s["tree_nodes"]))
+
+
+def _print_table(cases: list[str]) -> None:
+    print("RECORDS = {")
+    for case in cases:
+        name, fly, seed, extra, _, _ = RECORDS[case]
+        status, got = plan_record(case)
+        print(f"    {case!r}: ({name!r}, {fly}, {seed}, {extra!r}, {status!r},\n"
+              f"        {got!r}),", flush=True)
+    print("}")
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    if args[:1] == ["--json"]:
+        cases = args[1:] or list(RECORDS)
+        print(json.dumps({c: list(plan_record(c)) for c in cases}))
+    else:
+        _print_table(args or list(RECORDS))
