@@ -58,9 +58,9 @@ def controls_hash(controls) -> str:
 
 def plan_record(case: str) -> tuple[str, tuple]:
     """Plan record ``case`` now: ``(status, (hash, nodes, iterations, expansions, trees))``."""
-    from ffplanner.planner import plan
-    from ffplanner.planner.presets import preset_options
-    from ffplanner.scenario import fly_through, load_scenario
+    from ffplanner.planners.rrt import plan
+    from ffplanner.planners.rrt.presets import preset_options
+    from ffplanner.problem.scenario import fly_through, load_scenario
 
     name, fly, seed, extra, _, _ = RECORDS[case]
     sc = load_scenario(name)

@@ -31,8 +31,8 @@ import pytest
 from plan_records import RECORDS, plan_record
 from scipy.optimize import least_squares
 
-from ffplanner import detmath as dm
-from ffplanner.planner.trf import trf_least_squares
+from ffplanner.core import detmath as dm
+from ffplanner.planners.rrt.trf import trf_least_squares
 
 HERE = Path(__file__).resolve().parent
 

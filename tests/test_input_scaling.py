@@ -19,19 +19,19 @@ from plan_records import RECORDS, plan_record
 from test_nlinks import random_model
 from test_parts import NoEdgeValid, with_parts
 
-from ffplanner.dem import compute_dem
+from ffplanner.core.kinematics import end_effector
 from ffplanner.errors import InputError
-from ffplanner.kinematics import end_effector
-from ffplanner.planner import KinodynamicRRT, PlannerOptions
-from ffplanner.planner.inputs import (
+from ffplanner.model.dem import compute_dem
+from ffplanner.planners.rrt import KinodynamicRRT, PlannerOptions
+from ffplanner.planners.rrt.inputs import (
     ENUMERATE_LIMIT,
     draw_untried,
     input_indices,
     input_table,
     sample_input_sets,
 )
-from ffplanner.planner.tree import Tree
-from ffplanner.scenario import scenario_from_dict
+from ffplanner.planners.rrt.tree import Tree
+from ffplanner.problem.scenario import scenario_from_dict
 
 # ----------------------------------------------------------------------------- Input Sampler
 
@@ -268,7 +268,7 @@ def test_eq3_index_space_is_a_python_int():
 
 #: The other code paths (fly-through, one tree, state sampling, the paper's algorithm with
 #: Euler, a base attitude goal), whose counts were recorded on main at c535f5c, before the
-#: planner was assembled from injected parts (planner/parts.py), the registry, the
+#: planner was assembled from injected parts (planners/parts.py), the registry, the
 #: kinematics core and the option groups.
 BEFORE_PARTS = [c for c in RECORDS if c not in MAIN_PLANS]
 
