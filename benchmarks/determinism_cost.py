@@ -29,7 +29,7 @@ import json, sys, time
 # this checkout's ffplanner, not the one an editable install points at
 sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in repr(f).lower()]
 sys.path[:] = [sys.argv[2]] + [p for p in sys.path if "__editable__" not in p]
-from ffplanner import plan
+from ffplanner.planners.rrt import plan
 plan("paper_task", seed=0, options={"max_nodes": 50})  # load the kernels
 out = []
 for name, seed in json.loads(sys.argv[1]):

@@ -8,8 +8,9 @@ the last bit of some results.  OpenBLAS likewise picks its kernels (``@``, ``np.
 bit into another plan, so the planner's search path uses these functions instead:
 
 * elementwise ``cos``, ``sin``, ``arccos``, ``arctan2``, ``exp`` of float64 arrays:
-  compiled loops over the C library's scalar functions (numba's ``math.*``; the same
-  library and code path on every CPU with FMA, i.e. every x86-64 CPU since 2013);
+  compiled loops over the C library's scalar functions (numba's ``math.*``; glibc takes
+  the same code path on every CPU with FMA and AVX2: Intel Core / Xeon since 2013, AMD
+  since 2015);
 * small dense linear algebra with a fixed order of operations: ``dot``, ``matvec``,
   ``rmatvec`` (``A^T x``), ``gram`` (``A^T A``), ``solve`` (Gaussian elimination with
   partial pivoting) and ``svd`` (one-sided Jacobi).
