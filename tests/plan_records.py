@@ -17,6 +17,9 @@ History: the counts are those recorded on main at fcb4bb2 (the first three) and 
 re-recorded when the search path was made CPU-independent (their last bits had come from
 numpy's AVX-512 loops and OpenBLAS on an Intel Xeon), and with them the counts of
 narrow_passage-0 (603 nodes there: the goal's IK took another last bit of arccos).
+paper_task-1 was re-recorded when the search learnt to reorient the base from forward
+nodes (planners/rrt/reorienting.py): a reorientation from a node reaches the goal at 665
+nodes, where the plan without it took 2,365.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ import sys
 #: iterations, expansions, [forward tree, backward tree]))
 RECORDS = {
     "paper_task-1": ("paper_task", False, 1, {}, "solved",
-                     ("c4acb4d29b12bc46", 2365, 1458, 3071, [54, 53])),
+                     ("1f7e77d63cd5c960", 665, 403, 874, [358, 307])),
     "paper_task-3": ("paper_task", False, 3, {}, "solved",
                      ("6477d7d0513c9e14", 663, 673, 872, [142, 119])),
     "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
