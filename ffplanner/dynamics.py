@@ -18,6 +18,7 @@ import math
 import numba
 import numpy as np
 
+from . import dem_unrolled as _u
 from .dem import DEMParameters
 from .kincore import cos_sin_relative, dem_com_jacobian, dem_com_jacobians_batch
 from .model import ArmModel
@@ -104,8 +105,26 @@ def _fd_core(qa, qo, da, do, tau, W, lc, m, I, out, work):  # pragma: no cover -
 
 @numba.njit(cache=True, nogil=True)
 def fd_kernel(q, dq, tau, W, lc, m, I, out, work):  # pragma: no cover - compiled
-    """ddq of the DEM into ``out``; ``tau`` has all n+1 joints; ``work`` from :func:`fd_work`."""
-    _fd_core(q, 0, dq, 0, tau, W, lc, m, I, out, work)
+    """ddq of the DEM into ``out``; ``tau`` has all n+1 joints; ``work`` from :func:`fd_work`.
+
+    Chains of 2 .. 7 bodies take the unrolled kernels of :mod:`ffplanner.dem_unrolled` (the
+    same equations in straight-line code, ``work`` unused; the propagator's too), longer
+    ones the loops of :func:`_fd_core`."""
+    n = W.shape[0]
+    if n == 2:
+        _u.fd_2(q, 0, dq, 0, tau, W, lc, m, I, out)
+    elif n == 3:
+        _u.fd_3(q, 0, dq, 0, tau, W, lc, m, I, out)
+    elif n == 4:
+        _u.fd_4(q, 0, dq, 0, tau, W, lc, m, I, out)
+    elif n == 5:
+        _u.fd_5(q, 0, dq, 0, tau, W, lc, m, I, out)
+    elif n == 6:
+        _u.fd_6(q, 0, dq, 0, tau, W, lc, m, I, out)
+    elif n == 7:
+        _u.fd_7(q, 0, dq, 0, tau, W, lc, m, I, out)
+    else:
+        _fd_core(q, 0, dq, 0, tau, W, lc, m, I, out, work)
 
 
 class DEMDynamics:

@@ -17,10 +17,12 @@ from dataclasses import dataclass, field
 import numba
 import numpy as np
 
+from . import dem_unrolled as _u
 from .dem import DEMParameters
 from .dynamics import WORK_EXTRA_ROWS, _fd_core
+from .stepcore import euler_update, rk4_update, stage_state, store_stage
 
-__all__ = ["METHODS", "simulate", "step", "BatchPropagator"]
+__all__ = ["METHODS", "simulate", "step", "dem_step", "BatchPropagator"]
 
 METHODS = {"euler": 0, "rk4": 1}
 
@@ -61,51 +63,78 @@ def simulate(dynamics, x0: np.ndarray, tau: np.ndarray, dt: float, steps: int,
 
 
 @numba.njit(cache=True, nogil=True)
+def _step_generic(X, TAU, rows, nr, W, lc, m, I, dt, method, K, XT, ACC,
+                  work):  # pragma: no cover - compiled
+    """:func:`dem_step` with the loop kernel (any number of bodies)."""
+    n = W.shape[0]
+    if method == 0:
+        for r in range(nr):
+            b = rows[r]
+            _fd_core(X[b], 0, X[b], n, TAU[b], W, lc, m, I, ACC[b], work)
+            euler_update(X[b], ACC[b], dt)
+        return
+    for stage in range(4):
+        for r in range(nr):
+            b = rows[r]
+            stage_state(X[b], K[b], stage, dt, XT[b])
+            _fd_core(XT[b], 0, XT[b], n, TAU[b], W, lc, m, I, ACC[b], work)
+            store_stage(XT[b], ACC[b], stage, K[b])
+    for r in range(nr):
+        b = rows[r]
+        rk4_update(X[b], K[b], dt)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def dem_step(X, TAU, rows, nr, W, lc, m, I, dt, method, K, XT, ACC,
+             work):  # pragma: no cover - compiled
+    """One step of ``dt`` [s] (negative: backward), in place, of the DEM states ``X[b]``
+    (B, 2N) under the torques ``TAU[b]`` (B, N: all joints) for the ``nr`` rows ``b =
+    rows[:nr]``; ``method`` 0 Euler, 1 RK4.  Scratch: ``K`` (B, 4, 2N), ``XT`` (B, 2N),
+    ``ACC`` (B, N), ``work`` (N + 6, N).  The rows advance in lockstep (their independent
+    evaluations overlap in the CPU); each row's arithmetic is that of :func:`step`.
+    Chains of 2 .. 7 bodies take the unrolled kernels of :mod:`ffplanner.dem_unrolled`."""
+    n = W.shape[0]
+    if n == 3:
+        _u.step_3(X, TAU, rows, nr, W, lc, m, I, dt, method, K)
+    elif n == 2:
+        _u.step_2(X, TAU, rows, nr, W, lc, m, I, dt, method, K)
+    elif n == 4:
+        _u.step_4(X, TAU, rows, nr, W, lc, m, I, dt, method, K)
+    elif n == 5:
+        _u.step_5(X, TAU, rows, nr, W, lc, m, I, dt, method, K)
+    elif n == 6:
+        _u.step_6(X, TAU, rows, nr, W, lc, m, I, dt, method, K)
+    elif n == 7:
+        _u.step_7(X, TAU, rows, nr, W, lc, m, I, dt, method, K)
+    else:
+        _step_generic(X, TAU, rows, nr, W, lc, m, I, dt, method, K, XT, ACC, work)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def step_scratch(B, n):  # pragma: no cover - compiled
+    """Scratch of :func:`dem_step` for B rows of n bodies: ``K``, ``XT``, ``ACC``, ``work``."""
+    return (np.empty((B, 4, 2 * n)), np.empty((B, 2 * n)), np.empty((B, n)),
+            np.empty((n + WORK_EXTRA_ROWS, n)))
+
+
+@numba.njit(cache=True, nogil=True)
 def _propagate(X0, TAU, W, lc, m, I, dt, steps, method, out):  # pragma: no cover - compiled
     """Integrate each row b of X0 under TAU[b] (all n+1 joints) into out[b, step, :].
 
-    No views or allocations inside the loops; the RK4 stages are the rows of ``k``.
-    The arithmetic is that of :func:`step` (same order): results are bitwise deterministic.
+    All rows advance in lockstep (:func:`dem_step`); no allocations inside the loops.  The
+    arithmetic is that of :func:`step` with the same kernel: results are bitwise
+    deterministic (and independent of the batch).
     """
     B = X0.shape[0]
-    n = W.shape[0]
-    n2 = 2 * n
-    work = np.empty((n + WORK_EXTRA_ROWS, n))
-    x = np.empty(n2)
-    xt = np.empty(n2)
-    k = np.empty((4, n2))
-    acc = np.empty(n)
-    half = 0.5 * dt
-    sixth = dt / 6.0
-    for b in range(B):
-        tau = TAU[b]
-        for i in range(n2):
-            x[i] = X0[b, i]
-        for st in range(steps):
-            if method == 0:
-                _fd_core(x, 0, x, n, tau, W, lc, m, I, acc, work)
-                for i in range(n):
-                    x[i] += dt * x[n + i]
-                    x[n + i] += dt * acc[i]
-            else:
-                for stage in range(4):
-                    if stage == 0:
-                        for i in range(n2):
-                            xt[i] = x[i]
-                    elif stage == 3:
-                        for i in range(n2):
-                            xt[i] = x[i] + dt * k[2, i]
-                    else:
-                        for i in range(n2):
-                            xt[i] = x[i] + half * k[stage - 1, i]
-                    _fd_core(xt, 0, xt, n, tau, W, lc, m, I, acc, work)
-                    for i in range(n):
-                        k[stage, i] = xt[n + i]
-                        k[stage, n + i] = acc[i]
-                for i in range(n2):
-                    x[i] += sixth * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
+    n2 = X0.shape[1]
+    X = X0.copy()
+    K, XT, ACC, work = step_scratch(B, W.shape[0])
+    rows = np.arange(B)
+    for st in range(steps):
+        dem_step(X, TAU, rows, B, W, lc, m, I, dt, method, K, XT, ACC, work)
+        for b in range(B):
             for i in range(n2):
-                out[b, st, i] = x[i]
+                out[b, st, i] = X[b, i]
 
 
 @dataclass
