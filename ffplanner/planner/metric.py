@@ -25,7 +25,20 @@ from ..dem import DEMParameters
 from ..kinematics import dem_joint_positions
 from .options import DEFAULTS
 
-__all__ = ["Metric", "make_metric", "paper_weights"]
+__all__ = ["Metric", "make_metric", "paper_weights", "euclidean"]
+
+
+def euclidean(feats: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """``sqrt(sum_f (feats[:, f] - target[f])^2)`` per row (N, F) -> (N,), the squares summed
+    in feature order (the arithmetic of the compiled nearest neighbour,
+    :mod:`ffplanner.planner.nearest`: the same distances to the last bit)."""
+    feats = np.asarray(feats, dtype=float)
+    v = feats[:, 0] - target[0]
+    s = v * v
+    for f in range(1, feats.shape[1]):
+        v = feats[:, f] - target[f]
+        s += v * v
+    return np.sqrt(s)
 
 
 def paper_weights(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -64,9 +77,9 @@ class Metric:
 
     def distance(self, feats: np.ndarray, target: np.ndarray) -> np.ndarray:
         """rho(node, target) for every row of ``feats`` (N, F) against one ``target`` (F,)."""
-        d = feats - target
         if self.name != "paper":
-            return np.sqrt(np.einsum("ij,ij->i", d, d))
+            return euclidean(feats, target)
+        d = feats - target
         n1 = self.n_joints
         P = 2 * n1
         pos = d[:, :P].reshape(-1, n1, 2)

@@ -39,6 +39,8 @@ from ..scenario import Scenario
 from .arrive import ArrivalSteer
 from .checks import collision_report
 from .inputs import draw_untried, input_indices, input_table, sample_input_sets
+from .metric import Metric
+from .nearest import nearest_euclidean
 from .options import PlannerOptions
 from .parts import PlannerParts, PointTarget, default_parts
 from .result import Control, PlanResult
@@ -73,6 +75,8 @@ class KinodynamicRRT:
         self.prop = parts.propagator
         self.metric = parts.metric
         self.sampler = parts.sampler
+        #: the built-in default metric: nearest neighbours by the compiled pass
+        self._compiled_nn = isinstance(self.metric, Metric) and self.metric.name == "default"
         self.goal = parts.goal
         #: the torque limits the planner uses: the model's, less the headroom kept for
         #: feedback (``torque_headroom``; a tracking controller may use the rest)
@@ -152,16 +156,26 @@ class KinodynamicRRT:
         return self.metric.distance(tree.feats[:N], target)
 
     def nearest(self, tree: Tree, target: np.ndarray | None, use_cvf: bool = True) -> int:
-        """Closest Neighbor: argmin rho over alive nodes, each rejected with prob. CVF.
+        """Closest Neighbor: the nearest alive node, each rejected with prob. CVF.
 
-        ``target`` None aims at the end-effector goal point (end-effector distance)."""
+        ``target`` None aims at the end-effector goal point (end-effector distance).  The
+        rejections are drawn lazily, in the order (rho, index), only for the nodes that
+        would otherwise be taken and have CVF > 0 (:mod:`.nearest`; the same law as one
+        draw per node).  The built-in default metric runs compiled, other metrics and
+        targets through their ``distance``."""
         N = tree.size
-        d = self._rho(tree, target)
-        if use_cvf:
-            reject = self.rng.random(N) < tree.cvf[:N]
-            d = np.where(reject | ~tree.alive[:N], np.inf, d)
-        i = int(np.argmin(d))
-        return -1 if not np.isfinite(d[i]) else i
+        if self._compiled_nn and not isinstance(target, PointTarget):
+            return int(nearest_euclidean(tree.feats, np.asarray(target, dtype=float),
+                                         tree.alive, tree.cvf, N, use_cvf, self.rng))
+        d = np.where(tree.alive[:N], self._rho(tree, target), np.inf)
+        cvf = tree.cvf[:N]
+        while True:
+            i = int(np.argmin(d))
+            if not np.isfinite(d[i]):
+                return -1
+            if not use_cvf or cvf[i] <= 0.0 or not self.rng.random() < cvf[i]:
+                return i
+            d[i] = np.inf
 
     def extend(self, tree: Tree, target: np.ndarray | None) -> int:
         """Create_State: expand the nearest node towards ``target``; new index or -1.
