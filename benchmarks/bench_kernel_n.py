@@ -11,10 +11,10 @@ import time
 
 import numpy as np
 
-from ffplanner.chains import random_chain
-from ffplanner.dem import compute_dem
-from ffplanner.integrators import BatchPropagator
-from ffplanner.scenario import load_scenario
+from ffplanner.core.chains import random_chain
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.model.dem import compute_dem
+from ffplanner.problem.scenario import load_scenario
 
 
 def ns_per_eval(dem, limits, repeats: int, calls: int = 100) -> float:

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from ffplanner.planner.nearest import nearest_euclidean
+from ffplanner.planners.rrt.nearest import nearest_euclidean
 
 
 def main() -> None:

@@ -28,8 +28,13 @@ def _seeds(text: str) -> list[int]:
 
 
 def run(args: argparse.Namespace) -> None:
-    from ffplanner.planner import plan
-    from ffplanner.scenario import fly_through, load_scenario
+    try:  # the layered layout, or (for the baseline checkout) the flat one before it
+        from ffplanner.planners.rrt import plan
+        from ffplanner.problem.scenario import fly_through, load_scenario
+    except ImportError:
+        from ffplanner.scenario import fly_through, load_scenario
+
+        from ffplanner.planner import plan
 
     scenarios = []
     for name in args.scenario:

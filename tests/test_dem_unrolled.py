@@ -7,11 +7,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ffplanner import dem_codegen
-from ffplanner.chains import random_chain
-from ffplanner.dem import compute_dem
-from ffplanner.dynamics import DEMDynamics, bias_forces, mass_matrix
-from ffplanner.integrators import BatchPropagator, _step_generic, step_scratch
+from ffplanner.core import dem_codegen
+from ffplanner.core.chains import random_chain
+from ffplanner.core.dynamics import DEMDynamics, bias_forces, mass_matrix
+from ffplanner.core.integrators import BatchPropagator, _step_generic, step_scratch
+from ffplanner.model.dem import compute_dem
 
 
 def test_generated_module_is_up_to_date():

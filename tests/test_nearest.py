@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ffplanner.planner.metric import euclidean, make_metric
-from ffplanner.planner.nearest import KEEP, nearest_euclidean
-from ffplanner.scenario import load_scenario
+from ffplanner.planners.rrt.metric import euclidean, make_metric
+from ffplanner.planners.rrt.nearest import KEEP, nearest_euclidean
+from ffplanner.problem.scenario import load_scenario
 
 
 def test_without_rejections_it_is_the_numpy_argmin_ties_to_the_lowest_index():
