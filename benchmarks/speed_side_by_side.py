@@ -32,9 +32,8 @@ def run(args: argparse.Namespace) -> None:
         from ffplanner.planners.rrt import plan
         from ffplanner.problem.scenario import fly_through, load_scenario
     except ImportError:
-        from ffplanner.scenario import fly_through, load_scenario
-
         from ffplanner.planner import plan
+        from ffplanner.scenario import fly_through, load_scenario
 
     scenarios = []
     for name in args.scenario:
