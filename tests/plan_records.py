@@ -18,8 +18,12 @@ re-recorded when the search path was made CPU-independent (their last bits had c
 numpy's AVX-512 loops and OpenBLAS on an Intel Xeon), and with them the counts of
 narrow_passage-0 (603 nodes there: the goal's IK took another last bit of arccos).
 paper_task-1 was re-recorded when the search learnt to reorient the base from forward
-nodes (planners/rrt/reorienting.py): a reorientation from a node reaches the goal at 665
-nodes, where the plan without it took 2,365.
+nodes (planners/rrt/reorienting.py): a reorientation from a node reached the goal at 665
+nodes, where the plan without it took 2,365.  All eight were re-recorded when the nearest
+neighbour became one compiled pass with its CVF rejections drawn lazily (another random
+stream, planners/rrt/nearest.py) and the DEM kernel was unrolled (last bits): paper_task-3
+no longer solves within the records' 3,000 nodes with the new draws (it is recorded as the
+failure it is; the campaigns in BENCHMARKS.md measure success rates, not these records).
 """
 
 from __future__ import annotations
@@ -32,21 +36,21 @@ import sys
 #: iterations, expansions, [forward tree, backward tree]))
 RECORDS = {
     "paper_task-1": ("paper_task", False, 1, {}, "solved",
-                     ("1f7e77d63cd5c960", 665, 403, 874, [358, 307])),
-    "paper_task-3": ("paper_task", False, 3, {}, "solved",
-                     ("6477d7d0513c9e14", 663, 673, 872, [142, 119])),
+        ("88e10185f33816fd", 385, 236, 508, [197, 188])),
+    "paper_task-3": ("paper_task", False, 3, {}, "failed",
+        ("4f53cda18c2baa0c", 3001, 1794, 3778, [1088, 915])),
     "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
-                         ("f4b70863ee2bcead", 190, 121, 268, [100, 90])),
+        ("ca86bb22271e3834", 721, 493, 1047, [367, 354])),
     "fly-birrt": ("paper_task", True, 2, {}, "solved",
-                  ("5a27e83f377c0d50", 1375, 855, 1801, [746, 629])),
+        ("0e9c31bc197cf36b", 350, 222, 469, [192, 158])),
     "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
-            ("3c8665a0e4022a17", 95, 128, 139, [95, 0])),
+        ("3d014c69680815a4", 1865, 2278, 2589, [301, 0])),
     "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "solved",
-                       ("7a34eafcb5a2497b", 2231, 1260, 2675, [230, 235])),
+        ("9088dd99fbcde481", 2791, 1612, 3358, [495, 563])),
     "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "failed",
-                     ("4f53cda18c2baa0c", 1500, 1084, 2106, [744, 756])),
+        ("4f53cda18c2baa0c", 1500, 1080, 2108, [743, 757])),
     "attitude": ("paper_task_attitude", False, 0, {}, "solved",
-                 ("7148e98af0926eae", 851, 803, 1141, [225, 176])),
+        ("436c111250d2e21c", 1013, 631, 1342, [568, 445])),
 }
 
 #: every record is planned with at most this many nodes (unless its options say otherwise)
