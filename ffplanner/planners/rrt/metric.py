@@ -21,19 +21,33 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ffplanner.core import detmath as dm
 from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.model.dem import DEMParameters
 from ffplanner.problem.options import DEFAULTS
 
-__all__ = ["Metric", "make_metric", "paper_weights"]
+__all__ = ["Metric", "make_metric", "paper_weights", "euclidean"]
+
+
+def euclidean(feats: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """``sqrt(sum_f (feats[:, f] - target[f])^2)`` per row (N, F) -> (N,), the squares summed
+    in feature order (the arithmetic of the compiled nearest neighbour,
+    :mod:`ffplanner.planners.rrt.nearest`: the same distances to the last bit)."""
+    feats = np.asarray(feats, dtype=float)
+    v = feats[:, 0] - target[0]
+    s = v * v
+    for f in range(1, feats.shape[1]):
+        v = feats[:, f] - target[f]
+        s += v * v
+    return np.sqrt(s)
 
 
 def paper_weights(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Eq. (5): the sigmoid weights k1, k2, k3 for x = -sum |p_a - p_b| (x <= 0)."""
-    with np.errstate(over="ignore"):
-        k1 = 0.8 - 0.1 / (1.0 + np.exp(-5.0 - 100.0 * x))
-        k2 = 1.5e-3 / (1.0 + np.exp(-6.0 - 50.0 * x))
-        k3 = 5e-6 / (1.0 + np.exp(-5.0 - 120.0 * x))
+    """Eq. (5): the sigmoid weights k1, k2, k3 for x = -sum |p_a - p_b| (x <= 0).
+    (exp of :mod:`ffplanner.core.detmath`: the same bits on any CPU.)"""
+    k1 = 0.8 - 0.1 / (1.0 + dm.exp(-5.0 - 100.0 * x))
+    k2 = 1.5e-3 / (1.0 + dm.exp(-6.0 - 50.0 * x))
+    k3 = 5e-6 / (1.0 + dm.exp(-5.0 - 120.0 * x))
     return k1, k2, k3
 
 
@@ -59,14 +73,14 @@ class Metric:
             flat = pos.reshape(pos.shape[:-2] + (-1,))
             return np.concatenate([flat, taus, dq], axis=-1)
         th = states[..., :1]
-        chord = self.attitude_weight * np.concatenate([np.cos(th), np.sin(th)], axis=-1)
+        chord = self.attitude_weight * np.concatenate([dm.cos(th), dm.sin(th)], axis=-1)
         return np.concatenate([chord, states[..., 1:n1], self.velocity_weight * dq], axis=-1)
 
     def distance(self, feats: np.ndarray, target: np.ndarray) -> np.ndarray:
         """rho(node, target) for every row of ``feats`` (N, F) against one ``target`` (F,)."""
-        d = feats - target
         if self.name != "paper":
-            return np.sqrt(np.einsum("ij,ij->i", d, d))
+            return euclidean(feats, target)
+        d = feats - target
         n1 = self.n_joints
         P = 2 * n1
         pos = d[:, :P].reshape(-1, n1, 2)
