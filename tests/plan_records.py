@@ -24,6 +24,10 @@ neighbour became one compiled pass with its CVF rejections drawn lazily (another
 stream, planners/rrt/nearest.py) and the DEM kernel was unrolled (last bits): paper_task-3
 no longer solves within the records' 3,000 nodes with the new draws (it is recorded as the
 failure it is; the campaigns in BENCHMARKS.md measure success rates, not these records).
+All eight again when plans began to keep a clearance margin by default (1 cm from obstacles
+and the arm itself, 0.05 rad from joint limits: docs/options.md); fly-birrt and
+state-sampling now end failed within 3,000 nodes, paper_task-3 solves; the paper preset
+keeps no margin (the paper has none), so its record is the one before.
 """
 
 from __future__ import annotations
@@ -36,21 +40,21 @@ import sys
 #: iterations, expansions, [forward tree, backward tree]))
 RECORDS = {
     "paper_task-1": ("paper_task", False, 1, {}, "solved",
-        ("88e10185f33816fd", 385, 236, 508, [197, 188])),
-    "paper_task-3": ("paper_task", False, 3, {}, "failed",
-        ("4f53cda18c2baa0c", 3001, 1794, 3778, [1088, 915])),
+        ("d8da669d23ec405d", 1164, 983, 1539, [387, 333])),
+    "paper_task-3": ("paper_task", False, 3, {}, "solved",
+        ("94ebca48e72f5fdf", 276, 149, 352, [155, 121])),
     "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
-        ("ca86bb22271e3834", 721, 493, 1047, [367, 354])),
-    "fly-birrt": ("paper_task", True, 2, {}, "solved",
-        ("0e9c31bc197cf36b", 350, 222, 469, [192, 158])),
+        ("35e9a1efeebc5f69", 2965, 2029, 4240, [722, 667])),
+    "fly-birrt": ("paper_task", True, 2, {}, "failed",
+        ("4f53cda18c2baa0c", 3000, 1892, 4030, [236, 214])),
     "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
-        ("3d014c69680815a4", 1865, 2278, 2589, [301, 0])),
-    "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "solved",
-        ("9088dd99fbcde481", 2791, 1612, 3358, [495, 563])),
+        ("fbc1582cb44a3131", 1847, 2188, 2474, [657, 0])),
+    "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "failed",
+        ("4f53cda18c2baa0c", 3000, 1727, 3667, [627, 658])),
     "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "failed",
         ("4f53cda18c2baa0c", 1500, 1080, 2108, [743, 757])),
     "attitude": ("paper_task_attitude", False, 0, {}, "solved",
-        ("436c111250d2e21c", 1013, 631, 1342, [568, 445])),
+        ("0ed921197b01252b", 456, 292, 640, [253, 203])),
 }
 
 #: every record is planned with at most this many nodes (unless its options say otherwise)

@@ -40,6 +40,8 @@ PRESETS: dict[str, dict[str, Any]] = {
         "repair": False,
         "arrive": False,
         "connect_tries": 0,  # every pair closer than delta is tried
+        "clearance": 0.0,  # the paper keeps no margin: plans may touch (our default: 1 cm)
+        "limit_margin": 0.0,  # nor from the joint limits (our default: 0.05 rad)
         # what the paper leaves open (docs/paper-preset.md gives the reasons)
         "steps": 400,  # edge duration 0.4 s, as ours
         "k": 5,
