@@ -22,7 +22,7 @@ from __future__ import annotations
 import difflib
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -51,9 +51,10 @@ __all__ = [
 #: Built-in model names and their files in ``models/``.
 BUILTIN_MODELS = {"uarm-e": "uarm_e.yaml", "uarm_e": "uarm_e.yaml",
                   "uarm-e-3dof": "uarm_e_3dof.yaml", "uarm_e_3dof": "uarm_e_3dof.yaml",
-                  "uarm-e-4dof": "uarm_e_4dof.yaml", "uarm_e_4dof": "uarm_e_4dof.yaml"}
+                  "uarm-e-4dof": "uarm_e_4dof.yaml", "uarm_e_4dof": "uarm_e_4dof.yaml",
+                  "uarm-e-2arm": "uarm_e_2arm.yaml", "uarm_e_2arm": "uarm_e_2arm.yaml"}
 #: One name per built-in model (the aliases left out), for messages and help.
-MODEL_NAMES = ("uarm-e", "uarm-e-3dof", "uarm-e-4dof")
+MODEL_NAMES = ("uarm-e", "uarm-e-3dof", "uarm-e-4dof", "uarm-e-2arm")
 
 
 def models_dir() -> Path:
@@ -88,6 +89,13 @@ class Body:
     shape: np.ndarray = field(repr=False, compare=False)
     joint_limits: tuple[float, float] | None = None  # rad, relative angle; None = free
     torque_limit: float | None = None  # N m; None for the (unactuated) base
+    #: index of the parent body (trees); None: the body listed just before (a chain)
+    parent: int | None = None
+    #: the joint's place on the parent, ``(x, y)`` [m] in the parent's body frame; None:
+    #: the parent's far joint ``(L_p + R_p, 0)`` (the base: ``(R_1, 0)``)
+    mount_at: tuple[float, float] | None = None
+    #: direction of the link's zero angle relative to the parent's x axis [rad]
+    mount_angle: float = 0.0
 
     @property
     def length(self) -> float:
@@ -112,6 +120,56 @@ class ArmModel:
     def n_actuated(self) -> int:
         """Number of actuated joints n (= links)."""
         return len(self.bodies) - 1
+
+    @property
+    def parents(self) -> np.ndarray:
+        """Parent index of every body, (n+1,) int (-1 for the base); file order is
+        parents first."""
+        return np.array([-1] + [i - 1 if b.parent is None else b.parent
+                                for i, b in enumerate(self.bodies) if i > 0], dtype=np.int64)
+
+    @property
+    def mounts(self) -> np.ndarray:
+        """Joint positions on the parents, (n+1, 2) [m, parent body frame]; row 0 zeros."""
+        out = np.zeros((self.n_bodies, 2))
+        for i, b in enumerate(self.bodies[1:], start=1):
+            if b.mount_at is not None:
+                out[i] = b.mount_at
+            else:
+                p = self.bodies[i - 1 if b.parent is None else b.parent]
+                out[i, 0] = p.R if p is self.bodies[0] else p.L + p.R
+        return out
+
+    @property
+    def mount_angles(self) -> np.ndarray:
+        """Mount angle of every body [rad], (n+1,) (0 for the base)."""
+        return np.array([0.0] + [b.mount_angle for b in self.bodies[1:]])
+
+    @property
+    def is_tree(self) -> bool:
+        """True when the bodies are not the default chain: a parent other than the body
+        before, or a mount other than the parent's far joint at angle 0.  Chains (every
+        file without ``parent`` / ``mount``) take the chain code paths, bit for bit."""
+        if all(b.parent is None and b.mount_at is None and b.mount_angle == 0.0
+               for b in self.bodies):
+            return False
+        far = np.zeros((self.n_bodies, 2))
+        far[1, 0] = self.bodies[0].R
+        far[2:, 0] = [b.L + b.R for b in self.bodies[1:-1]]
+        return bool(np.any(self.parents != np.arange(-1, self.n_bodies - 1))
+                    or np.any(self.mount_angles != 0.0)
+                    or not np.array_equal(self.mounts, far))
+
+    @property
+    def leaves(self) -> tuple[int, ...]:
+        """Indices of the leaf links (no child): the end-effectors, in file order."""
+        par = set(self.parents.tolist())
+        return tuple(i for i in range(1, self.n_bodies) if i not in par)
+
+    @property
+    def leaf_names(self) -> tuple[str, ...]:
+        """Body names of the leaf links (the end-effectors' names)."""
+        return tuple(self.bodies[i].name for i in self.leaves)
 
     @property
     def masses(self) -> np.ndarray:
@@ -164,6 +222,11 @@ class ArmModel:
                 d["joint_limits"] = [float(b.joint_limits[0]), float(b.joint_limits[1])]
             if b.torque_limit is not None:
                 d["torque_limit"] = float(b.torque_limit)
+            if b.parent is not None:
+                d["parent"] = self.bodies[b.parent].name
+            if b.mount_at is not None or b.mount_angle != 0.0:
+                d["mount"] = {"at": [float(v) for v in self.mounts[len(out["bodies"])]],
+                              "angle": float(b.mount_angle)}
             out["bodies"].append(d)
         return out
 
@@ -172,6 +235,7 @@ class ArmModel:
 
 _BODY_KEYS_BASE = {"name", "mass", "inertia", "L", "R", "shape"}
 _BODY_KEYS_LINK = _BODY_KEYS_BASE | {"joint_limits", "torque_limit"}
+_TREE_KEYS = {"parent", "mount"}
 _MODEL_KEYS = {"name", "bodies", "description"}
 
 
@@ -279,7 +343,11 @@ def _body(spec: Any, index: int, source: str) -> Body:
                          field=f"bodies[{index}].name")
     where = f"{source}: body '{name}'"
     allowed = _BODY_KEYS_BASE if is_base else _BODY_KEYS_LINK
-    unknown = sorted(set(spec) - allowed)
+    unknown = sorted(set(spec) - allowed - (set() if is_base else _TREE_KEYS))
+    if is_base and set(spec) & _TREE_KEYS:
+        key = sorted(set(spec) & _TREE_KEYS)[0]
+        raise InputError("the base is the root of the tree: it has no parent and no mount",
+                         source=where, field=key)
     if unknown:
         hint = " (the base has no joint)" if is_base and set(unknown) & _BODY_KEYS_LINK else ""
         raise InputError(f"unknown key{hint}", source=where, field=unknown[0])
@@ -323,6 +391,50 @@ def _body(spec: Any, index: int, source: str) -> Body:
                 joint_limits=limits, torque_limit=tmax)
 
 
+def _mount(spec: Any, where: str) -> tuple[tuple[float, float] | None, float]:
+    """``mount: {at: [x, y], angle: a}`` (either key optional) -> (at or None, angle)."""
+    if not isinstance(spec, dict) or not spec or set(spec) - {"at", "angle"}:
+        bad = sorted(set(spec) - {"at", "angle"}) if isinstance(spec, dict) else []
+        raise InputError("must be {at: [x, y], angle: rad} (either key may be left out)",
+                         source=where, field=f"mount.{bad[0]}" if bad else "mount")
+    at = None
+    if "at" in spec:
+        v = spec["at"]
+        if not isinstance(v, list) or len(v) != 2:
+            raise InputError("must be [x, y] in m, parent body frame", source=where,
+                             field="mount.at")
+        at = tuple(finite_number(c, where, "mount.at") for c in v)
+    angle = finite_number(spec["angle"], where, "mount.angle") if "angle" in spec else 0.0
+    return at, angle
+
+
+def _tree(bodies_spec: list, bodies: tuple[Body, ...], source: str) -> tuple[Body, ...]:
+    """Resolve ``parent`` (a body listed earlier, by name) and ``mount`` of every link."""
+    index = {b.name: i for i, b in enumerate(bodies)}
+    out = [bodies[0]]
+    for i, (spec, body) in enumerate(zip(bodies_spec[1:], bodies[1:]), start=1):
+        where = f"{source}: body '{body.name}'"
+        parent = None
+        if "parent" in spec:
+            name = spec["parent"]
+            if not isinstance(name, str) or name not in index:
+                raise InputError(f"unknown body {name!r} (parents: "
+                                 f"{', '.join(b.name for b in bodies[:i])})", source=where,
+                                 field="parent")
+            p = index[name]
+            if p == i:
+                raise InputError("a body cannot be its own parent (a cycle)", source=where,
+                                 field="parent")
+            if p > i:
+                raise InputError(f"parent {name!r} is listed later; list every parent "
+                                 "before its children (a tree has no cycle)", source=where,
+                                 field="parent")
+            parent = p
+        at, angle = _mount(spec["mount"], where) if "mount" in spec else (None, 0.0)
+        out.append(replace(body, parent=parent, mount_at=at, mount_angle=angle))
+    return tuple(out)
+
+
 def model_from_dict(data: Any, source: str = "<memory>") -> ArmModel:
     """Validate a parsed model file and build the :class:`ArmModel`.
 
@@ -342,6 +454,8 @@ def model_from_dict(data: Any, source: str = "<memory>") -> ArmModel:
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise InputError(f"body name {dup[0]!r} used twice", source=source, field="bodies")
+    if any(_TREE_KEYS & set(spec) for spec in bodies_spec[1:]):
+        bodies = _tree(bodies_spec, bodies, source)
     name = data.get("name", Path(source).stem)
     if not isinstance(name, str) or not name:
         raise InputError("must be a non-empty string", source=source, field="name")

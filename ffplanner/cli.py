@@ -28,8 +28,14 @@ class _Parser(argparse.ArgumentParser):
 def _cmd_dem(args: argparse.Namespace) -> int:
     from .dem import compute_dem, format_dem_table
     from .model import load_model
+    from .treedem import format_tree_dem_table
 
     model = load_model(args.model)
+    if model.is_tree:
+        print(f"DEM of the tree {model.name}: a virtual base link at the system CoM, one "
+              "DEM chain per arm, the arms coupled (docs/two-arms.md)")
+        print(format_tree_dem_table(compute_dem(model), decimals=args.decimals))
+        return 0
     print(f"DEM of {model.name} (eq. 1; m'_1 is arbitrary, shown as the base mass)")
     dem = compute_dem(model)
     print(format_dem_table(dem, decimals=args.decimals))

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .model import ArmModel
+from .treedem import TreeDEM, compute_tree_dem
 
 __all__ = ["DEMParameters", "compute_dem", "format_dem_table"]
 
@@ -42,12 +43,15 @@ class DEMParameters:
         return float(self.W.sum())
 
 
-def compute_dem(model: ArmModel, first_mass: float | None = None) -> DEMParameters:
+def compute_dem(model: ArmModel, first_mass: float | None = None) -> DEMParameters | TreeDEM:
     """Eq. (1): the DEM of ``model``.
 
     ``first_mass`` is m'_1, which does not affect the dynamics (the first link's CoM is
     on the fixed joint); it defaults to the base mass, as the paper's Table 3 shows.
+    A tree (:attr:`ArmModel.is_tree`) gets its :class:`~ffplanner.treedem.TreeDEM`.
     """
+    if model.is_tree:
+        return compute_tree_dem(model)
     m = model.masses
     Mt = float(m.sum())
     L = model.L

@@ -162,10 +162,10 @@ def _revolute(
     ]
 
 
-def _end_effector(parent: str, x: float, ind: str) -> list[str]:
+def _end_effector(parent: str, x: float, ind: str, name: str = "end_effector") -> list[str]:
     r = 0.01
     return [
-        f'{ind}<link name="end_effector">',
+        f'{ind}<link name={quoteattr(name)}>',
         f"{ind}  <visual>",
         f'{ind}    <origin xyz="0 0 0" rpy="0 0 0"/>',
         f"{ind}    <geometry>",
@@ -176,9 +176,9 @@ def _end_effector(parent: str, x: float, ind: str) -> list[str]:
         f"{ind}    </material>",
         f"{ind}  </visual>",
         f"{ind}</link>",
-        f'{ind}<joint name="end_effector_joint" type="fixed">',
+        f'{ind}<joint name={quoteattr(name + "_joint")} type="fixed">',
         f"{ind}  <parent link={quoteattr(parent)}/>",
-        f'{ind}  <child link="end_effector"/>',
+        f'{ind}  <child link={quoteattr(name)}/>',
         f'{ind}  <origin xyz="{_v(x, 0, 0)}" rpy="0 0 0"/>',
         f"{ind}</joint>",
     ]
@@ -216,6 +216,8 @@ def sm_urdf(model: ArmModel) -> str:
     Links carry the model's body names; joint ``joint<i>`` (paper numbering, i = 2..n+1)
     moves body i.  Load with a planar root joint to get the free-floating system.
     """
+    if model.is_tree:
+        return _sm_tree_urdf(model)
     bodies = model.bodies
     names = [b.name for b in bodies]
     joint_names = [f"joint{i + 1}" for i in range(1, len(bodies))]
@@ -251,6 +253,54 @@ def sm_urdf(model: ArmModel) -> str:
     return "\n".join(out) + "\n"
 
 
+def _sm_tree_urdf(model: ArmModel) -> str:
+    """:func:`sm_urdf` of a tree: joint ``joint<i>`` of body i sits on its parent at the
+    mount (``xyz`` = mount.at, ``rpy`` = (0, 0, mount.angle)); one fixed frame
+    ``end_effector_<leaf>`` at the tip (L + R) of every leaf link."""
+    bodies = model.bodies
+    names = [b.name for b in bodies]
+    joint_names = [f"joint{i + 1}" for i in range(1, len(bodies))]
+    ee = [f"end_effector_{bodies[k].name}" for k in model.leaves]
+    _check_names(names, {"root_joint", "universe", *joint_names, *ee,
+                         *(e + "_joint" for e in ee)})
+    ind = "  "
+    out = _header(model, "Free-floating space manipulator, a tree (root: the base, at its CoM)")
+    out += [
+        "<!-- Geometry: planar prisms of thickness "
+        f"{_f(THICKNESS)} m; non-rectangular shape polygons are written as their",
+        "     axis-aligned bounding box, the exact polygon is in the model file. -->",
+        f"<robot name={quoteattr(model.name.replace('-', '_') + '_sm')}>",
+    ]
+    mounts, parents = model.mounts, model.parents
+    for i, b in enumerate(bodies):
+        center, size, exact = shape_box(b.shape)
+        box = (float(size[0]), float(size[1]), THICKNESS)
+        out.append(f"{ind}<link name={quoteattr(b.name)}>")
+        out += _inertial(b.mass, 0.0 if i == 0 else b.L, b.inertia, ind * 2)
+        if not exact:
+            out.append(f"{ind * 2}<!-- polygon shape: bounding box below -->")
+        out += _box_geometry(center, box, f"{b.name}_color", _rgba(i), ind * 2)
+        out += _box_geometry(center, box, None, None, ind * 2)
+        out.append(f"{ind}</link>")
+        if i > 0:
+            lo, hi = b.joint_limits
+            out += [
+                f'{ind}<joint name={quoteattr(joint_names[i - 1])} type="revolute">',
+                f"{ind}  <parent link={quoteattr(bodies[parents[i]].name)}/>",
+                f"{ind}  <child link={quoteattr(b.name)}/>",
+                f'{ind}  <origin xyz="{_v(mounts[i, 0], mounts[i, 1], 0)}" '
+                f'rpy="{_v(0, 0, b.mount_angle)}"/>',
+                f'{ind}  <axis xyz="0 0 1"/>',
+                f'{ind}  <limit lower="{_f(lo)}" upper="{_f(hi)}" '
+                f'effort="{_f(b.torque_limit)}" velocity="{_f(VELOCITY_LIMIT)}"/>',
+                f"{ind}</joint>",
+            ]
+    for name, k in zip(ee, model.leaves):
+        out += _end_effector(bodies[k].name, bodies[k].L + bodies[k].R, ind, name)
+    out.append("</robot>")
+    return "\n".join(out) + "\n"
+
+
 def dem_urdf(model: ArmModel, dem: DEMParameters | None = None) -> str:
     """URDF text of the fixed-base DEM, rooted at the system CoM (``dem_root``).
 
@@ -259,6 +309,9 @@ def dem_urdf(model: ArmModel, dem: DEMParameters | None = None) -> str:
     W_{i-1} on the previous link turns ``dem_link<i>`` with the model's limits and torque
     limit; ``end_effector`` is fixed at W_{n+1} on the last link.
     """
+    if model.is_tree:
+        raise ValueError("a tree's DEM is no fixed-base mechanism (its arms are coupled): "
+                         "no DEM URDF; see ffplanner.treedem")
     if dem is None:
         dem = compute_dem(model)
     n1 = model.n_bodies
@@ -308,13 +361,18 @@ def urdf_stem(model: ArmModel) -> str:
     return model.name.replace("-", "_")
 
 
-def write_urdfs(model: ArmModel, out_dir: str | Path) -> tuple[Path, Path]:
-    """Write ``<stem>_sm.urdf`` and ``<stem>_dem.urdf`` into ``out_dir``; return both paths."""
+def write_urdfs(model: ArmModel, out_dir: str | Path) -> tuple[Path, ...]:
+    """Write ``<stem>_sm.urdf`` and ``<stem>_dem.urdf`` into ``out_dir``; return the paths.
+
+    A tree writes its SM only: its DEM couples the arms (moving one shifts the base and so
+    the other), which no fixed-base URDF mechanism has (``ffplanner dem`` prints it)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     stem = urdf_stem(model)
     sm_path = out / f"{stem}_sm.urdf"
     dem_path = out / f"{stem}_dem.urdf"
     sm_path.write_text(sm_urdf(model), encoding="utf-8")
+    if model.is_tree:
+        return (sm_path,)
     dem_path.write_text(dem_urdf(model), encoding="utf-8")
     return sm_path, dem_path
