@@ -1,0 +1,104 @@
+"""The collision world and the inverse kinematics of trees (two arms on one base)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ffplanner.arm import model_from_dict
+from ffplanner.collision.sat import sat_collide
+from ffplanner.collision.tree_world import TreeSATWorld, tree_self_pairs
+from ffplanner.dem import compute_dem
+from ffplanner.errors import InputError
+from ffplanner.model import load_model
+from ffplanner.random_trees import random_tree, random_two_arm_dict
+from ffplanner.scenario import box_polygon
+from ffplanner.tree_ik import solve_tree_ik
+from ffplanner.treekin import tree_body_polygons, tree_end_effectors
+
+
+@pytest.fixture(scope="module")
+def two_arm():
+    model = load_model("uarm-e-2arm")
+    return model, compute_dem(model)
+
+
+def test_every_pair_not_joined_by_a_joint_is_checked(two_arm):
+    model, _ = two_arm
+    pairs = {tuple(p) for p in tree_self_pairs(model).tolist()}
+    # base-a2, a2-a3, base-b2, b2-b3 share joints; the inter-arm pairs are all there
+    assert pairs == {(0, 2), (0, 4), (1, 3), (1, 4), (2, 3), (2, 4)}
+    d = model.to_dict()  # two siblings at one point are exempt
+    d["bodies"][3]["mount"] = {"at": [0.15, 0.0], "angle": 0.0}
+    assert (1, 3) not in {tuple(p) for p in tree_self_pairs(model_from_dict(d)).tolist()}
+
+
+def _reference_valid(world: TreeSATWorld, q: np.ndarray) -> bool:
+    """Limits, then SAT on the numpy-placed polygons of every body and pair."""
+    if not world.within_limits(q):
+        return False
+    polys = tree_body_polygons(world.model, world.dem, q)
+    for p in polys:
+        if any(sat_collide(p, np.asarray(o)) for o in world.obstacles):
+            return False
+    return not any(sat_collide(polys[a], polys[b])
+                   for a, b in world.self_pairs)
+
+
+@pytest.mark.parametrize("which", ["two-arm", "random3", "arms2+2", "arms3+3"])
+def test_the_compiled_world_agrees_with_sat_on_placed_polygons(two_arm, which):
+    rng = np.random.default_rng(5)
+    if which == "two-arm":
+        model, dem = two_arm
+    elif which.startswith("random"):
+        model = random_tree(int(which[-1]), rng)
+        dem = compute_dem(model)
+    else:
+        model = model_from_dict(random_two_arm_dict(int(which[4]), int(which[6]), rng))
+        dem = compute_dem(model)
+    obstacles = [box_polygon((0.3, 0.2), (0.08, 0.12), 0.3),
+                 box_polygon((-0.3, -0.1), (0.1, 0.1))]
+    world = TreeSATWorld(model, dem, obstacles)
+    Q = np.column_stack([rng.uniform(-3, 3, 600),
+                         rng.uniform(model.joint_lower * 1.1, model.joint_upper * 1.1,
+                                     (600, model.n_actuated))])
+    got = world.valid(Q)
+    want = np.array([_reference_valid(world, q) for q in Q])
+    np.testing.assert_array_equal(got, want)
+    assert got.any() and not got.all()  # both outcomes occur
+    paths = world.valid_paths(Q[:600].reshape(100, 6, -1))
+    np.testing.assert_array_equal(paths, want.reshape(100, 6).all(axis=1))
+
+
+def test_inter_arm_contact_is_a_collision(two_arm):
+    model, dem = two_arm
+    world = TreeSATWorld(model, dem)
+    # both arms up and their tips bent toward each other: a3 and b3 cross above the base
+    q = np.array([0.0, 1.5, 0.9, -1.5, -0.9])
+    polys = tree_body_polygons(model, dem, q)
+    assert sat_collide(polys[2], polys[4])
+    assert not any(sat_collide(polys[i], polys[j]) for i, j in world.self_pairs if (i, j) != (2, 4))
+    assert not world.is_valid(q)
+    assert world.is_valid(np.array([0.0, 0.3, 0.4, -0.3, -0.4]))
+
+
+def test_ik_per_arm_reaches_one_or_both_goals_collision_free(two_arm):
+    model, dem = two_arm
+    world = TreeSATWorld(model, dem, [box_polygon((0.0, 0.45), (0.1, 0.06))])
+    rng = np.random.default_rng(0)
+    both = {"a3": np.array([0.35, 0.15]), "b3": np.array([-0.30, -0.20])}
+    Q = solve_tree_ik(model, dem, both, rng, count=5, accept=world.is_valid)
+    ee = tree_end_effectors(dem, Q)
+    np.testing.assert_allclose(ee[:, 0], np.tile(both["a3"], (5, 1)), atol=1e-9)
+    np.testing.assert_allclose(ee[:, 1], np.tile(both["b3"], (5, 1)), atol=1e-9)
+    assert world.valid(Q).all() and len({tuple(np.round(q, 6)) for q in Q}) == 5
+    one = solve_tree_ik(model, dem, {"b3": both["b3"]}, rng, count=5, accept=world.is_valid,
+                        base_attitude=(0.2, 0.05))
+    np.testing.assert_allclose(tree_end_effectors(dem, one)[:, 1], np.tile(both["b3"], (5, 1)),
+                               atol=1e-9)
+    assert np.all(np.abs(one[:, 0] - 0.2) <= 0.05)
+    assert np.ptp(tree_end_effectors(dem, one)[:, 0], axis=0).max() > 0.01  # a3 free
+    with pytest.raises(InputError, match="out of reach"):
+        solve_tree_ik(model, dem, {"a3": np.array([2.0, 0.0])}, rng)
+    with pytest.raises(InputError, match="not an end-effector"):
+        solve_tree_ik(model, dem, {"a2": np.array([0.2, 0.0])}, rng)
