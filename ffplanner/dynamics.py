@@ -21,6 +21,8 @@ import numpy as np
 from .dem import DEMParameters
 from .kincore import cos_sin_relative, dem_com_jacobian, dem_com_jacobians_batch
 from .model import ArmModel
+from .treedem import TreeDEM
+from .treekin import TreeDynamics, tree_bias_forces, tree_mass_matrix
 
 __all__ = ["DEMDynamics", "PinocchioDEM", "fd_kernel", "fd_work", "mass_matrix", "bias_forces",
            "passive_inverse_dynamics"]
@@ -111,6 +113,12 @@ def fd_kernel(q, dq, tau, W, lc, m, I, out, work):  # pragma: no cover - compile
 class DEMDynamics:
     """Closed-form DEM forward dynamics (compiled), for one state or a batch."""
 
+    def __new__(cls, dem: DEMParameters | TreeDEM):
+        """A tree's DEM gets :class:`ffplanner.treekin.TreeDynamics` (same interface)."""
+        if isinstance(dem, TreeDEM):
+            return TreeDynamics(dem)
+        return super().__new__(cls)
+
     def __init__(self, dem: DEMParameters):
         self.dem = dem
         self.W = np.ascontiguousarray(dem.W, dtype=np.float64)
@@ -168,6 +176,8 @@ def _com_jacobians(dem: DEMParameters, q: np.ndarray):
 
 def mass_matrix(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
     """DEM joint-space inertia M(q) [kg m^2], shape (..., n+1, n+1); q relative angles."""
+    if isinstance(dem, TreeDEM):
+        return tree_mass_matrix(dem, q)
     J, _, _ = _com_jacobians(dem, q)
     n = J.shape[-1]
     m = np.asarray(dem.mass)
@@ -180,6 +190,8 @@ def mass_matrix(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
 
 def bias_forces(dem: DEMParameters, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
     """Velocity-product terms h(q, dq) [N m] of ``M ddq + h = tau`` (zero gravity)."""
+    if isinstance(dem, TreeDEM):
+        return tree_bias_forces(dem, q, dq)
     J, c, s = _com_jacobians(dem, q)
     n = J.shape[-1]
     W, lc, m = np.asarray(dem.W), np.asarray(dem.lc), np.asarray(dem.mass)

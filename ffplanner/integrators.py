@@ -19,6 +19,8 @@ import numpy as np
 
 from .dem import DEMParameters
 from .dynamics import WORK_EXTRA_ROWS, _fd_core
+from .treecore import TreeArrays, tree_propagate
+from .treedem import TreeDEM
 
 __all__ = ["METHODS", "simulate", "step", "BatchPropagator"]
 
@@ -115,10 +117,12 @@ class BatchPropagator:
     ``dt`` [s] is the step (negative integrates backward in time), ``method`` "rk4" or
     "euler".  Torques are those of the actuated joints [N m].  ``steps_propagated`` counts
     the integration steps taken so far, one per state and step (a call with B torque rows
-    and S steps adds B * S): the unit of work of the planner benchmarks.
+    and S steps adds B * S): the unit of work of the planner benchmarks.  A tree's DEM
+    (:class:`~ffplanner.treedem.TreeDEM`) is integrated by the tree kernel
+    (:func:`ffplanner.treecore.tree_propagate`, the same arithmetic order).
     """
 
-    dem: DEMParameters
+    dem: DEMParameters | TreeDEM
     dt: float = 0.001
     method: str = "rk4"
     steps_propagated: int = field(default=0, init=False, compare=False)
@@ -127,6 +131,9 @@ class BatchPropagator:
         self._code = _check_method(self.method)
         if not np.isfinite(self.dt) or self.dt == 0:
             raise ValueError(f"dt must be finite and non-zero (got {self.dt})")
+        self._tree = TreeArrays(self.dem) if isinstance(self.dem, TreeDEM) else None
+        if self._tree is not None:
+            return
         self._W = np.ascontiguousarray(self.dem.W, dtype=np.float64)
         self._lc = np.ascontiguousarray(self.dem.lc, dtype=np.float64)
         self._m = np.ascontiguousarray(self.dem.mass, dtype=np.float64)
@@ -134,7 +141,7 @@ class BatchPropagator:
 
     @property
     def n_joints(self) -> int:
-        return len(self._W)
+        return self._tree.n if self._tree is not None else len(self._W)
 
     def propagate(self, x0: np.ndarray, taus: np.ndarray, steps: int,
                   dt: float | None = None) -> np.ndarray:
@@ -154,6 +161,10 @@ class BatchPropagator:
         full[:, 1:] = taus
         out = np.empty((B, steps, 2 * n1))
         self.steps_propagated += B * int(steps)
+        if self._tree is not None:
+            tree_propagate(X0, full, *self._tree.args(), float(self.dt if dt is None else dt),
+                           int(steps), self._code, out)
+            return out
         _propagate(X0, full, self._W, self._lc, self._m, self._I,
                    float(self.dt if dt is None else dt), int(steps), self._code, out)
         return out

@@ -22,6 +22,15 @@ from .kincore import (
     sm_lengths,
 )
 from .model import ArmModel
+from .treedem import TreeDEM
+from .treekin import (
+    tree_base_velocity,
+    tree_body_frames,
+    tree_body_polygons,
+    tree_coms,
+    tree_end_effector_jacobians,
+    tree_end_effectors,
+)
 
 __all__ = [
     "absolute_angles",
@@ -44,7 +53,15 @@ def absolute_angles(q: np.ndarray) -> np.ndarray:
 
 
 def _dem_joints(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
-    """DEM joints 2 .. n+1 and the end-effector (..., n+1, 2) [m], compiled core."""
+    """DEM joints 2 .. n+1 and the end-effector (..., n+1, 2) [m], compiled core.
+
+    A tree (:class:`~ffplanner.treedem.TreeDEM`): its SM joints 2 .. n+1 then the
+    end-effector of every leaf (..., n + n_leaves, 2), the lead one last."""
+    if isinstance(dem, TreeDEM):
+        org, _ = tree_body_frames(dem, q)
+        ee = tree_end_effectors(dem, q)
+        order = [e for e in range(ee.shape[-2]) if e != dem.lead] + [dem.lead]
+        return np.concatenate([org[..., 1:, :], ee[..., order, :]], axis=-2)
     q = np.asarray(q, dtype=np.float64)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     P = np.empty(flat.shape + (2,))
@@ -61,13 +78,18 @@ def dem_joint_positions(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
 
 
 def end_effector(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
-    """End-effector position [m], inertial frame, shape (..., 2)."""
+    """End-effector position [m], inertial frame, shape (..., 2) (a tree: its lead
+    end-effector, ``dem.lead``)."""
+    if isinstance(dem, TreeDEM):
+        return tree_end_effectors(dem, q)[..., dem.lead, :]
     return _dem_joints(dem, q)[..., -1, :]
 
 
 def end_effector_jacobian(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
     """d p_ee / d q (..., 2, n+1) [m/rad] of the DEM end-effector
-    (:func:`ffplanner.kincore.dem_end_effector_jacobian`)."""
+    (:func:`ffplanner.kincore.dem_end_effector_jacobian`; a tree: its lead end-effector)."""
+    if isinstance(dem, TreeDEM):
+        return tree_end_effector_jacobians(dem, q)[..., dem.lead, :, :]
     q = np.asarray(q, dtype=np.float64)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     J = np.empty((flat.shape[0], 2, flat.shape[1]))
@@ -117,8 +139,11 @@ def sm_body_frames(model: ArmModel, dem: DEMParameters, q: np.ndarray):
 
     As the paper's Build SM block: start at the end-effector (common to SM and DEM) and
     walk back along the chain, joint by joint, to the base CoM (the compiled
-    :func:`ffplanner.kincore.sm_frames`, bit for bit the SAT world's).
+    :func:`ffplanner.kincore.sm_frames`, bit for bit the SAT world's).  A tree: the
+    tree core's frames (:func:`ffplanner.treekin.tree_body_frames`).
     """
+    if isinstance(dem, TreeDEM):
+        return tree_body_frames(dem, q)
     origins, _, _ = _sm_frames(model, dem, q)
     return origins, absolute_angles(q)
 
@@ -127,6 +152,8 @@ def sm_body_polygons(model: ArmModel, dem: DEMParameters, Q: np.ndarray) -> list
     """Every SM body's polygon at every configuration of ``Q`` (..., n+1): one
     (..., V_i, 2) array per body [m, inertial frame] (vertices placed as the SAT world's
     compiled kernel places them, :func:`ffplanner.kincore.place_bodies`)."""
+    if isinstance(dem, TreeDEM):
+        return tree_body_polygons(model, dem, Q)
     origins, c, s = _sm_frames(model, dem, Q)
     out = []
     for i, body in enumerate(model.bodies):
@@ -143,6 +170,10 @@ def build_sm(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> SMPose:
     q = np.asarray(q, dtype=float)
     if q.shape != (model.n_bodies,):
         raise ValueError(f"q must have shape ({model.n_bodies},), got {q.shape}")
+    if isinstance(dem, TreeDEM):
+        origins, phi = tree_body_frames(dem, q)
+        return SMPose(body_angles=phi, body_origins=origins, coms=tree_coms(dem, q),
+                      end_effector=end_effector(dem, q))
     origins, c, s = _sm_frames(model, dem, q)
     coms = origins.copy()  # link i: its CoM is L_i along its x axis from joint i
     coms[1:] += model.L[1:, None] * np.stack([c[1:], s[1:]], axis=-1)
@@ -157,6 +188,8 @@ def sm_base_velocity(model: ArmModel, dem: DEMParameters, q: np.ndarray,
     The base CoM is ``sum_i c_i e(phi_i)`` with ``c_1 = W_1 - R_1`` and
     ``c_i = W_i - (L_i + R_i)``; its velocity is ``sum_i c_i dphi_i e_perp(phi_i)``.
     """
+    if isinstance(dem, TreeDEM):
+        return tree_base_velocity(dem, q, dq)
     phi = absolute_angles(q)
     w = np.cumsum(np.asarray(dq, dtype=float), axis=-1)
     c = dem.W - sm_lengths(model)

@@ -20,6 +20,8 @@ import numpy as np
 from .dem import DEMParameters
 from .dynamics import mass_matrix
 from .kincore import cos_sin_relative, dem_com_positions, dem_joints
+from .treedem import TreeDEM
+from .treekin import tree_attitude_gradient
 
 __all__ = ["attitude_along", "attitude_gradient", "base_rate"]
 
@@ -58,6 +60,8 @@ def _gradient_kernel(Qa, W, lc, m, I, out):  # pragma: no cover - compiled
 def attitude_gradient(dem: DEMParameters, Qa: np.ndarray) -> np.ndarray:
     """d theta_1 / d q_a = -M_1a / M_11 at joint angles ``Qa`` (..., n) -> (..., n)
     (compiled; equal to the first row of :func:`ffplanner.dynamics.mass_matrix`)."""
+    if isinstance(dem, TreeDEM):
+        return tree_attitude_gradient(dem, Qa)
     Qa = np.asarray(Qa, dtype=float)
     flat = np.ascontiguousarray(Qa.reshape(-1, Qa.shape[-1]))
     out = np.empty_like(flat)

@@ -48,7 +48,7 @@ only at the base); the dynamics above holds for any tree.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -90,6 +90,17 @@ class TreeDEM:
     K: np.ndarray  # (nb,) H_ii [kg m^2]
     arms: tuple[ArmDEM, ...]
     base_inertia: float  # I'_0 of the virtual base link [kg m^2]
+    #: the lead end-effector (an index into ``leaves``): the one that the chain-shaped
+    #: API (``kinematics.end_effector``, the planner's end-effector point) reports
+    lead: int = 0
+
+    def with_lead(self, leaf: int) -> TreeDEM:
+        """This DEM with end-effector ``leaf`` (an index into ``leaves``) as the lead."""
+        return replace(self, lead=int(leaf))
+
+    @property
+    def W(self) -> None:  # pragma: no cover - a guard
+        raise AttributeError("a tree's DEM has no chain vector W: use ffplanner.treekin")
 
     @property
     def n_joints(self) -> int:

@@ -1,6 +1,8 @@
-"""Kinematics, dynamics, propagation and momentum of a tree model: the Python API over the
-compiled :mod:`ffplanner.treecore` (the chains' counterparts are :mod:`ffplanner.kinematics`,
-:mod:`ffplanner.dynamics`, :mod:`ffplanner.integrators` and :mod:`ffplanner.momentum`).
+"""Kinematics, dynamics and momentum of a tree model: the Python API over the compiled
+:mod:`ffplanner.treecore`.  The chains' modules (:mod:`ffplanner.kinematics`,
+:mod:`ffplanner.dynamics`, :mod:`ffplanner.momentum`) call these when given a
+:class:`~ffplanner.treedem.TreeDEM`, and :class:`ffplanner.integrators.BatchPropagator`
+propagates a tree with :func:`ffplanner.treecore.tree_propagate`.
 
 Every function takes a batch: ``q`` of shape (..., n+1) relative angles [rad] (base
 attitude first, then one per link in file order); the inertial frame is at the system CoM.
@@ -9,12 +11,9 @@ End-effectors are the tips of the leaf links, in file order (``model.leaf_names`
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from .arm import ArmModel
-from .integrators import _check_method
 from .treecore import (
     TreeArrays,
     tree_fd,
@@ -23,14 +22,13 @@ from .treecore import (
     tree_mass_matrix_kernel,
     tree_point_jacobians_batch,
     tree_points_batch,
-    tree_propagate,
 )
 from .treedem import TreeDEM
 
 __all__ = ["tree_absolute_angles", "tree_absolute_rates", "tree_end_effectors",
            "tree_end_effector_jacobians", "tree_body_frames", "tree_body_polygons",
-           "tree_coms", "tree_base_velocity", "tree_mass_matrix", "tree_attitude_gradient",
-           "TreeDynamics", "TreeBatchPropagator"]
+           "tree_coms", "tree_base_velocity", "tree_mass_matrix", "tree_bias_forces",
+           "tree_attitude_gradient", "TreeDynamics"]
 
 _ARRAYS: dict[int, tuple[TreeDEM, TreeArrays]] = {}
 
@@ -134,6 +132,23 @@ def tree_absolute_rates(dem: TreeDEM, dq: np.ndarray) -> np.ndarray:
     return w
 
 
+def tree_bias_forces(dem: TreeDEM, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """Velocity-product terms h(q, dq) [N m] (..., n+1) of ``M ddq + h = tau``:
+    ``-M ddq`` at zero torque (the compiled kernel)."""
+    a = _arrays(dem)
+    fq, lead = _flat(q)
+    fd, _ = _flat(np.broadcast_to(dq, np.shape(q)))
+    work = tree_fd_work(a.n)
+    zero = np.zeros(a.n)
+    acc = np.empty(a.n)
+    out = np.empty(fq.shape)
+    M = tree_mass_matrix(dem, fq)
+    for r in range(fq.shape[0]):
+        tree_fd(fq[r], fd[r], zero, *a.args(), acc, work)
+        out[r] = -M[r] @ acc
+    return out.reshape(lead + (a.n,))
+
+
 def tree_mass_matrix(dem: TreeDEM, q: np.ndarray) -> np.ndarray:
     """Joint-space mass matrix [kg m^2] (..., n+1, n+1) (compiled kernel)."""
     a = _arrays(dem)
@@ -168,43 +183,4 @@ class TreeDynamics:
         out = np.empty(self.n_joints)
         tree_fd(np.asarray(q, dtype=float), np.asarray(dq, dtype=float), full,
                 *self._a.args(), out, self._work)
-        return out
-
-
-@dataclass
-class TreeBatchPropagator:
-    """Batched integration of a tree (the :class:`ffplanner.integrators.BatchPropagator`
-    interface: ``propagate(x0, taus, steps, dt)``, ``steps_propagated``)."""
-
-    dem: TreeDEM
-    dt: float = 0.001
-    method: str = "rk4"
-    steps_propagated: int = field(default=0, init=False, compare=False)
-
-    def __post_init__(self) -> None:
-        self._code = _check_method(self.method)
-        if not np.isfinite(self.dt) or self.dt == 0:
-            raise ValueError(f"dt must be finite and non-zero (got {self.dt})")
-        self._a = _arrays(self.dem)
-
-    @property
-    def n_joints(self) -> int:
-        return self._a.n
-
-    def propagate(self, x0: np.ndarray, taus: np.ndarray, steps: int,
-                  dt: float | None = None) -> np.ndarray:
-        """States after every step (B, steps, 2(n+1)) for each torque row (B, n)."""
-        taus = np.atleast_2d(np.asarray(taus, dtype=np.float64))
-        B = taus.shape[0]
-        n1 = self.n_joints
-        if taus.shape[1] != n1 - 1:
-            raise ValueError(f"taus must have {n1 - 1} columns, got {taus.shape[1]}")
-        X0 = np.ascontiguousarray(np.broadcast_to(np.asarray(x0, dtype=np.float64),
-                                                  (B, 2 * n1)))
-        full = np.zeros((B, n1))
-        full[:, 1:] = taus
-        out = np.empty((B, steps, 2 * n1))
-        self.steps_propagated += B * int(steps)
-        tree_propagate(X0, full, *self._a.args(), float(self.dt if dt is None else dt),
-                       int(steps), self._code, out)
         return out

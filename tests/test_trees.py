@@ -23,15 +23,15 @@ from hypothesis import strategies as st
 from ffplanner import cli
 from ffplanner.arm import model_from_dict
 from ffplanner.dem import compute_dem
-from ffplanner.dynamics import DEMDynamics, mass_matrix
+from ffplanner.dynamics import DEMDynamics, bias_forces, mass_matrix
 from ffplanner.errors import InputError
+from ffplanner.integrators import BatchPropagator
 from ffplanner.kinematics import end_effector
 from ffplanner.model import load_model
 from ffplanner.pinocchio_tree import tree_sm
 from ffplanner.random_trees import random_tree, random_two_arm_dict
 from ffplanner.treedem import TreeDEM, compute_tree_dem
 from ffplanner.treekin import (
-    TreeBatchPropagator,
     TreeDynamics,
     tree_absolute_rates,
     tree_attitude_gradient,
@@ -305,7 +305,7 @@ def test_end_effector_jacobians_and_the_attitude_gradient(model, s):
 def test_propagation_keeps_momentum_zero_and_matches_rk4_by_hand():
     model = load_model("uarm-e-2arm")
     dem: TreeDEM = compute_dem(model)
-    prop = TreeBatchPropagator(dem, dt=0.001, method="rk4")
+    prop = BatchPropagator(dem, dt=0.001, method="rk4")
     x0 = np.concatenate([[0.1, 0.5, -0.3, 0.2, 0.7], np.zeros(5)])
     taus = np.array([[0.1, -0.05, 0.0, 0.0], [0.0, 0.0, 0.1, 0.1]])
     out = prop.propagate(x0, taus, 400)
@@ -326,5 +326,13 @@ def test_propagation_keeps_momentum_zero_and_matches_rk4_by_hand():
     w = tree_absolute_rates(dem, out[1, -1, 5:])
     np.testing.assert_allclose(w[[1, 2, 3, 4]], out[1, -1, 5] + np.concatenate(
         [np.cumsum(out[1, -1, 6:8]), np.cumsum(out[1, -1, 8:10])]), atol=1e-15)
+    # the chain-shaped API takes the tree's: bias = tau - M ddq, the propagator's Euler
+    h = bias_forces(dem, x0[:5] + 0.1, x0[:5])
+    M = mass_matrix(dem, x0[:5] + 0.1)
+    ddq = DEMDynamics(dem).forward_dynamics(x0[:5] + 0.1, x0[:5], taus[0])
+    np.testing.assert_allclose(M @ ddq + h, np.concatenate([[0.0], taus[0]]), atol=1e-12)
+    eul = BatchPropagator(dem, dt=0.001, method="euler").propagate(x0, taus[:1], 1)[0, 0]
+    np.testing.assert_allclose(eul[5:], 0.001 * dyn.forward_dynamics(x0[:5], x0[5:], taus[0]),
+                               atol=1e-15)
     # moving arm b alone (arm a's torques zero) turns arm a's joints too: the arms couple
     assert np.abs(out[1, -1, 1:3] - x0[1:3]).max() > 1e-4
