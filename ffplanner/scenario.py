@@ -54,6 +54,10 @@ class Goal:
     #: rad: the final base attitude theta_1 (compared wrapped to +-pi), or None
     base_attitude: float | None = None
     attitude_tolerance: float | None = None  # rad, required with base_attitude
+    #: a tree's end-effector goal: the named leaves (body names) and their points (k, 2)
+    #: [m]; ``end_effector`` is then the first one's point (the lead end-effector's)
+    leaves: tuple[str, ...] = ()
+    points: np.ndarray | None = None
 
     @property
     def at_rest(self) -> bool:
@@ -66,9 +70,13 @@ class Goal:
         return self.tolerance if self.end_effector is not None else self.q_tolerance
 
     def to_dict(self) -> dict[str, Any]:
-        if self.end_effector is not None:
-            d: dict[str, Any] = {"end_effector": [float(v) for v in self.end_effector],
+        if self.points is not None:
+            d: dict[str, Any] = {"end_effector": {k: [float(v) for v in p] for k, p in
+                                                  zip(self.leaves, self.points)},
                                  "tolerance": self.tolerance}
+        elif self.end_effector is not None:
+            d = {"end_effector": [float(v) for v in self.end_effector],
+                 "tolerance": self.tolerance}
         else:
             d = {"q": [float(v) for v in self.q], "q_tolerance": self.q_tolerance}
         if self.max_rate is not None:
@@ -208,7 +216,29 @@ def _positive(value: Any, src: str, fld: str) -> float:
     return v
 
 
-def _goal(g: Any, n1: int, src: str) -> Goal:
+def _leaf_points(value: Any, model: ArmModel, src: str) -> tuple[tuple[str, ...], np.ndarray]:
+    """``end_effector`` of a goal as (leaf names, points (k, 2)): a mapping
+    ``{leaf: [x, y], ...}``, or ``[x, y]`` for a model with one leaf."""
+    leaves = model.leaf_names
+    fld = "goal.end_effector"
+    if isinstance(value, dict):
+        if not value:
+            raise InputError(f"names no end-effector (leaves: {', '.join(leaves)})",
+                             source=src, field=fld)
+        for name in value:
+            if name not in leaves:
+                raise InputError(f"{name!r} is not an end-effector (the leaf links: "
+                                 f"{', '.join(leaves)})", source=src, field=fld)
+        names = tuple(value)
+        pts = np.array([_vec(value[k], 2, src, f"{fld}.{k}") for k in names])
+        return names, pts
+    if len(leaves) > 1:
+        raise InputError(f"the model has {len(leaves)} end-effectors ({', '.join(leaves)}): "
+                         f"give {{leaf: [x, y], ...}}", source=src, field=fld)
+    return leaves, _vec(value, 2, src, fld)[None]
+
+
+def _goal(g: Any, n1: int, src: str, model: ArmModel | None = None) -> Goal:
     """The ``goal:`` block: an end-effector disc or a joint box, plus the rest and base
     attitude conditions (``max_rate``, ``base_attitude`` with ``attitude_tolerance``)."""
     if not isinstance(g, dict):
@@ -234,8 +264,14 @@ def _goal(g: Any, n1: int, src: str) -> Goal:
         raise InputError("missing: base_attitude and attitude_tolerance go together",
                          source=src, field=f"goal.{missing}")
     if kind[0] == "end_effector":
-        ee = _vec(g["end_effector"], 2, src, "goal.end_effector")
         tol = _positive(g.get("tolerance", 0.01), src, "goal.tolerance")
+        if model is not None and (model.is_tree or isinstance(g["end_effector"], dict)):
+            names, pts = _leaf_points(g["end_effector"], model, src)
+            if not model.is_tree:  # a chain's one leaf named: the chain's goal
+                return Goal(end_effector=pts[0], tolerance=tol, **extras)
+            return Goal(end_effector=pts[0], tolerance=tol, leaves=names, points=pts,
+                        **extras)
+        ee = _vec(g["end_effector"], 2, src, "goal.end_effector")
         return Goal(end_effector=ee, tolerance=tol, **extras)
     qg = _vec(g["q"], n1, src, "goal.q")
     qtol = _positive(g.get("q_tolerance", 0.05), src, "goal.q_tolerance")
@@ -288,7 +324,9 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
         raise InputError(f"joint {j + 2} angle {q0[j + 1]} is outside its limits "
                          f"[{lo[j]}, {hi[j]}]", source=src, field="start.q")
 
-    goal = _goal(data["goal"], n1, src)
+    goal = _goal(data["goal"], n1, src, model)
+    if goal.leaves:  # a tree: the first named leaf is the lead end-effector
+        dem = dem.with_lead(model.leaf_names.index(goal.leaves[0]))
 
     obs_spec = data.get("obstacles", []) or []
     if not isinstance(obs_spec, list):

@@ -21,7 +21,7 @@ from .errors import InputError
 from .treedem import TreeDEM
 from .treekin import tree_end_effector_jacobians, tree_end_effectors
 
-__all__ = ["leaf_reach", "solve_tree_ik"]
+__all__ = ["leaf_reach", "solve_tree_ik", "tree_ik_from"]
 
 
 def leaf_reach(dem: TreeDEM) -> np.ndarray:
@@ -59,6 +59,27 @@ def _newton(model: ArmModel, dem: TreeDEM, Q: np.ndarray, rows: np.ndarray,
     return Q
 
 
+def _goal_rows(model: ArmModel, goals: Mapping[str, np.ndarray]
+               ) -> tuple[np.ndarray, np.ndarray]:
+    names = model.leaf_names
+    rows = []
+    for name in goals:
+        if name not in names:
+            raise InputError(f"{name!r} is not an end-effector (leaves: {', '.join(names)})",
+                             field="goal.end_effector")
+        rows.append(names.index(name))
+    G = np.array([np.asarray(goals[n], dtype=float) for n in goals]).reshape(-1, 2)
+    return np.array(rows, dtype=np.int64), G
+
+
+def tree_ik_from(model: ArmModel, dem: TreeDEM, goals: Mapping[str, np.ndarray],
+                 Q0: np.ndarray) -> np.ndarray:
+    """The damped least-squares solve from the starts ``Q0`` (K, n+1), base attitude kept
+    (a local solve: the arrival's final angles); rows that miss are returned as reached."""
+    rows, G = _goal_rows(model, goals)
+    return _newton(model, dem, np.array(Q0, dtype=float), rows, G, fixed_base=True)
+
+
 def solve_tree_ik(model: ArmModel, dem: TreeDEM, goals: Mapping[str, np.ndarray],
                   rng: np.random.Generator, count: int = 1, max_tries: int = 4000,
                   accept: Callable[[np.ndarray], bool] | None = None, batch: int = 64,
@@ -71,15 +92,8 @@ def solve_tree_ik(model: ArmModel, dem: TreeDEM, goals: Mapping[str, np.ndarray]
     Raises :class:`InputError` for an unknown leaf, a goal out of reach, or when no
     solution is found in ``max_tries`` starts.
     """
-    names = model.leaf_names
-    rows = []
-    for name in goals:
-        if name not in names:
-            raise InputError(f"{name!r} is not an end-effector (leaves: {', '.join(names)})",
-                             field="goal.end_effector")
-        rows.append(names.index(name))
-    rows_a = np.array(rows, dtype=np.int64)
-    G = np.array([np.asarray(goals[n], dtype=float) for n in goals]).reshape(-1, 2)
+    rows_a, G = _goal_rows(model, goals)
+    rows = rows_a.tolist()
     reach = leaf_reach(dem)
     for name, r, g in zip(goals, rows, G):
         if np.hypot(*g) > reach[r]:

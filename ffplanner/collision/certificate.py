@@ -60,8 +60,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..treekin import tree_absolute_angles, tree_absolute_rates
 from .distance import pair_bodies, pair_distances, pair_labels
 from .enclosure import accel_enclosure, generalized_forces
+from .tree_certificate import (
+    tree_accel_enclosure,
+    tree_generalized_forces,
+    tree_pair_distances,
+    tree_pair_seminorms,
+)
+from .tree_world import TreeSATWorld
 from .world import SATWorld
 
 __all__ = ["ANGLE_ERROR", "RATE_ERROR", "REFINE", "ROUNDOFF", "ClearanceCertificate",
@@ -123,6 +131,8 @@ class ClearanceCertificate:
 def pair_seminorms(world: SATWorld) -> tuple[np.ndarray, np.ndarray]:
     """Coefficients ``c`` (P, n+1) [m/rad] of the pairs' angle seminorms (G), and a (P,) bool
     mask of the self pairs (which may be measured in a rotating frame)."""
+    if isinstance(world, TreeSATWorld):
+        return tree_pair_seminorms(world, pair_bodies(world))
     m = world.model
     n1 = m.n_bodies
     lengths = world._lengths
@@ -174,6 +184,13 @@ def _check_inputs(world: SATWorld, trajectory: np.ndarray, dt: float,
         raise ValueError("trajectory has a NaN or infinite value")
     if not (math.isfinite(dt) and dt > 0):
         raise ValueError(f"dt must be finite and > 0 (got {dt})")
+    if taus is None and isinstance(world, TreeSATWorld):  # worst case within the limits
+        lim = np.abs(np.asarray(world.model.torque_limits, dtype=float))
+        full = np.concatenate([[0.0], lim])
+        Q = full.copy()  # |Q_i| <= |tau_i| + sum over the children c of |tau_c|
+        for c in range(1, n1):
+            Q[world.dem.parent[c]] += full[c]
+        return X, np.broadcast_to(Q, (X.shape[0] - 1, n1))
     if taus is None:  # worst case within the torque limits
         lim = np.abs(np.asarray(world.model.torque_limits, dtype=float))
         Q = np.concatenate([[0.0], lim]) + np.concatenate([lim, [0.0]])  # |tau_k| + |tau_k+1|
@@ -184,6 +201,8 @@ def _check_inputs(world: SATWorld, trajectory: np.ndarray, dt: float,
     if T.shape != (X.shape[0] - 1, n1 - 1) or not np.all(np.isfinite(T)):
         raise ValueError(f"taus must be finite, shape ({X.shape[0] - 1}, {n1 - 1}) or "
                          f"({n1 - 1},), got {np.shape(taus)}")
+    if isinstance(world, TreeSATWorld):
+        return X, np.abs(tree_generalized_forces(world.dem, T))
     return X, np.abs(generalized_forces(T))
 
 
@@ -209,11 +228,16 @@ def certify_clearance(world: SATWorld, trajectory: np.ndarray, dt: float,
     if subdivisions < 1 or refine < 1 or angle_error < 0 or rate_error < 0:
         raise ValueError("subdivisions and refine must be >= 1, the sample errors >= 0")
     n1 = world.model.n_bodies
-    phi = np.cumsum(X[:, :n1], axis=1)
-    w = np.cumsum(X[:, n1:], axis=1)
+    tree = isinstance(world, TreeSATWorld)
+    if tree:  # a tree's absolute angles and rates (mount angles included)
+        phi = tree_absolute_angles(world.dem, X[:, :n1])
+        w = tree_absolute_rates(world.dem, X[:, n1:])
+    else:
+        phi = np.cumsum(X[:, :n1], axis=1)
+        w = np.cumsum(X[:, n1:], axis=1)
     K1 = X.shape[0] - 1
-    alpha, ok = accel_enclosure(world.dem, phi[:-1], w[:-1], Q_abs, dt, angle_error,
-                                rate_error)
+    enclosure = tree_accel_enclosure if tree else accel_enclosure
+    alpha, ok = enclosure(world.dem, phi[:-1], w[:-1], Q_abs, dt, angle_error, rate_error)
     if not ok.all():
         logger.warning("certificate: the dynamics enclosure failed on %d of %d intervals",
                        int((~ok).sum()), K1)
@@ -229,7 +253,7 @@ def certify_clearance(world: SATWorld, trajectory: np.ndarray, dt: float,
     lip = _seminorm(dphi, coef, selfmask)  # (L) for the whole interval, (K-1, P)
     tube = ebar[:, None] * _tube_factor(coef, selfmask)[None, :]  # (I)
     cutoff = math.inf if tight_everywhere else _cutoff(world, phi, lip, tube)
-    ends = pair_distances(world, phi, cutoff)  # (K, P)
+    ends = _distances(world, phi, cutoff)  # (K, P)
     per_pair = _pair_bounds(world, phi[:-1], dphi, ends[:-1], ends[1:], lip, tube,
                             int(subdivisions), cutoff)
     if refine > 1:
@@ -244,6 +268,14 @@ def certify_clearance(world: SATWorld, trajectory: np.ndarray, dt: float,
                                 alpha=alpha)
 
 
+def _distances(world, phi: np.ndarray, cutoff: float = math.inf) -> np.ndarray:
+    """:func:`~.distance.pair_distances`, or the tree's
+    (:func:`~.tree_certificate.tree_pair_distances`) for a tree's world."""
+    if isinstance(world, TreeSATWorld):
+        return tree_pair_distances(world, phi, cutoff)
+    return pair_distances(world, phi, cutoff)
+
+
 def _pair_bounds(world: SATWorld, phi0: np.ndarray, dphi: np.ndarray, d0: np.ndarray,
                  d1: np.ndarray, lip: np.ndarray, tube: np.ndarray, M: int,
                  cutoff: float) -> np.ndarray:
@@ -253,7 +285,7 @@ def _pair_bounds(world: SATWorld, phi0: np.ndarray, dphi: np.ndarray, d0: np.nda
     P = d0.shape[1]
     frac = np.arange(1, M) / M
     inner = (phi0[:, None, :] + frac[None, :, None] * dphi[:, None, :]).reshape(-1, n1)
-    mid = pair_distances(world, inner, cutoff).reshape(I, M - 1, P)
+    mid = _distances(world, inner, cutoff).reshape(I, M - 1, P)
     D = np.concatenate([d0[:, None], mid, d1[:, None]], axis=1)  # (I, M + 1, P)
     left, right = D[:, :-1], D[:, 1:]
     sub = np.minimum(np.minimum(left, right), 0.5 * (left + right - lip[:, None, :] / M))
@@ -266,7 +298,7 @@ def _cutoff(world: SATWorld, phi: np.ndarray, lip: np.ndarray, tube: np.ndarray)
     certificate from above (``c``); a pair-interval whose end distances exceed
     ``max(c, 0) + max lip + max tube`` (boxes apart: the polygons are disjoint, the gap is
     below their distance) is bounded above ``c`` by (L) and (I), so cannot set the minimum."""
-    c = max(float(pair_distances(world, phi[::COARSE_STRIDE]).min()), 0.0)
+    c = max(float(_distances(world, phi[::COARSE_STRIDE]).min()), 0.0)
     finite = tube[np.isfinite(tube)]
     return c + float(lip.max()) + (float(finite.max()) if finite.size else 0.0) + CUTOFF_MARGIN
 

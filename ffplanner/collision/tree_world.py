@@ -20,9 +20,9 @@ from ..treecore import TreeArrays, tree_frames
 from ..treedem import TreeDEM
 from ..treekin import tree_body_polygons
 from .sat import _sat_pair_nb, pack_polygons
-from .world import polygon_distance
+from .world import SATWorld, polygon_distance
 
-__all__ = ["TreeSATWorld", "tree_self_pairs"]
+__all__ = ["TreeSATWorld", "tree_self_pairs", "make_sat_world"]
 
 
 def tree_self_pairs(model: ArmModel) -> np.ndarray:
@@ -147,3 +147,11 @@ class TreeSATWorld:
             for p in self.body_polygons(q):
                 best = min(best, polygon_distance(p, np.asarray(o)))
         return best
+
+
+def make_sat_world(model: ArmModel, dem, obstacles: Sequence[np.ndarray] = ()):
+    """The SAT world of a model: :class:`TreeSATWorld` for a tree, else
+    :class:`~ffplanner.collision.world.SATWorld`."""
+    if isinstance(dem, TreeDEM):
+        return TreeSATWorld(model, dem, obstacles)
+    return SATWorld(model, dem, obstacles)

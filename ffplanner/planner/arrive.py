@@ -42,9 +42,11 @@ from ..integrators import BatchPropagator
 from ..kinematics import end_effector, ik_last_two
 from ..momentum import attitude_along, attitude_gradient
 from ..scenario import Scenario
+from ..tree_ik import tree_ik_from
 from .checks import goal_report, wrap_angle
 from .lsq import levenberg_marquardt_batched
 from .result import Control
+from .tree_goal import leaf_errors, leaf_goal_map
 
 __all__ = ["ArrivalSteer", "Arrival", "bend_profile"]
 
@@ -136,7 +138,9 @@ class ArrivalSteer:
         th1 = th0 + np.einsum("k,bkj,bkj->b", _GW, attitude_gradient(self.dem, a), da)
         g = self.sc.goal
         q1 = np.column_stack([th1, a1])
-        if g.end_effector is not None:
+        if g.points is not None:  # a tree: every named leaf
+            parts = [leaf_errors(self.sc, q1).reshape(len(q1), -1) / g.tolerance]
+        elif g.end_effector is not None:
             parts = [(end_effector(self.dem, q1) - g.end_effector) / g.tolerance]
         else:
             e = q1 - g.q
@@ -153,6 +157,11 @@ class ArrivalSteer:
         g = self.sc.goal
         if g.q is not None:
             return [g.q[1:].copy()]
+        if g.points is not None:  # a tree: Newton from here, the base as it is (or asked)
+            th = q0[0] if g.base_attitude is None else g.base_attitude
+            start = np.concatenate([[th], q0[1:self.n1]])[None]
+            q = tree_ik_from(self.sc.model, self.dem, leaf_goal_map(self.sc), start)
+            return [q[0, 1:]]
         free = np.tile(q0[: self.n1 - 2], (2, 1))
         if g.base_attitude is not None:
             free[:, 0] = g.base_attitude

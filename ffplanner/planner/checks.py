@@ -16,11 +16,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..collision.tree_world import TreeSATWorld, make_sat_world
 from ..collision.world import SATWorld, min_clearance
 from ..integrators import BatchPropagator
 from ..kinematics import end_effector
 from ..scenario import Goal, Scenario
 from .result import Control
+from .tree_goal import leaf_distance
 
 __all__ = ["collision_report", "Resimulation", "GoalReport", "goal_report", "goal_error",
            "position_error", "in_goal", "goal_met_steps", "resimulate", "continuous_check",
@@ -61,6 +63,8 @@ def position_error(scenario: Scenario, states: np.ndarray) -> np.ndarray:
     g: Goal = scenario.goal
     n1 = scenario.model.n_bodies
     states = np.asarray(states, dtype=float)
+    if g.points is not None:  # a tree: the farthest named leaf
+        return leaf_distance(scenario, states[..., :n1])
     if g.end_effector is not None:
         ee = end_effector(scenario.dem, states[..., :n1])
         return np.hypot(*np.moveaxis(ee - g.end_effector, -1, 0))
@@ -282,8 +286,8 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
             len(controls), -1), [int(c.steps) for c in controls], axis=0)
         # the certificate bounds the true geometry: the SAT world of the checker's
         # obstacles (a user's checker may add constraints, checked at the samples above)
-        geometry = (world if isinstance(world, SATWorld)
-                    else SATWorld(world.model, world.dem, list(world.obstacles)))
+        geometry = (world if isinstance(world, (SATWorld, TreeSATWorld))
+                    else make_sat_world(world.model, world.dem, list(world.obstacles)))
         cert = certify_clearance(geometry, traj, dt, taus)
         out["certified_clearance_m"] = float(cert.clearance)
         out["certified_weakest_pair"] = cert.weakest_pair

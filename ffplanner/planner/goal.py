@@ -19,6 +19,7 @@ from ..errors import InputError
 from ..kinematics import end_effector, solve_ik
 from ..scenario import Scenario
 from .checks import GoalReport, collision_report, goal_report, position_error, wrap_angle
+from .tree_goal import leaf_errors, tree_goal_roots
 
 __all__ = ["ScenarioGoal"]
 
@@ -57,7 +58,9 @@ class ScenarioGoal:
         torques that reach the goal, slower arrivals win); the wrapped base attitude error
         over its tolerance when one is asked.  A condition holds when its part is <= 1."""
         g, n1 = self.spec, self.n1
-        if g.end_effector is not None:
+        if g.points is not None:  # a tree: every named leaf's (x, y)
+            err = leaf_errors(self.scenario, X[:, :n1]).reshape(len(X), -1) / g.tolerance
+        elif g.end_effector is not None:
             err = (end_effector(self.dem, X[:, :n1]) - g.end_effector) / g.tolerance
         else:
             err = X[:, :n1] - g.q
@@ -74,7 +77,11 @@ class ScenarioGoal:
         """Every goal condition of a scaled residual row holds within ``margin``."""
         g, n1 = self.spec, self.n1
         m = 2 if g.end_effector is not None else n1
-        pos = float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
+        if g.points is not None:  # a tree: (x, y) per named leaf
+            m = 2 * len(g.leaves)
+            pos = float(np.hypot(r[0:m:2], r[1:m:2]).max())
+        else:
+            pos = float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
         ok = pos <= margin
         if g.max_rate is not None:
             ok &= float(np.abs(r[m:m + n1]).max()) <= margin
@@ -105,8 +112,11 @@ class ScenarioGoal:
         att = (None if g.base_attitude is None
                else (g.base_attitude, 0.8 * g.attitude_tolerance))
         try:
-            qs = solve_ik(sc.model, self.dem, g.end_effector, rng, count=count,
-                          accept=accept.is_valid, base_attitude=att)
+            if g.points is not None:
+                qs = tree_goal_roots(sc, rng, count, accept, att)
+            else:
+                qs = solve_ik(sc.model, self.dem, g.end_effector, rng, count=count,
+                              accept=accept.is_valid, base_attitude=att)
         except InputError as exc:
             fld = "goal.end_effector" if att is None else "goal.base_attitude"
             raise InputError(str(exc) + ("" if att is None else

@@ -166,9 +166,9 @@ def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray]
     (Coal's GJK on the same prisms) or ``"pinocchio"`` (Coal through Pinocchio's
     geometry model of the URDF)."""
     if name == "sat":
-        from ..collision.world import SATWorld
+        from ..collision.tree_world import make_sat_world
 
-        return SATWorld(scenario.model, scenario.dem, obstacles)
+        return make_sat_world(scenario.model, scenario.dem, obstacles)
     if name == "coal":
         from ..collision.coal_world import CoalWorld
 
