@@ -198,8 +198,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                  f"{c['final_max_rate']:.4f} rad/s")
         if "base_attitude_error_rad" in c:
             line += f", attitude error {c['base_attitude_error_rad']:.4f} rad"
-        line += (f", clearance {c['min_clearance_m'] * 1000:.1f} mm (certified "
+        clear = ("no obstacles" if c.get("min_clearance_m") is None
+                 else f"clearance {c['min_clearance_m'] * 1000:.1f} mm")
+        line += (f", {clear} (certified "
                  f"{c['certified_clearance_m'] * 1000:.2f} mm over the continuous motion)")
+        if "base_attitude_range" in c:
+            lo, hi = c["base_attitude_range"]
+            line += f", base attitude in [{lo:.4f}, {hi:.4f}] rad"
         if "continuous" in c:
             line += f", DOP853 check {'passed' if c['continuous']['ok'] else 'FAILED'}"
     else:

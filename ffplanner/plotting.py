@@ -229,7 +229,8 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
     parts = [f"{view.duration:.1f} s", f"{len(view.plan.steps)} controls"]
     if "goal_error_m" in checks:
         parts.append(f"goal error {1000 * float(checks['goal_error_m']):.1f} mm")
-    if "min_clearance_m" in checks and math.isfinite(float(checks["min_clearance_m"])):
+    if (checks.get("min_clearance_m") is not None
+            and math.isfinite(float(checks["min_clearance_m"]))):
         parts.append(f"clearance {100 * float(checks['min_clearance_m']):.1f} cm")
     _finish(ax, f"Path, {_label(view)} ({view.status})\n" + ", ".join(parts))
     return ax

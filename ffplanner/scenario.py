@@ -113,6 +113,9 @@ class Scenario:
     #: the file's ``task:`` block: metadata of a generated task (``ffplanner tasks``: seed,
     #: witness file, whether the straight joint-space path is blocked ...); not used in planning
     task: dict[str, Any] = field(default_factory=dict)
+    #: ``path: {base_attitude: [lo, hi]}``: theta_1 [rad] stays in this band over the whole
+    #: motion (None: no path constraint)
+    path_attitude: tuple[float, float] | None = None
 
     @property
     def start_state(self) -> np.ndarray:
@@ -140,6 +143,8 @@ class Scenario:
         }
         if self.task:
             out["task"] = dict(self.task)
+        if self.path_attitude is not None:
+            out["path"] = {"base_attitude": [float(v) for v in self.path_attitude]}
         return out
 
 
@@ -279,7 +284,27 @@ def _goal(g: Any, n1: int, src: str, model: ArmModel | None = None) -> Goal:
 
 
 _KEYS = {"name", "description", "model", "start", "goal", "obstacles", "planner", "source",
-         "task"}
+         "task", "path"}
+
+
+def _path(spec: Any, q0: np.ndarray, src: str) -> tuple[float, float] | None:
+    """The ``path:`` block: ``{base_attitude: [lo, hi]}`` [rad], the start inside it."""
+    if spec is None:
+        return None
+    if not isinstance(spec, dict) or set(spec) - {"base_attitude"}:
+        bad = sorted(set(spec) - {"base_attitude"}) if isinstance(spec, dict) else []
+        raise InputError("must be {base_attitude: [lo, hi]}", source=src,
+                         field=f"path.{bad[0]}" if bad else "path")
+    if spec.get("base_attitude") is None:
+        return None
+    lo, hi = _vec(spec["base_attitude"], 2, src, "path.base_attitude")
+    if not lo < hi:
+        raise InputError(f"lower must be < upper (got [{lo:g}, {hi:g}])", source=src,
+                         field="path.base_attitude")
+    if not lo <= q0[0] <= hi:
+        raise InputError(f"the start's base attitude {q0[0]:g} rad is outside the band "
+                         f"[{lo:g}, {hi:g}]", source=src, field="path.base_attitude")
+    return float(lo), float(hi)
 
 
 def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | None = None
@@ -325,6 +350,7 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
                          f"[{lo[j]}, {hi[j]}]", source=src, field="start.q")
 
     goal = _goal(data["goal"], n1, src, model)
+    path_attitude = _path(data.get("path"), q0, src)
     if goal.leaves:  # a tree: the first named leaf is the lead end-effector
         dem = dem.with_lead(model.leaf_names.index(goal.leaves[0]))
 
@@ -347,7 +373,7 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
                          field="task")
     return Scenario(name=name, model=model, dem=dem, start_q=q0, start_dq=dq0, goal=goal,
                     obstacles=obstacles, planner=dict(planner), source=src,
-                    model_ref=model_ref, task=dict(task))
+                    model_ref=model_ref, task=dict(task), path_attitude=path_attitude)
 
 
 def fly_through(scenario: Scenario) -> Scenario:

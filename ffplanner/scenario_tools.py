@@ -123,7 +123,12 @@ def _vector(v: np.ndarray) -> str:
 
 def _goal_words(scenario: Scenario) -> str:
     g = scenario.goal
-    if g.end_effector is not None:
+    if g.points is not None:  # a tree: each named leaf, the others free
+        free = [k for k in scenario.model.leaf_names if k not in g.leaves]
+        words = ("end-effectors within " + f"{g.tolerance:g} m of " + ", ".join(
+            f"{k} {_vector(p)}" for k, p in zip(g.leaves, g.points)) + " m"
+            + (f" ({', '.join(free)} free)" if free else ""))
+    elif g.end_effector is not None:
         words = f"end-effector within {g.tolerance:g} m of {_vector(g.end_effector)} m"
     else:
         words = f"joint angles within {g.q_tolerance:g} rad of {_vector(g.q)} rad"

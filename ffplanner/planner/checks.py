@@ -21,6 +21,7 @@ from ..collision.world import SATWorld, min_clearance
 from ..integrators import BatchPropagator
 from ..kinematics import end_effector
 from ..scenario import Goal, Scenario
+from .band import band_report
 from .result import Control
 from .tree_goal import leaf_distance
 
@@ -183,7 +184,7 @@ class Resimulation:
         Q = self.trajectory[::clearance_stride, :n1]
         out = {
             "goal_error_m": self.goal_error,
-            "min_clearance_m": min_clearance(world, Q) if self.valid else 0.0,
+            "min_clearance_m": _finite(min_clearance(world, Q)) if self.valid else 0.0,
             "collision_free": self.valid,
             "reached_goal": self.reached,
             "resimulated": True,
@@ -192,7 +193,14 @@ class Resimulation:
             out.update(self.report.checks())
         if self.continuous is not None:
             out["continuous"] = self.continuous
+            if "base_attitude_range" in self.continuous:
+                out["base_attitude_range"] = self.continuous["base_attitude_range"]
         return out
+
+
+def _finite(x: float) -> float | None:
+    """``x``, or None where it is infinite (no obstacles: JSON has no inf)."""
+    return x if math.isfinite(x) else None
 
 
 def _step_ok(world: SATWorld, traj: np.ndarray, max_speed: float) -> np.ndarray:
@@ -274,13 +282,14 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         "final_max_rate": report.final_max_rate,
         "reached_goal": report.met,
         "collision_free": valid,
-        "min_clearance_m": min_clearance(world, traj[:, :n1]) if valid else 0.0,
+        "min_clearance_m": _finite(min_clearance(world, traj[:, :n1])) if valid else 0.0,
         "ok": bool(valid and report.met),
     }
     if report.attitude_error is not None:
         out["base_attitude_error_rad"] = report.attitude_error
+    band_missed = None
     if certify and valid:
-        from ..collision.certificate import certify_clearance
+        from ..collision.certificate import ANGLE_ERROR, certify_clearance
 
         taus = np.repeat(np.array([c.tau for c in controls], dtype=float).reshape(
             len(controls), -1), [int(c.steps) for c in controls], axis=0)
@@ -290,11 +299,16 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
                     else make_sat_world(world.model, world.dem, list(world.obstacles)))
         cert = certify_clearance(geometry, traj, dt, taus)
         out["certified_clearance_m"] = float(cert.clearance)
+        if scenario.path_attitude is not None:  # proven between the samples
+            out["base_attitude_range"], band_missed = band_report(
+                traj[:, 0], cert.alpha, dt, ANGLE_ERROR, scenario.path_attitude)
+            out["ok"] = bool(out["ok"] and band_missed is None)
         out["certified_weakest_pair"] = cert.weakest_pair
         out["certified_weakest_time_s"] = float(cert.weakest_interval * dt)
         out["ok"] = bool(out["ok"] and cert.clearance > 0)
     if not out["ok"]:
         out["missed"] = (([] if valid else ["collision"]) + report.missed()
                          + (["certified clearance <= 0"]
-                            if out.get("certified_clearance_m", 1.0) <= 0 else []))
+                            if out.get("certified_clearance_m", 1.0) <= 0 else [])
+                         + ([band_missed] if band_missed else []))
     return out

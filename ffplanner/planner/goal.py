@@ -111,6 +111,9 @@ class ScenarioGoal:
             return np.concatenate([q, zeros])[None]
         att = (None if g.base_attitude is None
                else (g.base_attitude, 0.8 * g.attitude_tolerance))
+        if att is None and sc.path_attitude is not None:  # the band: roots inside it
+            lo, hi = sc.path_attitude
+            att = (0.5 * (lo + hi), 0.4 * (hi - lo))
         try:
             if g.points is not None:
                 qs = tree_goal_roots(sc, rng, count, accept, att)
@@ -118,9 +121,10 @@ class ScenarioGoal:
                 qs = solve_ik(sc.model, self.dem, g.end_effector, rng, count=count,
                               accept=accept.is_valid, base_attitude=att)
         except InputError as exc:
-            fld = "goal.end_effector" if att is None else "goal.base_attitude"
+            fld = ("goal.end_effector" if att is None else "goal.base_attitude"
+                   if g.base_attitude is not None else "path.base_attitude")
             raise InputError(str(exc) + ("" if att is None else
-                                         f" with the base attitude {g.base_attitude:g} +- "
+                                         f" with the base attitude {att[0]:g} +- "
                                          f"{att[1]:g} rad"),
                              source=sc.source, field=fld) from None
         return np.hstack([qs, np.zeros_like(qs)])

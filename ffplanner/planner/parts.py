@@ -197,6 +197,11 @@ def default_parts(scenario: Scenario, options: PlannerOptions) -> PlannerParts:
     world = make_validity(options.validity, scenario, grown)
     true_world = (world if options.clearance == 0 else
                   make_validity(options.validity, scenario, list(scenario.obstacle_polygons)))
+    if scenario.path_attitude is not None:  # path: {base_attitude: [lo, hi]}
+        from .band import BandWorld
+
+        world = BandWorld(world, scenario.path_attitude)
+        true_world = BandWorld(true_world, scenario.path_attitude, margin=0.0)
     return PlannerParts(
         propagator=BatchPropagator(scenario.dem, dt=options.dt, method=options.integrator),
         validity=world, true_validity=true_world,
