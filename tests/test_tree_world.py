@@ -102,3 +102,22 @@ def test_ik_per_arm_reaches_one_or_both_goals_collision_free(two_arm):
         solve_tree_ik(model, dem, {"a3": np.array([2.0, 0.0])}, rng)
     with pytest.raises(InputError, match="not an end-effector"):
         solve_tree_ik(model, dem, {"a2": np.array([0.2, 0.0])}, rng)
+
+
+def test_coal_agrees_with_sat_on_two_arms_away_from_touching(two_arm):
+    from ffplanner.collision import COAL_TOUCH_BAND, CoalWorld
+    from ffplanner.collision.tree_certificate import tree_pair_distances
+    from ffplanner.treekin import tree_absolute_angles
+
+    model, dem = two_arm
+    obstacles = [box_polygon((0.3, 0.25), (0.08, 0.12), 0.3)]
+    sat, coal = TreeSATWorld(model, dem, obstacles), CoalWorld(model, dem, obstacles)
+    np.testing.assert_array_equal(coal.self_pairs, sat.self_pairs)
+    rng = np.random.default_rng(11)
+    Q = np.column_stack([rng.uniform(-3, 3, 400),
+                         rng.uniform(model.joint_lower, model.joint_upper, (400, 4))])
+    margin = tree_pair_distances(sat, tree_absolute_angles(dem, Q)).min(axis=1)
+    clear = np.abs(margin) > COAL_TOUCH_BAND
+    assert clear.sum() > 300 and (margin[clear] < 0).any() and (margin[clear] > 0).any()
+    np.testing.assert_array_equal(coal.valid(Q)[clear], sat.valid(Q)[clear])
+    np.testing.assert_array_equal(sat.valid(Q)[clear], margin[clear] > 0)

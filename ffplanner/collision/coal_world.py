@@ -40,6 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..dem import DEMParameters
 from ..kinematics import sm_body_frames
+from .tree_world import tree_self_pairs
 from ..model import ArmModel
 from ..pinocchio_models import sm_geometry_models, sm_pin_model, sm_state_from_dem
 from ..urdf import shape_box
@@ -97,8 +98,10 @@ class _ArmWorld:
         self._hi = np.asarray(model.joint_upper, dtype=np.float64)
         n = model.n_bodies
         pairs = [(i, j) for i in range(n) for j in range(i + 2, n)]
-        #: (P, 2) non-adjacent body index pairs checked for self-collision
-        self.self_pairs = np.array(pairs, dtype=np.int64).reshape(-1, 2)
+        #: (P, 2) non-adjacent body index pairs checked for self-collision (a tree: every
+        #: pair not joined by a joint, :func:`~.tree_world.tree_self_pairs`)
+        self.self_pairs = (tree_self_pairs(model) if model.is_tree
+                           else np.array(pairs, dtype=np.int64).reshape(-1, 2))
 
     # -- joint limits --------------------------------------------------------------------
     def within_limits(self, Q: ArrayLike) -> NDArray[np.bool_]:
@@ -349,6 +352,9 @@ class PinocchioCollisionWorld(_ArmWorld):
         broad_phase: bool = False,
         obstacle_half_height: float = PRISM_HALF_HEIGHT,
     ) -> None:
+        if model.is_tree:
+            raise ValueError("PinocchioCollisionWorld: chains only (a tree: use 'sat' or "
+                             "'coal')")
         super().__init__(model, dem, obstacles)
         inexact = [b.name for b in model.bodies if not shape_box(b.shape)[2]]
         if inexact:
