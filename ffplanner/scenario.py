@@ -32,7 +32,7 @@ __all__ = ["Goal", "Obstacle", "Scenario", "load_scenario", "scenario_from_dict"
            "builtin_scenario_path", "box_polygon", "BUILTIN_SCENARIOS"]
 
 BUILTIN_SCENARIOS = ("paper_task", "paper_task_attitude", "two_obstacles", "narrow_passage",
-                     "uarm_e_3dof_task", "uarm_e_4dof_task")
+                     "uarm_e_3dof_task", "uarm_e_4dof_task", "two_arm_task", "two_arm_hold_base")
 
 
 def builtin_scenario_path(name: str = "paper_task") -> Path:

@@ -72,13 +72,19 @@ _START = """
 """
 
 _GOAL = """
-# The goal region: the end-effector within `tolerance` m of `end_effector` [x, y] m,
+# The goal region: the end-effector within `tolerance` m of `end_effector` [x, y] m
+# (a model with several end-effectors: {leaf: [x, y], ...}, a leaf not named is free),
 # or (instead) the joint angles within `q_tolerance` rad of `q: [...]` (every joint).
 # Optional conditions on the final state:
 #   max_rate: rad/s, arrive at rest: every rate, the base attitude rate included, is at
 #             most this at the end (omit it: the end-effector may fly through the goal)
 #   base_attitude: rad, the final base attitude theta_1 (compared wrapped to +-pi),
 #             with attitude_tolerance: rad (required with base_attitude)
+"""
+
+_PATH = """
+# A constraint on the whole motion: the base attitude theta_1 [rad] stays within
+# [lo, hi] (continuous, between the integration steps too; the start inside it).
 """
 
 _OBSTACLES = """
@@ -106,6 +112,9 @@ def scenario_template(scenario: Scenario, origin: str) -> str:
     lines += [_START.rstrip("\n"), f"start: {_flow(start)}"]
     lines += [_GOAL.rstrip("\n"), "goal:"]
     lines += [f"  {key}: {_flow(value)}" for key, value in scenario.goal.to_dict().items()]
+    if scenario.path_attitude is not None:
+        lines += [_PATH.rstrip("\n"), "path:",
+                  f"  base_attitude: {_flow([float(v) for v in scenario.path_attitude])}"]
     lines.append(_OBSTACLES.rstrip("\n"))
     if scenario.obstacles:
         lines.append("obstacles:")
@@ -155,6 +164,9 @@ def check_scenario(scenario: Scenario, options, rng: np.random.Generator) -> lis
     start = f"q = {_vector(scenario.start_q)} rad {rest}: valid"
     if math.isfinite(clearance):
         start += f", {clearance:.3f} m from the nearest obstacle"
+    if scenario.path_attitude is not None:
+        lo, hi = scenario.path_attitude
+        start += f"; the base attitude kept within [{lo:g}, {hi:g}] rad over the motion"
     roots_line = (f"{len(roots)} collision-free inverse-kinematics solutions (at rest) root "
                   "the backward tree" if scenario.goal.q is None else
                   "the goal configuration is collision-free (it roots the backward tree)")

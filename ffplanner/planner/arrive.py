@@ -67,6 +67,9 @@ _B = bend_profile(_S)
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
 _GS, _GW = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
 _GB = bend_profile(_GS)
+#: path samples of the base-attitude band's residual (path constraints only)
+_BAND_S = np.linspace(0.0, 1.0, 25)
+_BAND_B = bend_profile(_BAND_S)
 #: inverse of the quintic's end conditions a(1), a'(1), a''(1) in c3, c4, c5
 _QUINTIC_INV = np.linalg.inv(np.array([[1.0, 1.0, 1.0], [3.0, 4.0, 5.0], [6.0, 12.0, 20.0]]))
 
@@ -148,8 +151,24 @@ class ArrivalSteer:
             parts = [e / g.q_tolerance]
         if g.base_attitude is not None:
             parts.append(wrap_angle(th1 - g.base_attitude)[:, None] / g.attitude_tolerance)
+        if self.sc.path_attitude is not None:  # path: {base_attitude: [lo, hi]}
+            parts.append(self._band_residual(th0, a0, v0, a1, w))
         parts.append(self.opts.arrive_bump_weight * (w - w0))
         return np.hstack(parts)
+
+    def _band_residual(self, th0: float, a0: np.ndarray, v0: np.ndarray, a1: np.ndarray,
+                       w: np.ndarray) -> np.ndarray:
+        """How far the zero-momentum base attitude leaves the band (shrunk by a fifth of
+        its half-width on each side) along the path, at ``_BAND_S``, over a twentieth of
+        the half-width: (B, len(_BAND_S)), zero inside."""
+        lo, hi = self.sc.path_attitude
+        half = 0.5 * (hi - lo)
+        a, da, _ = self.path(a0, v0, a1, w, s=_BAND_S, bump=_BAND_B)
+        f = np.einsum("bkj,bkj->bk", attitude_gradient(self.dem, a), da)
+        inc = 0.5 * (f[:, 1:] + f[:, :-1]) * np.diff(_BAND_S)
+        th = th0 + np.concatenate([np.zeros((len(f), 1)), np.cumsum(inc, axis=1)], axis=1)
+        out = np.maximum(th - (hi - 0.2 * half), 0.0) + np.maximum((lo + 0.2 * half) - th, 0.0)
+        return out / (0.05 * half)
 
     def _initial_ends(self, q0: np.ndarray) -> list[np.ndarray]:
         """Candidate final angles: the goal angles, or both elbows of the closed-form IK
