@@ -33,7 +33,9 @@ class ScenarioGoal:
         self.dem = scenario.dem
         self.n1 = scenario.model.n_bodies
         self.at_rest = self.spec.at_rest
-        self.point = self.spec.end_effector
+        # several named leaves (a tree): no one point stands for the goal, the trees aim at
+        # the goal roots' states instead (every joint, both arms)
+        self.point = (None if len(self.spec.leaves) > 1 else self.spec.end_effector)
         self.position_tolerance = self.spec.position_tolerance
 
     def report(self, state: np.ndarray) -> GoalReport:
