@@ -92,6 +92,11 @@ class KinodynamicRRT:
         #: the goal asks to arrive at rest: plans end by a connection to the backward
         #: tree (rooted at rest) or by the rest-steering repair, never in passing
         self.rest = self.goal.at_rest
+        #: arrivals are tried from forward nodes this close to the goal; with a path
+        #: constraint from any node (the arrival's shape keeps the band, random edges
+        #: rarely get near the goal inside it)
+        self.arrive_radius = (options.arrive_radius if scenario.path_attitude is None
+                              else math.inf)
         self.steering = Steering(self.prop, self.goal, self.limits, options,
                                  scenario.start_state)
         # the arrival and the verification integrate with copies of the propagator (their
@@ -357,7 +362,7 @@ class KinodynamicRRT:
                 self.best_goal = err
                 if err < self.closest.goal_error:
                     self.closest = report
-            if self.rest and opts.arrive and err <= opts.arrive_radius:
+            if self.rest and opts.arrive and err <= self.arrive_radius:
                 found = self.try_arrive(fwd, k, err)
                 if found is not None:
                     return found
