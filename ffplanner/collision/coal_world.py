@@ -40,7 +40,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..dem import DEMParameters
 from ..kinematics import sm_body_frames
-from .tree_world import tree_self_pairs
 from ..model import ArmModel
 from ..pinocchio_models import sm_geometry_models, sm_pin_model, sm_state_from_dem
 from ..urdf import shape_box
@@ -53,6 +52,7 @@ from .coal_backend import (
     make_collision_request,
     polygon_to_convex,
 )
+from .tree_world import tree_self_pairs
 from .world import body_polygons
 
 logger = logging.getLogger(__name__)
