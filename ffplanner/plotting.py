@@ -37,6 +37,14 @@ from .dem import DEMParameters
 from .kinematics import dem_joint_positions, end_effector
 from .rollout import PlanLike, PlanView, plan_view
 from .scenario import Scenario
+from .tree_drawing import (
+    arm_polylines,
+    goal_discs,
+    is_tree_scenario,
+    leaf_traces,
+    tree_momentum_scale,
+)
+from .treedem import TreeDEM
 
 __all__ = [
     "OKABE_ITO",
@@ -131,6 +139,11 @@ def _draw_scene(ax: Axes, sc: Scenario) -> None:
                         edgecolor="none", zorder=2, gid="goal-region-fill"))
     ax.add_patch(Circle(tuple(centre), radius, fill=False, edgecolor=GOAL_COLOR, lw=1.2,
                         zorder=4, label="goal region", gid="goal-region"))
+    for leaf, c, r in goal_discs(sc)[1:]:  # a tree: the other named leaves' goals
+        ax.add_patch(Circle(tuple(c), r, facecolor=GOAL_COLOR, alpha=0.25, edgecolor="none",
+                            zorder=2, gid=f"goal-region-fill-{leaf}"))
+        ax.add_patch(Circle(tuple(c), r, fill=False, edgecolor=GOAL_COLOR, lw=1.2, zorder=4,
+                            gid=f"goal-region-{leaf}"))
     ax.plot([0.0], [0.0], marker="+", color="0.3", ms=8, ls="none", zorder=2,
             label="system CoM (origin)")
 
@@ -204,10 +217,13 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
     n1 = sc.model.n_bodies
     Q = view.states[:, :n1]
     _draw_scene(ax, sc)
+    idx = _pose_indices(len(Q), n_poses)
+    if is_tree_scenario(sc):
+        _plot_tree_path(ax, sc, Q, idx)
+        return _path_title(ax, view)
     ee = end_effector(sc.dem, Q)
     ax.plot(ee[:, 0], ee[:, 1], color=EE_TRACE_COLOR, lw=1.6, zorder=20,
             label="end-effector trace", gid="ee-trace")
-    idx = _pose_indices(len(Q), n_poses)
     joints = dem_joint_positions(sc.dem, Q[idx])
     last = len(idx) - 1
     for k, (i, J) in enumerate(zip(idx, joints)):
@@ -222,7 +238,36 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
         ax.plot(J[:, 0], J[:, 1], color=DEM_COLOR, alpha=alpha, lw=1.2, marker="o", ms=2.5,
                 zorder=z + 0.5,
                 label="its DEM" if k == last else None, gid=f"dem-pose-{k}")
-    # below the axes: the arm sweeps most of the picture
+    return _path_title(ax, view)
+
+
+def _plot_tree_path(ax: Axes, sc: Scenario, Q: np.ndarray, idx: np.ndarray) -> None:
+    """plot_path of a tree: each leaf's end-effector trace (gid ``ee-trace-<leaf>``), the
+    bodies at the chosen instants and each arm's skeleton (gid ``arm-pose-<k>-<leaf>``:
+    base CoM, joints, end-effector; a tree's DEM is no polyline)."""
+    for j, (leaf, ee) in enumerate(leaf_traces(sc, Q)):
+        ax.plot(ee[:, 0], ee[:, 1], color=EE_TRACE_COLOR, lw=1.6, zorder=20,
+                ls="-" if j == 0 else "--", label=f"end-effector trace ({leaf})",
+                gid=f"ee-trace-{leaf}")
+    last = len(idx) - 1
+    arms = arm_polylines(sc, Q[idx])
+    for k, i in enumerate(idx):
+        g = pose_grey(k, len(idx))
+        z = 7 + 2 * k / len(idx)
+        for b, poly in enumerate(body_polygons(sc.model, sc.dem, Q[i])):
+            ax.add_patch(Polygon(poly, closed=True, facecolor=(g, g, g, 0.2 if k == last else 0.04),
+                                 edgecolor=(g, g, g), lw=0.9, zorder=z,
+                                 label="space manipulator (darker towards the goal)"
+                                 if k == last and b == 0 else None, gid=f"sm-pose-{k}-{b}"))
+        alpha = 0.35 + 0.65 * k / last if last else 1.0
+        for j, (leaf, pts) in enumerate(arms):
+            ax.plot(pts[k, :, 0], pts[k, :, 1], color=DEM_COLOR, alpha=alpha, lw=1.2,
+                    marker="o", ms=2.5, zorder=z + 0.5, gid=f"arm-pose-{k}-{leaf}",
+                    label="the arms' joints" if k == last and j == 0 else None)
+
+
+def _path_title(ax: Axes, view: PlanView) -> Axes:
+    """plot_path's legend (below the axes: the arm sweeps most of the picture), title."""
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=7,
               frameon=False)
     checks = view.checks
@@ -258,6 +303,12 @@ def _plot_base(a: Axes, view: PlanView) -> None:
         a.axhspan(c - tol, c + tol, color=BAND_COLOR, alpha=0.25, lw=0, gid="attitude-band",
                   label=f"goal {goal.base_attitude:g} ± {tol:g} rad (final error {err:.2g} "
                   f"{'≤' if err <= tol else '>'} {tol:g})")
+    band = view.scenario.path_attitude
+    if band is not None:  # path: {base_attitude: [lo, hi]}, kept over the whole motion
+        lo, hi = band
+        a.axhspan(lo, hi, color=OKABE_ITO["bluish green"], alpha=0.15, lw=0, gid="path-band",
+                  label=f"path constraint [{lo:g}, {hi:g}] rad (motion in "
+                  f"[{X[:, 0].min():.3f}, {X[:, 0].max():.3f}])")
     a.set_ylabel("base attitude [rad]")
     a.legend(loc="best", fontsize=7)
 
@@ -365,6 +416,8 @@ def plot_time_series(plan: PlanLike, fig: Figure | None = None) -> Figure:
 def _momentum_scale(dem: DEMParameters, X: np.ndarray) -> float:
     """Typical size [kg m^2/s] of the links' own momentum terms (max over time of I_i |w_i|
     summed, plus m_i |c_i| |v_i|); a scale for the conserved total."""
+    if isinstance(dem, TreeDEM):
+        return tree_momentum_scale(dem, X)
     n1 = dem.n_joints
     w = np.abs(np.cumsum(X[:, n1:], axis=-1))
     return float((w * (dem.inertia + dem.mass * (np.cumsum(dem.W) ** 2))).sum(axis=-1).max())
