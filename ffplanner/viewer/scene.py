@@ -37,6 +37,7 @@ from ..errors import InputError
 from ..kinematics import dem_joint_positions, end_effector, sm_body_frames
 from ..plotting import OKABE_ITO, goal_region
 from ..rollout import PlanLike, PlanView, plan_view
+from ..tree_drawing import goal_discs, is_tree_scenario, leaf_traces
 
 with warnings.catch_warnings():  # meshcat imports its server, which imports a deprecated zmq API
     warnings.simplefilter("ignore", DeprecationWarning)
@@ -105,7 +106,10 @@ def plan_title(view: PlanView) -> str:
 def goal_summary(view: PlanView) -> str:
     """The goal conditions in words, with units (one line)."""
     goal = view.scenario.goal
-    if goal.end_effector is not None:
+    if goal.points is not None:  # a tree: every named leaf
+        parts = [f"end-effectors within {1000 * goal.tolerance:g} mm of " + ", ".join(
+            f"{k} ({p[0]:.3f}, {p[1]:.3f})" for k, p in zip(goal.leaves, goal.points)) + " m"]
+    elif goal.end_effector is not None:
         x, y = goal.end_effector
         parts = [f"end-effector within {1000 * goal.tolerance:g} mm of ({x:.3f}, {y:.3f}) m"]
     else:
@@ -114,6 +118,9 @@ def goal_summary(view: PlanView) -> str:
         parts.append(f"at rest (rates ≤ {goal.max_rate:g} rad/s)")
     if goal.base_attitude is not None:
         parts.append(f"base attitude {goal.base_attitude:g} ± {goal.attitude_tolerance:g} rad")
+    band = view.scenario.path_attitude
+    if band is not None:
+        parts.append(f"base attitude in [{band[0]:g}, {band[1]:g}] rad throughout")
     return "goal: " + ", ".join(parts)
 
 
@@ -144,6 +151,8 @@ def legend_entries(view: PlanView) -> list[tuple[str, str, tuple[int, ...]]]:
         ("sm", "space manipulator (base, links)", (COLORS["base"], COLORS["link"])),
         ("dem", "its DEM (dynamically equivalent manipulator)", (COLORS["dem"],)),
     ]
+    if is_tree_scenario(view.scenario):  # a tree's DEM couples its arms: no chain to draw
+        out = out[:1]
     for name, pts in view.trees.items():
         if len(pts):
             out.append((f"tree-{name}", f"{name} tree ({len(pts)} nodes)",
@@ -258,6 +267,7 @@ def scene_bounds(view: PlanView) -> tuple[np.ndarray, np.ndarray]:
     pts += [np.asarray(o.polygon, dtype=float) for o in view.scenario.obstacles]
     centre, radius = goal_region(view.scenario)
     pts.append(np.array([centre - radius, centre + radius]))
+    pts += [np.array([c - r, c + r]) for _, c, r in goal_discs(view.scenario)]
     pts += [t for t in view.trees.values() if len(t)]
     allp = np.vstack(pts)
     return allp.min(axis=0), allp.max(axis=0)
@@ -322,7 +332,8 @@ def build_scene(vis, plan: PlanLike) -> list[str]:
         color = COLORS["base"] if i == 0 else COLORS["link"]
         put(f"sm/{names[i]}", _extruded(body.shape, *z), _material(color),
             _pose(origins[0, i, 0], origins[0, i, 1], phi[0, i]))
-    for i in range(n1):
+    tree = is_tree_scenario(view.scenario)
+    for i in range(0 if tree else n1):  # (a tree: no DEM chain, its arms are coupled)
         w = float(view.dem.W[i])
         rect = np.array([[0, -_DEM_WIDTH / 2], [w, -_DEM_WIDTH / 2], [w, _DEM_WIDTH / 2],
                          [0, _DEM_WIDTH / 2]])
@@ -336,6 +347,10 @@ def build_scene(vis, plan: PlanLike) -> list[str]:
     rot[:3, :3] = [[1, 0, 0], [0, 0, -1], [0, 1, 0]]  # meshcat cylinders run along y: to z
     Tg = _pose(gc[0], gc[1], 0.0, 0.5 * sum(_Z_GOAL)) @ rot
     put("goal", g.Cylinder(_Z_GOAL[1] - _Z_GOAL[0], gr), _material(COLORS["goal"], 0.5), Tg)
+    for leaf, c, r in goal_discs(view.scenario)[1:]:  # a tree: the other named leaves
+        Tl = _pose(c[0], c[1], 0.0, 0.5 * sum(_Z_GOAL)) @ rot
+        put(f"goal_{leaf}", g.Cylinder(_Z_GOAL[1] - _Z_GOAL[0], r),
+            _material(COLORS["goal"], 0.5), Tl)
     for name, pts in view.trees.items():
         if not len(pts):
             continue
@@ -353,9 +368,21 @@ def build_scene(vis, plan: PlanLike) -> list[str]:
     put("path", g.Line(g.PointsGeometry(xyz), g.LineBasicMaterial(color=COLORS["path"])))
     put("ee", g.Sphere(_EE_RADIUS), _material(COLORS["ee"]), _pose(ee[0, 0], ee[0, 1], 0.0,
                                                                     _Z_EE))
+    for leaf, pts in (_other_leaves(view, Qt) if tree else []):  # a tree's other leaves
+        xyz = np.column_stack([pts, np.full(len(pts), _Z_PATH)]).T.astype(np.float32)
+        put(f"path_{leaf}", g.Line(g.PointsGeometry(xyz),
+                                   g.LineBasicMaterial(color=COLORS["path"])))
+        put(f"ee_{leaf}", g.Sphere(_EE_RADIUS), _material(COLORS["ee"]),
+            _pose(pts[0, 0], pts[0, 1], 0.0, _Z_EE))
     put("com", g.triad(0.08))
     log.debug("scene of %s: %d objects", view.source, len(added))
     return added
+
+
+def _other_leaves(view: PlanView, Q: np.ndarray) -> list[tuple[str, np.ndarray]]:
+    """(leaf, end-effector points (K, 2)) of a tree's leaves but the lead one."""
+    lead = view.dem.names[view.dem.leaves[view.dem.lead]]
+    return [(_path_name(k, "leaf"), p) for k, p in leaf_traces(view.scenario, Q) if k != lead]
 
 
 def _set_camera(vis, extent: np.ndarray, aspect: float = 4 / 3) -> None:
@@ -395,11 +422,16 @@ def plan_animation(vis, plan: PlanLike, fps: float = 30.0, max_frames: int = 300
     root = vis[ROOT]
     zeros = np.zeros(len(idx))
     tracks: list[tuple[Any, np.ndarray, np.ndarray]] = []
+    tree = is_tree_scenario(view.scenario)
     for i in range(n1):
         tracks.append((root[f"sm/{names[i]}"],
                        np.column_stack([origins[:, i], zeros]), _quat_xyzw(phi[:, i])))
-        tracks.append((root[f"dem/link{i + 1}"],
-                       np.column_stack([joints[:, i], zeros]), _quat_xyzw(phi[:, i])))
+        if not tree:
+            tracks.append((root[f"dem/link{i + 1}"],
+                           np.column_stack([joints[:, i], zeros]), _quat_xyzw(phi[:, i])))
+    for leaf, pts in (_other_leaves(view, view.states[idx, :n1]) if tree else []):
+        tracks.append((root[f"ee_{leaf}"], np.column_stack([pts, np.full(len(idx), _Z_EE)]),
+                       _quat_xyzw(zeros)))
     tracks.append((root["ee"], np.column_stack([joints[:, -1], np.full(len(idx), _Z_EE)]),
                    _quat_xyzw(zeros)))
     frame_list = [float(x) for x in frames]

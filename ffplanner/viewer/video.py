@@ -30,6 +30,7 @@ from ..errors import InputError
 from ..kinematics import dem_joint_positions, end_effector
 from ..plotting import goal_region
 from ..rollout import PlanLike, PlanView, plan_view
+from ..tree_drawing import arm_polylines, goal_discs, is_tree_scenario, leaf_traces
 from .scene import (
     COLORS,
     HOLD_S,
@@ -107,6 +108,9 @@ class _FrameRenderer:
         centre, radius = goal_region(sc)
         ax.add_patch(Circle(tuple(centre), radius, facecolor=_c("goal"), alpha=0.5,
                             edgecolor=_c("goal"), zorder=1))
+        for _, c, r in goal_discs(sc)[1:]:  # a tree: the other named leaves' goals
+            ax.add_patch(Circle(tuple(c), r, facecolor=_c("goal"), alpha=0.5,
+                                edgecolor=_c("goal"), zorder=1))
         for name, pts in view.trees.items():
             if len(pts):
                 color = f"#{COLORS.get(name, COLORS['tree_other']):06x}"
@@ -116,6 +120,9 @@ class _FrameRenderer:
         self.trace = end_effector(view.dem, view.states[:, :n1])
         ax.plot(self.trace[:, 0], self.trace[:, 1], color=_c("path"), lw=0.8, alpha=0.25,
                 zorder=3)
+        if is_tree_scenario(sc):  # every leaf's trace, faint
+            for _, tr in leaf_traces(sc, view.states[:, :n1]):
+                ax.plot(tr[:, 0], tr[:, 1], color=_c("path"), lw=0.8, alpha=0.25, zorder=3)
         ax.plot([0.0], [0.0], marker="+", color="0.3", ms=8, zorder=3)
         # equal scales: the limits take the axes' own width / height ratio
         lo, hi = scene_bounds(view)
@@ -156,10 +163,16 @@ class _FrameRenderer:
         for b, (body, patch) in enumerate(zip(view.model.bodies, self.bodies)):
             c, s = math.cos(phi[0, b]), math.sin(phi[0, b])
             patch.set_xy(body.shape @ np.array([[c, s], [-s, c]]) + origins[0, b])
-        J = dem_joint_positions(view.dem, q[0])
+        if is_tree_scenario(view.scenario):  # each arm's joints, NaN between the arms
+            arms = [pts for _, pts in arm_polylines(view.scenario, q[0])]
+            J = np.vstack([np.vstack([a, [[np.nan, np.nan]]]) for a in arms])
+            tips = np.array([a[-1] for a in arms])
+        else:
+            J = dem_joint_positions(view.dem, q[0])
+            tips = J[-1:]
         self.dem_line.set_data(J[:, 0], J[:, 1])
         self.done.set_data(self.trace[:i + 1, 0], self.trace[:i + 1, 1])
-        self.ee.set_data([J[-1, 0]], [J[-1, 1]])
+        self.ee.set_data(tips[:, 0], tips[:, 1])
         T = view.duration
         t = float(view.times[i])
         self.clock.set_text(f"t = {t:5.2f} s / {T:.2f} s" + ("  (end)" if end else ""))
