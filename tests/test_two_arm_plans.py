@@ -154,3 +154,32 @@ def test_the_tree_certificate_bounds_the_dense_motion(seed):
         low, high = attitude_enclosure(X[k:k + 2, 0], cert.alpha[k:k + 1], dt, ANGLE_ERROR)
         assert low[0] <= sol.y[0].min() and sol.y[0].max() <= high[0]
     assert worst_gap < 0.01  # and not a vacuous bound
+
+
+def test_a_locked_arm_is_the_two_arm_robot_with_those_joints_held():
+    from ffplanner.arm_lock import lock_arm
+    from ffplanner.dynamics import bias_forces, mass_matrix
+
+    model = load_model("uarm-e-2arm")
+    dem = compute_dem(model)
+    rng = np.random.default_rng(4)
+    q = np.array(START)
+    locked, qL = lock_arm(model, "b3", q)
+    ldem = compute_dem(locked)
+    assert locked.n_actuated == 2 and locked.total_mass == pytest.approx(model.total_mass)
+    keep = [0, 1, 2]
+    for _ in range(10):
+        qa = rng.uniform(-2, 2, 3)
+        full = q.copy()
+        full[keep] = qa
+        dqa = rng.uniform(-1, 1, 3)
+        dfull = np.zeros(5)
+        dfull[keep] = dqa
+        M = mass_matrix(dem, full)[np.ix_(keep, keep)]
+        np.testing.assert_allclose(mass_matrix(ldem, qa), M, atol=1e-12)
+        np.testing.assert_allclose(bias_forces(ldem, qa, dqa), bias_forces(dem, full, dfull)[keep],
+                                   atol=1e-12)
+        np.testing.assert_allclose(tree_end_effectors(ldem, qa)[0],
+                                   tree_end_effectors(dem, full)[0], atol=1e-12)
+    with pytest.raises(ValueError):
+        lock_arm(model, "nobody", q)
