@@ -52,7 +52,7 @@ def _number(pattern: str, text: str) -> float:
 def test_notebooks_are_stripped_and_present():
     names = sorted(p.name for p in NOTEBOOKS.glob("*.ipynb"))
     assert names == ["01_dem_equivalence.ipynb", "02_plan_uarm_e.ipynb", "03_benchmark.ipynb",
-                     "04_refine.ipynb", "05_tracking.ipynb"]
+                     "04_refine.ipynb", "05_tracking.ipynb", "06_two_arms.ipynb"]
 
 
 def test_01_dem_equivalence():
@@ -111,3 +111,16 @@ def test_05_tracking(monkeypatch):
     assert _number(r"re-simulated: max \|difference\| = (\S+)", out) == 0.0
     assert re.search(r"ddp\s+\d/3", out)  # the campaign's table
     assert _count_outputs(nb, "image/png") >= 1  # the funnel
+
+
+def test_06_two_arms(monkeypatch):
+    monkeypatch.setenv("PYTHONPATH", str(NOTEBOOKS.parent))  # this checkout's ffplanner
+    nb = _execute("06_two_arms.ipynb")
+    out = _stdout(nb)
+    assert "arm to end-effector 'a3'" in out and "arm to end-effector 'b3'" in out
+    assert "two arms: solved" in out and "two arms, band: solved" in out
+    assert "arm b locked, no band: solved" in out and "arm b locked, band: failed" in out
+    lo = _number(r"base attitude in \[(\S+), ", out)
+    hi = _number(r"base attitude in \[\S+, (\S+)\] rad \(proven\)", out)
+    assert -0.05 <= lo <= hi <= 0.05
+    assert _count_outputs(nb, "image/png") >= 2
