@@ -41,7 +41,8 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--cpu-limit", type=float, default=30.0)
     args = ap.parse_args(argv)
-    print("| variant | solved | median CPU s | median nodes | base attitude range (rad; proven with the band, sampled without) |")
+    print("| variant | solved | median CPU s | median nodes | base attitude range (rad; "
+          "proven with the band, sampled without) |")
     print("|---|---:|---:|---:|---|")
     for label, sc in _variants():
         cpu, nodes, lo, hi, ok = [], [], [], [], 0
