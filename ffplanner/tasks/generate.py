@@ -25,6 +25,7 @@ import numpy as np
 from ..dem import DEMParameters, compute_dem
 from ..errors import InputError
 from ..kinematics import end_effector
+from ..treekin import tree_end_effectors
 from ..model import ArmModel, builtin_model_path, load_model
 from ..planner.result import PlanResult
 from .obstacles import Box, ObstacleOptions, place_obstacles, survey
@@ -133,9 +134,12 @@ def _compose(index: int, seed: int, model: ArmModel, dem: DEMParameters, model_r
     name = f"task_{index:03d}"
     n1 = model.n_bodies
     final = w.final_state
-    ee = end_effector(dem, final[:n1])
-    goal: dict[str, Any] = {"end_effector": [round(float(v), 5) for v in ee],
-                            "tolerance": opts.tolerance}
+    if model.is_tree:  # a tree: every end-effector where the replay ends
+        ee_goal: Any = {k: [round(float(v), 5) for v in p] for k, p in
+                        zip(model.leaf_names, tree_end_effectors(dem, final[:n1]))}
+    else:
+        ee_goal = [round(float(v), 5) for v in end_effector(dem, final[:n1])]
+    goal: dict[str, Any] = {"end_effector": ee_goal, "tolerance": opts.tolerance}
     if not opts.fly_through:
         goal["max_rate"] = opts.witness.max_rate
     task = {"generator": "ffplanner tasks", "seed": seed, "index": index,

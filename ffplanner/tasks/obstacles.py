@@ -24,7 +24,8 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from ..collision.world import SATWorld, inflate_polygon, polygon_distance
+from ..collision.tree_world import make_sat_world
+from ..collision.world import inflate_polygon, polygon_distance
 from ..dem import DEMParameters
 from ..kinematics import sm_body_polygons
 from ..model import ArmModel
@@ -153,7 +154,7 @@ def blocks(model: ArmModel, dem: DEMParameters, polygons: list[np.ndarray], Q: n
     """True when some configuration of ``Q`` collides with one of ``polygons``."""
     if not polygons:
         return False
-    hit = ~SATWorld(model, dem, polygons).valid(Q) & SATWorld(model, dem, []).valid(Q)
+    hit = ~make_sat_world(model, dem, polygons).valid(Q) & make_sat_world(model, dem, []).valid(Q)
     return bool(np.any(hit))
 
 
@@ -171,7 +172,7 @@ def _points_in_links(rng: np.random.Generator, model: ArmModel, dem: DEMParamete
 
 
 def _annulus_points(rng: np.random.Generator, dem: DEMParameters, count: int) -> np.ndarray:
-    r = rng.uniform(0.5 * float(dem.W.sum()), float(dem.W.sum()) + 0.05, count)
+    r = rng.uniform(0.5 * dem.reach, dem.reach + 0.05, count)
     a = rng.uniform(-math.pi, math.pi, count)
     return np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
 
@@ -212,7 +213,7 @@ def _try_place(rng: np.random.Generator, model: ArmModel, dem: DEMParameters,
             continue
         if block_Q is not None and not blocks(model, dem, [poly], block_Q):
             continue
-        grown = SATWorld(model, dem, [inflate_polygon(poly, opts.margin)])
+        grown = make_sat_world(model, dem, [inflate_polygon(poly, opts.margin)])
         if np.all(grown.valid(witness_Q)):
             return box
     return None

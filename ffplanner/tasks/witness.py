@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..collision.tree_world import make_sat_world
 from ..collision.world import SATWorld
 from ..dem import DEMParameters
 from ..dynamics import passive_inverse_dynamics
@@ -190,7 +191,7 @@ def sample_path(rng: np.random.Generator, model: ArmModel, dem: DEMParameters,
     with enough travel and detour, within the limits and free of self-collision all along."""
     lo, hi = model.joint_lower, model.joint_upper
     pad = opts.limit_margin * (hi - lo) * 0.5
-    free = SATWorld(model, dem, [])
+    free = make_sat_world(model, dem, [])
     for _ in range(opts.max_tries):
         theta1 = round(float(rng.uniform(-math.pi, math.pi)), decimals)
         a, b, v = (np.round(rng.uniform(lo + pad, hi - pad), decimals) for _ in range(3))
@@ -255,7 +256,7 @@ def build_witness(model: ArmModel, dem: DEMParameters, theta1: float, path: Join
     traj, states = replay(prop, x0, controls)
     rest = np.abs(traj[-1, n1:]).max() <= opts.rest_share * opts.max_rate
     fast = np.abs(traj[:, n1:]).max() > opts.max_speed
-    if not rest or fast or not np.all(SATWorld(model, dem, []).valid(traj[:, :n1])):
+    if not rest or fast or not np.all(make_sat_world(model, dem, []).valid(traj[:, :n1])):
         return None
     return Witness(start_state=x0, controls=controls, trajectory=traj, states=states,
                    path=path, duration=T, dt=opts.dt, torque_limits=limits)

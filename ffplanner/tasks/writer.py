@@ -13,12 +13,12 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ..collision.world import SATWorld, min_clearance
+from ..collision.tree_world import make_sat_world
+from ..collision.world import min_clearance
 from ..integrators import BatchPropagator
 from ..planner.options import DEFAULTS
-from ..planner.verify import verify_plan
-from ..planner.options import PlannerOptions
 from ..planner.result import Control, PlanResult
+from ..planner.verify import verify_plan
 from ..scenario import Scenario, scenario_from_dict
 
 __all__ = ["TaskCheckError", "dense_configurations", "verify_task", "model_reference",
@@ -52,7 +52,7 @@ def verify_task(scenario: Scenario, controls: list[Control], dt: float, margin: 
     * every body keeps at least ``margin`` [m] from every obstacle at every ``dt / sub``;
     * DOP853 re-simulation (:func:`~ffplanner.planner.checks.continuous_check`) passes.
     """
-    world = SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons)
+    world = make_sat_world(scenario.model, scenario.dem, scenario.obstacle_polygons)
     # the verification of every solved plan (re-simulation, then DOP853 + certificate)
     v = verify_plan(scenario, controls, world, world, dt, "rk4", DEFAULTS.max_speed)
     sim, report = v.sim, v.sim.report
@@ -93,8 +93,12 @@ def task_yaml(header: list[str], model_ref: str, start_q: np.ndarray, goal: dict
               obstacles: list[dict[str, Any]], task: dict[str, Any]) -> str:
     """The scenario text: comment lines ``header``, then the fields in flow style."""
     lines = [f"# {h}" if h else "#" for h in header]
-    g = ", ".join(f"{k}: {_list(v) if isinstance(v, (list, tuple)) else _num(v)}"
-                  for k, v in goal.items())
+    def value(v) -> str:
+        if isinstance(v, dict):  # a tree's goal: {leaf: [x, y], ...}
+            return "{" + ", ".join(f"{k}: {_list(p)}" for k, p in v.items()) + "}"
+        return _list(v) if isinstance(v, (list, tuple)) else _num(v)
+
+    g = ", ".join(f"{k}: {value(v)}" for k, v in goal.items())
     lines += [f"model: {model_ref}", f"start: {{q: {_list(start_q)}}}", f"goal: {{{g}}}",
               "obstacles:"]
     for o in obstacles:
