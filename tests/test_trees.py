@@ -336,3 +336,28 @@ def test_propagation_keeps_momentum_zero_and_matches_rk4_by_hand():
                                atol=1e-15)
     # moving arm b alone (arm a's torques zero) turns arm a's joints too: the arms couple
     assert np.abs(out[1, -1, 1:3] - x0[1:3]).max() > 1e-4
+
+
+@pytest.mark.parametrize("which", ["two-arm", "random"])
+def test_the_sm_urdf_of_a_tree_reads_back_as_the_same_robot(tmp_path, which):
+    from ffplanner.urdf import write_urdfs
+
+    rng = np.random.default_rng(8)
+    model = (load_model("uarm-e-2arm") if which == "two-arm"
+             else model_from_dict(random_two_arm_dict(2, 3, rng)))
+    (path,) = write_urdfs(model, tmp_path)
+    back = load_model(path)  # load_model reads a tree's URDF as a tree
+    assert back.is_tree and back.parents.tolist() == model.parents.tolist()
+    assert back.leaf_names == model.leaf_names
+    np.testing.assert_allclose(back.mounts, model.mounts, atol=1e-12)
+    np.testing.assert_allclose(np.cos(back.mount_angles - model.mount_angles), 1.0, atol=1e-12)
+    for a, b in zip(back.bodies, model.bodies):
+        assert (a.mass, a.inertia, a.joint_limits, a.torque_limit) == \
+            (b.mass, b.inertia, b.joint_limits, b.torque_limit)
+        np.testing.assert_allclose(a.shape, b.shape, atol=1e-12)
+        if a is not back.bodies[0]:
+            assert (a.L, a.R) == pytest.approx((b.L, b.R), abs=1e-12)
+    d0, d1 = compute_tree_dem(model), compute_tree_dem(back)
+    q = rng.uniform(-2, 2, (10, model.n_bodies))
+    np.testing.assert_allclose(tree_mass_matrix(d1, q), tree_mass_matrix(d0, q), atol=1e-12)
+    np.testing.assert_allclose(tree_end_effectors(d1, q), tree_end_effectors(d0, q), atol=1e-12)

@@ -64,6 +64,7 @@ from ..errors import InputError
 from .bodies import chain_bodies
 from .chain import build_tree, common_axis, serial_chain
 from .parse import read_urdf
+from .tree import is_tree_urdf, tree_model_from_urdf
 
 __all__ = ["UrdfArm", "import_urdf", "model_from_urdf", "load_model"]
 
@@ -109,6 +110,8 @@ def load_model(path_or_name: str | Path = "uarm-e") -> ArmModel:
     base) or a built-in model name (``uarm-e``)."""
     path = resolve_model_path(path_or_name)
     if path.suffix.lower() == ".urdf":
+        if is_tree_urdf(path):  # a tree's SM, as ffplanner urdf writes it
+            return tree_model_from_urdf(path)
         return model_from_urdf(path)
     return load_yaml_model(path)
 
