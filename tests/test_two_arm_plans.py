@@ -183,3 +183,23 @@ def test_a_locked_arm_is_the_two_arm_robot_with_those_joints_held():
                                    tree_end_effectors(dem, full)[0], atol=1e-12)
     with pytest.raises(ValueError):
         lock_arm(model, "nobody", q)
+
+
+def test_random_two_arm_tasks_come_with_a_witness_that_meets_both_goals(tmp_path, capsys):
+    from ffplanner.planner.checks import resimulate
+    from ffplanner.planner.result import Control, load_plan_json
+    from ffplanner.scenario import load_scenario
+
+    assert cli.main(["tasks", "--n", "1", "--seed", "5", "--model", "uarm_e_2arm",
+                     "--out-dir", str(tmp_path)]) == 0
+    sc = load_scenario(tmp_path / "task_000.yaml")
+    assert sc.goal.leaves == ("a3", "b3") and sc.model.is_tree and sc.obstacles
+    w = load_plan_json(tmp_path / "task_000.witness.json")
+    assert w["status"] == "solved"
+    controls = [Control(tau=c["tau"], steps=c["steps"]) for c in w["controls"]]
+    world = TreeSATWorld(sc.model, sc.dem, sc.obstacle_polygons)
+    sim = resimulate(sc, world, controls, w["dt"], w["integrator"])
+    assert sim.valid and sim.reached
+    X = _pinocchio_replay(sc, controls, w["dt"], sub=2)  # and on Pinocchio's arm
+    ee = tree_end_effectors(sc.dem, X[-1, :5])
+    assert np.hypot(*(ee - sc.goal.points).T).max() <= sc.goal.tolerance
