@@ -83,6 +83,10 @@ class PlannerEntry:
         baselines' package and problem (one-line :class:`InputError`)."""
         from .planner import PlannerOptions
 
+        if self.family != "ffplanner" and scenario.model.is_tree:
+            raise InputError(f"{self.name}: serial chains only, not a tree (two arms); use "
+                             "birrt or rrt", field="--planner")
+
         ours = {k: v for k, v in options.items() if k not in BASELINE_KEYS}
         PlannerOptions.from_dict({**scenario.planner, **ours},
                                  source=f"{scenario.source}: planner {self.name}")

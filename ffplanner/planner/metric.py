@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..dem import DEMParameters
+from ..errors import InputError
 from ..kinematics import dem_joint_positions
 from .options import DEFAULTS
 
@@ -82,5 +83,8 @@ def make_metric(name: str, dem: DEMParameters,
                 attitude_weight: float = DEFAULTS.attitude_weight) -> Metric:
     if name not in ("default", "paper"):
         raise ValueError(f"unknown metric {name!r}")
+    if name == "paper" and not hasattr(dem, "lc"):  # a TreeDEM: no DEM chain to weigh
+        raise InputError("the paper's metric needs a serial chain's DEM (a tree: use the "
+                         "default metric)", field="metric")
     return Metric(name=name, dem=dem, velocity_weight=velocity_weight,
                   attitude_weight=attitude_weight)
