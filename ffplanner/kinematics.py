@@ -22,6 +22,7 @@ from .kincore import (
     sm_lengths,
 )
 from .model import ArmModel
+from .tree_ik import solve_tree_ik
 from .treedem import TreeDEM
 from .treekin import (
     tree_base_velocity,
@@ -290,8 +291,13 @@ def solve_ik(
     angles [rad].
 
     Raises :class:`InputError` if the goal is outside the workspace or no solution within
-    the limits (and accepted) is found in ``max_tries`` samples.
+    the limits (and accepted) is found in ``max_tries`` samples.  A tree: the lead
+    end-effector on ``goal``, the other leaves free (:func:`ffplanner.tree_ik.solve_tree_ik`).
     """
+    if isinstance(dem, TreeDEM):
+        leaf = model.leaf_names[dem.lead]
+        return solve_tree_ik(model, dem, {leaf: np.asarray(goal, dtype=float)}, rng,
+                             count=count, accept=accept, base_attitude=base_attitude)
     goal = np.asarray(goal, dtype=float)
     if goal.shape != (2,) or not np.all(np.isfinite(goal)):
         raise InputError(f"end-effector goal must be two finite numbers (got {goal})")
