@@ -21,9 +21,9 @@ import numpy as np
 
 
 def _variants():
-    from ffplanner.arm_lock import lock_arm
-    from ffplanner.dem import compute_dem
-    from ffplanner.scenario import load_scenario
+    from ffplanner.core.arm_lock import lock_arm
+    from ffplanner.model.dem import compute_dem
+    from ffplanner.problem.scenario import load_scenario
 
     sc = load_scenario("two_arm_hold_base")
     locked, q0 = lock_arm(sc.model, "b3", sc.start_q)
@@ -35,7 +35,7 @@ def _variants():
 
 
 def main(argv: list[str]) -> int:
-    from ffplanner.planner import plan
+    from ffplanner.planners.rrt import plan
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=20)

@@ -5,16 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ffplanner.arm import model_from_dict
 from ffplanner.collision.sat import sat_collide
 from ffplanner.collision.tree_world import TreeSATWorld, tree_self_pairs
-from ffplanner.dem import compute_dem
+from ffplanner.core.random_trees import random_tree, random_two_arm_dict
+from ffplanner.core.tree_ik import solve_tree_ik
+from ffplanner.core.treekin import tree_body_polygons, tree_end_effectors
 from ffplanner.errors import InputError
-from ffplanner.model import load_model
-from ffplanner.random_trees import random_tree, random_two_arm_dict
-from ffplanner.scenario import box_polygon
-from ffplanner.tree_ik import solve_tree_ik
-from ffplanner.treekin import tree_body_polygons, tree_end_effectors
+from ffplanner.model.arm import model_from_dict
+from ffplanner.model.dem import compute_dem
+from ffplanner.model.loading import load_model
+from ffplanner.problem.scenario import box_polygon
 
 
 @pytest.fixture(scope="module")
@@ -107,7 +107,7 @@ def test_ik_per_arm_reaches_one_or_both_goals_collision_free(two_arm):
 def test_coal_agrees_with_sat_on_two_arms_away_from_touching(two_arm):
     from ffplanner.collision import COAL_TOUCH_BAND, CoalWorld
     from ffplanner.collision.tree_certificate import tree_pair_distances
-    from ffplanner.treekin import tree_absolute_angles
+    from ffplanner.core.treekin import tree_absolute_angles
 
     model, dem = two_arm
     obstacles = [box_polygon((0.3, 0.25), (0.08, 0.12), 0.3)]

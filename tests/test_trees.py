@@ -21,17 +21,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ffplanner import cli
-from ffplanner.arm import model_from_dict
-from ffplanner.dem import compute_dem
-from ffplanner.dynamics import DEMDynamics, bias_forces, mass_matrix
-from ffplanner.errors import InputError
-from ffplanner.integrators import BatchPropagator
-from ffplanner.kinematics import end_effector
-from ffplanner.model import load_model
-from ffplanner.pinocchio_tree import tree_sm
-from ffplanner.random_trees import random_tree, random_two_arm_dict
-from ffplanner.treedem import TreeDEM, compute_tree_dem
-from ffplanner.treekin import (
+from ffplanner.core.dynamics import DEMDynamics, bias_forces, mass_matrix
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.kinematics import end_effector
+from ffplanner.core.pinocchio_tree import tree_sm
+from ffplanner.core.random_trees import random_tree, random_two_arm_dict
+from ffplanner.core.treekin import (
     TreeDynamics,
     tree_absolute_rates,
     tree_attitude_gradient,
@@ -40,6 +35,11 @@ from ffplanner.treekin import (
     tree_end_effectors,
     tree_mass_matrix,
 )
+from ffplanner.errors import InputError
+from ffplanner.model.arm import model_from_dict
+from ffplanner.model.dem import compute_dem
+from ffplanner.model.loading import load_model
+from ffplanner.model.treedem import TreeDEM, compute_tree_dem
 
 few = settings(max_examples=30, derandomize=True, deadline=None, database=None)
 
@@ -340,7 +340,7 @@ def test_propagation_keeps_momentum_zero_and_matches_rk4_by_hand():
 
 @pytest.mark.parametrize("which", ["two-arm", "random"])
 def test_the_sm_urdf_of_a_tree_reads_back_as_the_same_robot(tmp_path, which):
-    from ffplanner.urdf import write_urdfs
+    from ffplanner.model.urdf_write import write_urdfs
 
     rng = np.random.default_rng(8)
     model = (load_model("uarm-e-2arm") if which == "two-arm"

@@ -12,16 +12,16 @@ from ffplanner import cli
 from ffplanner.collision.certificate import ANGLE_ERROR, certify_clearance
 from ffplanner.collision.tree_certificate import tree_pair_distances
 from ffplanner.collision.tree_world import TreeSATWorld
-from ffplanner.dem import compute_dem
-from ffplanner.dynamics import DEMDynamics
+from ffplanner.core.dynamics import DEMDynamics
+from ffplanner.core.integrators import BatchPropagator
+from ffplanner.core.pinocchio_tree import tree_sm
+from ffplanner.core.treekin import tree_absolute_angles, tree_absolute_rates, tree_end_effectors
 from ffplanner.errors import InputError
-from ffplanner.integrators import BatchPropagator
-from ffplanner.model import load_model
-from ffplanner.pinocchio_tree import tree_sm
-from ffplanner.planner import plan
-from ffplanner.planner.band import attitude_enclosure
-from ffplanner.scenario import scenario_from_dict
-from ffplanner.treekin import tree_absolute_angles, tree_absolute_rates, tree_end_effectors
+from ffplanner.model.dem import compute_dem
+from ffplanner.model.loading import load_model
+from ffplanner.planners.rrt import plan
+from ffplanner.plans.band import attitude_enclosure
+from ffplanner.problem.scenario import scenario_from_dict
 
 START = [0.0, 1.2, 0.6, -1.2, -0.6]
 
@@ -157,8 +157,8 @@ def test_the_tree_certificate_bounds_the_dense_motion(seed):
 
 
 def test_a_locked_arm_is_the_two_arm_robot_with_those_joints_held():
-    from ffplanner.arm_lock import lock_arm
-    from ffplanner.dynamics import bias_forces, mass_matrix
+    from ffplanner.core.arm_lock import lock_arm
+    from ffplanner.core.dynamics import bias_forces, mass_matrix
 
     model = load_model("uarm-e-2arm")
     dem = compute_dem(model)
@@ -186,9 +186,9 @@ def test_a_locked_arm_is_the_two_arm_robot_with_those_joints_held():
 
 
 def test_random_two_arm_tasks_come_with_a_witness_that_meets_both_goals(tmp_path, capsys):
-    from ffplanner.planner.checks import resimulate
-    from ffplanner.planner.result import Control, load_plan_json
-    from ffplanner.scenario import load_scenario
+    from ffplanner.plans.checks import resimulate
+    from ffplanner.plans.result import Control, load_plan_json
+    from ffplanner.problem.scenario import load_scenario
 
     assert cli.main(["tasks", "--n", "1", "--seed", "5", "--model", "uarm_e_2arm",
                      "--out-dir", str(tmp_path)]) == 0

@@ -6,13 +6,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ffplanner import viewer
-from ffplanner.planner import plan
-from ffplanner.plotting import plot_path, plot_time_series
-from ffplanner.rollout import plan_view
-from ffplanner.scenario import scenario_from_dict
-from ffplanner.treekin import tree_end_effectors
-from ffplanner.viewer.scene import goal_summary
+from ffplanner.core.treekin import tree_end_effectors
+from ffplanner.planners.rrt import plan
+from ffplanner.plans.rollout import plan_view
+from ffplanner.problem.scenario import scenario_from_dict
+from ffplanner.viz import viewer
+from ffplanner.viz.figures import plot_path, plot_time_series
+from ffplanner.viz.viewer.scene import goal_summary
 
 GOAL = {"a3": [0.30, 0.30], "b3": [-0.25, 0.35]}
 
@@ -75,7 +75,7 @@ def test_the_scene_has_both_goals_and_end_effectors_and_no_dem(result):
 def test_html_and_gif_of_a_two_arm_plan(result, tmp_path):
     html = viewer.write_html(result, tmp_path / "two.html")
     assert html.stat().st_size > 100_000
-    from ffplanner.viewer.video import write_gif
+    from ffplanner.viz.viewer.video import write_gif
 
     gif = write_gif(result, tmp_path / "two.gif", fps=5)
     from PIL import Image

@@ -5,7 +5,7 @@ clearance between samples from (G) a seminorm per checked pair, (D) an enclosure
 absolute angular accelerations and (I), (L) interpolation and Lipschitz bounds.  (I) and
 (L) do not depend on the arm's topology; (G) and (D) do, and are written here for a tree,
 in its absolute angles ``phi_k = phi_p(k) + a_k + q_k`` and rates ``w``
-(:mod:`ffplanner.treedem`: body k's origin is ``sum_i Rot(phi_i) O[k, i]``).
+(:mod:`ffplanner.model.treedem`: body k's origin is ``sum_i Rot(phi_i) O[k, i]``).
 
 (G) A point ``s`` of body j is ``sum_i Rot(phi_i) O[j, i] + Rot(phi_j) s``: against an
     obstacle ``N_j(delta) = sum_{i != j} |O[j, i]| |delta_i| + max_s |O[j, j] + s| |delta_j|``.
@@ -32,11 +32,11 @@ import math
 import numba
 import numpy as np
 
-from ..kincore import place_bodies, placement_scratch
-from ..treedem import TreeDEM
-from .distance import _pair_value
-from .enclosure import FLOAT_SAFETY, _iterate
-from .tree_world import TreeSATWorld
+from ffplanner.collision.distance import _pair_value
+from ffplanner.collision.enclosure import FLOAT_SAFETY, _iterate
+from ffplanner.collision.tree_world import TreeSATWorld
+from ffplanner.core.kincore import place_bodies, placement_scratch
+from ffplanner.model.treedem import TreeDEM
 
 __all__ = ["tree_pair_seminorms", "tree_pair_distances", "tree_accel_enclosure",
            "tree_generalized_forces", "tree_mu_theta"]
@@ -103,7 +103,7 @@ def _tree_pair_kernel(PHI, O, shapes, shape_n, obst, obst_n, omin, omax, self_pa
 def tree_pair_distances(world: TreeSATWorld, phi: np.ndarray,
                         cutoff: float = math.inf) -> np.ndarray:
     """Signed distance [m] (K, P) of every checked pair at the tree's absolute angles
-    ``phi`` (K, n+1) (:func:`ffplanner.treekin.tree_absolute_angles`)."""
+    ``phi`` (K, n+1) (:func:`ffplanner.core.treekin.tree_absolute_angles`)."""
     phi = np.ascontiguousarray(np.atleast_2d(np.asarray(phi, dtype=np.float64)))
     n1 = world.model.n_bodies
     P = n1 * len(world.obstacles) + len(world.self_pairs)

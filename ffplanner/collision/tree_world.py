@@ -2,7 +2,7 @@
 every pair of bodies not joined by a joint (siblings and links of different arms included;
 siblings mounted at the same point are exempt).  The same protocol and SAT as
 :class:`ffplanner.collision.world.SATWorld`; the bodies are placed by the tree core
-(:func:`ffplanner.treecore.tree_frames`).  Touching counts as collision.
+(:func:`ffplanner.core.treecore.tree_frames`).  Touching counts as collision.
 """
 
 from __future__ import annotations
@@ -14,13 +14,13 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from ..arm import ArmModel
-from ..kincore import place_bodies, placement_scratch
-from ..treecore import TreeArrays, tree_frames
-from ..treedem import TreeDEM
-from ..treekin import tree_body_polygons
-from .sat import _sat_pair_nb, pack_polygons
-from .world import SATWorld, polygon_distance
+from ffplanner.collision.sat import _sat_pair_nb, pack_polygons
+from ffplanner.collision.world import SATWorld, polygon_distance
+from ffplanner.core.kincore import place_bodies, placement_scratch
+from ffplanner.core.treecore import TreeArrays, tree_frames
+from ffplanner.core.treekin import tree_body_polygons
+from ffplanner.model.arm import ArmModel
+from ffplanner.model.treedem import TreeDEM
 
 __all__ = ["TreeSATWorld", "tree_self_pairs", "make_sat_world"]
 
