@@ -28,8 +28,14 @@ class _Parser(argparse.ArgumentParser):
 def _cmd_dem(args: argparse.Namespace) -> int:
     from ffplanner.model.dem import compute_dem, format_dem_table
     from ffplanner.model.loading import load_model
+    from ffplanner.model.treedem import format_tree_dem_table
 
     model = load_model(args.model)
+    if model.is_tree:
+        print(f"DEM of the tree {model.name}: a virtual base link at the system CoM, one "
+              "DEM chain per arm, the arms coupled (docs/two-arms.md)")
+        print(format_tree_dem_table(compute_dem(model), decimals=args.decimals))
+        return 0
     print(f"DEM of {model.name} (eq. 1; m'_1 is arbitrary, shown as the base mass)")
     dem = compute_dem(model)
     print(format_dem_table(dem, decimals=args.decimals))
@@ -175,8 +181,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                  f"{c['final_max_rate']:.4f} rad/s")
         if "base_attitude_error_rad" in c:
             line += f", attitude error {c['base_attitude_error_rad']:.4f} rad"
-        line += (f", clearance {c['min_clearance_m'] * 1000:.1f} mm (certified "
+        clear = ("no obstacles" if c.get("min_clearance_m") is None
+                 else f"clearance {c['min_clearance_m'] * 1000:.1f} mm")
+        line += (f", {clear} (certified "
                  f"{c['certified_clearance_m'] * 1000:.2f} mm over the continuous motion)")
+        if "base_attitude_range" in c:
+            lo, hi = c["base_attitude_range"]
+            line += f", base attitude in [{lo:.4f}, {hi:.4f}] rad"
         if "continuous" in c:
             line += f", DOP853 check {'passed' if c['continuous']['ok'] else 'FAILED'}"
     else:

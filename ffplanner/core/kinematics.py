@@ -20,9 +20,19 @@ from ffplanner.core.kincore import (
     sm_frames_batch,
     sm_lengths,
 )
+from ffplanner.core.tree_ik import solve_tree_ik
+from ffplanner.core.treekin import (
+    tree_base_velocity,
+    tree_body_frames,
+    tree_body_polygons,
+    tree_coms,
+    tree_end_effector_jacobians,
+    tree_end_effectors,
+)
 from ffplanner.errors import InputError
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.loading import ArmModel
+from ffplanner.model.treedem import TreeDEM
 
 __all__ = [
     "absolute_angles",
@@ -45,7 +55,15 @@ def absolute_angles(q: np.ndarray) -> np.ndarray:
 
 
 def _dem_joints(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
-    """DEM joints 2 .. n+1 and the end-effector (..., n+1, 2) [m], compiled core."""
+    """DEM joints 2 .. n+1 and the end-effector (..., n+1, 2) [m], compiled core.
+
+    A tree (:class:`~ffplanner.model.treedem.TreeDEM`): its SM joints 2 .. n+1 then the
+    end-effector of every leaf (..., n + n_leaves, 2), the lead one last."""
+    if isinstance(dem, TreeDEM):
+        org, _ = tree_body_frames(dem, q)
+        ee = tree_end_effectors(dem, q)
+        order = [e for e in range(ee.shape[-2]) if e != dem.lead] + [dem.lead]
+        return np.concatenate([org[..., 1:, :], ee[..., order, :]], axis=-2)
     q = np.asarray(q, dtype=np.float64)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     P = np.empty(flat.shape + (2,))
@@ -62,13 +80,19 @@ def dem_joint_positions(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
 
 
 def end_effector(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
-    """End-effector position [m], inertial frame, shape (..., 2)."""
+    """End-effector position [m], inertial frame, shape (..., 2) (a tree: its lead
+    end-effector, ``dem.lead``)."""
+    if isinstance(dem, TreeDEM):
+        return tree_end_effectors(dem, q)[..., dem.lead, :]
     return _dem_joints(dem, q)[..., -1, :]
 
 
 def end_effector_jacobian(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
     """d p_ee / d q (..., 2, n+1) [m/rad] of the DEM end-effector
-    (:func:`ffplanner.core.kincore.dem_end_effector_jacobian`)."""
+    (:func:`ffplanner.core.kincore.dem_end_effector_jacobian`; a tree: its lead
+    end-effector)."""
+    if isinstance(dem, TreeDEM):
+        return tree_end_effector_jacobians(dem, q)[..., dem.lead, :, :]
     q = np.asarray(q, dtype=np.float64)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     J = np.empty((flat.shape[0], 2, flat.shape[1]))
@@ -118,8 +142,11 @@ def sm_body_frames(model: ArmModel, dem: DEMParameters, q: np.ndarray):
 
     As the paper's Build SM block: start at the end-effector (common to SM and DEM) and
     walk back along the chain, joint by joint, to the base CoM (the compiled
-    :func:`ffplanner.core.kincore.sm_frames`, bit for bit the SAT world's).
+    :func:`ffplanner.core.kincore.sm_frames`, bit for bit the SAT world's).  A tree: the
+    tree core's frames (:func:`ffplanner.core.treekin.tree_body_frames`).
     """
+    if isinstance(dem, TreeDEM):
+        return tree_body_frames(dem, q)
     origins, _, _ = _sm_frames(model, dem, q)
     return origins, absolute_angles(q)
 
@@ -128,6 +155,8 @@ def sm_body_polygons(model: ArmModel, dem: DEMParameters, Q: np.ndarray) -> list
     """Every SM body's polygon at every configuration of ``Q`` (..., n+1): one
     (..., V_i, 2) array per body [m, inertial frame] (vertices placed as the SAT world's
     compiled kernel places them, :func:`ffplanner.core.kincore.place_bodies`)."""
+    if isinstance(dem, TreeDEM):
+        return tree_body_polygons(model, dem, Q)
     origins, c, s = _sm_frames(model, dem, Q)
     out = []
     for i, body in enumerate(model.bodies):
@@ -144,6 +173,10 @@ def build_sm(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> SMPose:
     q = np.asarray(q, dtype=float)
     if q.shape != (model.n_bodies,):
         raise ValueError(f"q must have shape ({model.n_bodies},), got {q.shape}")
+    if isinstance(dem, TreeDEM):
+        origins, phi = tree_body_frames(dem, q)
+        return SMPose(body_angles=phi, body_origins=origins, coms=tree_coms(dem, q),
+                      end_effector=end_effector(dem, q))
     origins, c, s = _sm_frames(model, dem, q)
     coms = origins.copy()  # link i: its CoM is L_i along its x axis from joint i
     coms[1:] += model.L[1:, None] * np.stack([c[1:], s[1:]], axis=-1)
@@ -158,6 +191,8 @@ def sm_base_velocity(model: ArmModel, dem: DEMParameters, q: np.ndarray,
     The base CoM is ``sum_i c_i e(phi_i)`` with ``c_1 = W_1 - R_1`` and
     ``c_i = W_i - (L_i + R_i)``; its velocity is ``sum_i c_i dphi_i e_perp(phi_i)``.
     """
+    if isinstance(dem, TreeDEM):
+        return tree_base_velocity(dem, q, dq)
     phi = absolute_angles(q)
     w = np.cumsum(np.asarray(dq, dtype=float), axis=-1)
     c = dem.W - sm_lengths(model)
@@ -258,8 +293,13 @@ def solve_ik(
     angles [rad].
 
     Raises :class:`InputError` if the goal is outside the workspace or no solution within
-    the limits (and accepted) is found in ``max_tries`` samples.
+    the limits (and accepted) is found in ``max_tries`` samples.  A tree: the lead
+    end-effector on ``goal``, the other leaves free (:func:`ffplanner.core.tree_ik.solve_tree_ik`).
     """
+    if isinstance(dem, TreeDEM):
+        leaf = model.leaf_names[dem.lead]
+        return solve_tree_ik(model, dem, {leaf: np.asarray(goal, dtype=float)}, rng,
+                             count=count, accept=accept, base_attitude=base_attitude)
     goal = np.asarray(goal, dtype=float)
     if goal.shape != (2,) or not np.all(np.isfinite(goal)):
         raise InputError(f"end-effector goal must be two finite numbers (got {goal})")

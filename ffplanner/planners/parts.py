@@ -73,10 +73,10 @@ def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray],
     only; the other two check touching and the limits, and the verification's clearance
     certificate still holds every plan to the clearance margin)."""
     if name == "sat":
-        from ffplanner.collision.world import SATWorld
+        from ffplanner.collision.tree_world import make_sat_world
 
-        return SATWorld(scenario.model, scenario.dem, obstacles, self_margin=self_margin,
-                        limit_margin=limit_margin)
+        return make_sat_world(scenario.model, scenario.dem, obstacles, self_margin=self_margin,
+                              limit_margin=limit_margin)
     if name == "coal":
         from ffplanner.collision.coal_world import CoalWorld
 
@@ -120,6 +120,11 @@ def default_parts(scenario: Scenario, options: PlannerOptions) -> PlannerParts:
 
     world, true_world = planning_worlds(scenario, options.clearance, options.validity,
                                         options.limit_margin)
+    if scenario.path_attitude is not None:  # path: {base_attitude: [lo, hi]}
+        from ffplanner.plans.band import BandWorld
+
+        world = BandWorld(world, scenario.path_attitude)
+        true_world = BandWorld(true_world, scenario.path_attitude, margin=0.0)
     return PlannerParts(
         propagator=BatchPropagator(scenario.dem, dt=options.dt, method=options.integrator),
         validity=world, true_validity=true_world,

@@ -64,6 +64,7 @@ from ffplanner.model.arm import ArmModel, Body, load_yaml_model, model_from_dict
 from ffplanner.model.urdf_read.bodies import chain_bodies
 from ffplanner.model.urdf_read.chain import build_tree, common_axis, serial_chain
 from ffplanner.model.urdf_read.parse import read_urdf
+from ffplanner.model.urdf_read.tree import is_tree_urdf, tree_model_from_urdf
 
 __all__ = ["UrdfArm", "import_urdf", "model_from_urdf", "load_model"]
 
@@ -109,6 +110,8 @@ def load_model(path_or_name: str | Path = "uarm-e") -> ArmModel:
     base) or a built-in model name (``uarm-e``)."""
     path = resolve_model_path(path_or_name)
     if path.suffix.lower() == ".urdf":
+        if is_tree_urdf(path):  # a tree's SM, as ffplanner urdf writes it
+            return tree_model_from_urdf(path)
         return model_from_urdf(path)
     return load_yaml_model(path)
 

@@ -41,10 +41,12 @@ from ffplanner.core.dynamics import passive_inverse_dynamics
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import end_effector, ik_last_two
 from ffplanner.core.momentum import attitude_along, attitude_gradient
+from ffplanner.core.tree_ik import tree_ik_from
 from ffplanner.planners.rrt.lsq import levenberg_marquardt_batched
 from ffplanner.plans.checks import goal_report, wrap_angle
 from ffplanner.plans.result import Control
 from ffplanner.problem.scenario import Scenario
+from ffplanner.problem.tree_goal import leaf_errors, leaf_goal_map
 
 __all__ = ["ArrivalSteer", "Arrival", "bend_profile", "track_reference"]
 
@@ -75,6 +77,9 @@ _GL_W = np.concatenate([_GL_W_POS[::-1], _GL_W_POS])
 #: ... on [0, 1] for the attitude integral of the shape solve
 _GS, _GW = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
 _GB = bend_profile(_GS)
+#: path samples of the base-attitude band's residual (path constraints only)
+_BAND_S = np.linspace(0.0, 1.0, 25)
+_BAND_B = bend_profile(_BAND_S)
 #: inverse of the quintic's end conditions a(1), a'(1), a''(1) in c3, c4, c5 (exact)
 _QUINTIC_INV = np.array([[10.0, -4.0, 0.5], [-15.0, 7.0, -1.0], [6.0, -3.0, 0.5]])
 
@@ -179,7 +184,9 @@ class ArrivalSteer:
         th1 = th0 + np.einsum("k,bkj,bkj->b", _GW, attitude_gradient(self.dem, a), da)
         g = self.sc.goal
         q1 = np.column_stack([th1, a1])
-        if g.end_effector is not None:
+        if g.points is not None:  # a tree: every named leaf
+            parts = [leaf_errors(self.sc, q1).reshape(len(q1), -1) / g.tolerance]
+        elif g.end_effector is not None:
             parts = [(end_effector(self.dem, q1) - g.end_effector) / g.tolerance]
         else:
             e = q1 - g.q
@@ -187,8 +194,24 @@ class ArrivalSteer:
             parts = [e / g.q_tolerance]
         if g.base_attitude is not None:
             parts.append(wrap_angle(th1 - g.base_attitude)[:, None] / g.attitude_tolerance)
+        if self.sc.path_attitude is not None:  # path: {base_attitude: [lo, hi]}
+            parts.append(self._band_residual(th0, a0, v0, a1, w))
         parts.append(self.opts.arrive_bump_weight * (w - w0))
         return np.hstack(parts)
+
+    def _band_residual(self, th0: float, a0: np.ndarray, v0: np.ndarray, a1: np.ndarray,
+                       w: np.ndarray) -> np.ndarray:
+        """How far the zero-momentum base attitude leaves the band (shrunk by a fifth of
+        its half-width on each side) along the path, at ``_BAND_S``, over a twentieth of
+        the half-width: (B, len(_BAND_S)), zero inside."""
+        lo, hi = self.sc.path_attitude
+        half = 0.5 * (hi - lo)
+        a, da, _ = self.path(a0, v0, a1, w, s=_BAND_S, bump=_BAND_B)
+        f = np.einsum("bkj,bkj->bk", attitude_gradient(self.dem, a), da)
+        inc = 0.5 * (f[:, 1:] + f[:, :-1]) * np.diff(_BAND_S)
+        th = th0 + np.concatenate([np.zeros((len(f), 1)), np.cumsum(inc, axis=1)], axis=1)
+        out = np.maximum(th - (hi - 0.2 * half), 0.0) + np.maximum((lo + 0.2 * half) - th, 0.0)
+        return out / (0.05 * half)
 
     def _initial_ends(self, q0: np.ndarray) -> list[np.ndarray]:
         """Candidate final angles: the goal angles, or both elbows of the closed-form IK
@@ -196,6 +219,11 @@ class ArrivalSteer:
         g = self.sc.goal
         if g.q is not None:
             return [g.q[1:].copy()]
+        if g.points is not None:  # a tree: Newton from here, the base as it is (or asked)
+            th = q0[0] if g.base_attitude is None else g.base_attitude
+            start = np.concatenate([[th], q0[1:self.n1]])[None]
+            q = tree_ik_from(self.sc.model, self.dem, leaf_goal_map(self.sc), start)
+            return [q[0, 1:]]
         free = np.tile(q0[: self.n1 - 2], (2, 1))
         if g.base_attitude is not None:
             free[:, 0] = g.base_attitude

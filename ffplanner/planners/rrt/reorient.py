@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ffplanner.collision.world import SATWorld
+from ffplanner.collision.tree_world import make_sat_world
 from ffplanner.core.curvature import circle_loop
 from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
 from ffplanner.core.momentum import attitude_along, base_rate
@@ -155,7 +155,7 @@ class ReorientSteer:
         self._hot: list | None = None
         #: the arm alone (no obstacles): which loops are free of self-collision at any
         #: base attitude (the candidates' screen; the planner's world checks the motion)
-        self.self_world = SATWorld(self.sc.model, self.dem, [])
+        self.self_world = make_sat_world(self.sc.model, self.dem, [])
 
     # ------------------------------------------------------------------ candidates
     def planes(self) -> list[tuple[np.ndarray, np.ndarray]]:
