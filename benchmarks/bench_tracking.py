@@ -75,8 +75,8 @@ def the_quote(args: argparse.Namespace, source) -> str | None:
     """The plan's figures as quote ``tracking-plan`` when it is that quote's plan."""
     import quoted_figures as qf
 
-    q = qf.QUOTES["tracking-plan"]
-    if args.plan is not None or args.plan_seed != q["seed"]:
+    q = qf.QUOTES.get("tracking-plan")
+    if q is None or args.plan is not None or args.plan_seed != q["seed"]:
         return None
     sc = load_scenario(q["scenario"])
     return qf.render("tracking-plan", {"figures": qf.figures(source, sc.model.torque_limits)})

@@ -38,12 +38,6 @@ QUOTES: dict[str, dict] = {
                      "with every rate under {final_rate_ceil:.4f} rad/s and a certified "
                      "clearance of {certified_mm:.1f} mm (margin {margin_mm:g} mm)"),
     },
-    "tracking-plan": {
-        "scenario": "paper_task", "seed": 1, "options": {},
-        "template": ("the planner's `paper_task` plan, seed 1: {duration_s:.2f} s, torques "
-                     "up to {torque_share_pct:.0f} % of the limits, sampled clearance "
-                     "{min_clearance_mm:.1f} mm (certified {certified_mm:.1f} mm)"),
-    },
 }
 
 

@@ -4,7 +4,8 @@ planner's (``benchmarks/quoted_figures.py``, ``docs/quoted.json``).
 * every marked snippet is the rendering of its JSON entry, and every quote is placed;
 * the planner still makes the quoted figures: one quoted plan re-planned here (the
   cheapest), its snippet rendered from fresh figures equal to the file's;
-  (the tracking section's plan line, ``benchmarks/bench_tracking.py``, is such a quote).
+  (``benchmarks/bench_tracking.py`` writes its plan line as quote ``tracking-plan`` when
+  :data:`QUOTES` has one for its seed).
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ def test_a_stale_snippet_is_caught(data):
 
 
 def test_the_planner_still_makes_the_quoted_figures(data):
-    name = "tracking-plan"
+    name = "readme-seed0"
     fresh = quoted.make(name)
     assert quoted.render(name, fresh) == quoted.render(name, data[name])
     assert fresh["figures"]["nodes"] == data[name]["figures"]["nodes"]
