@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ffplanner.core import detmath as dm
 from ffplanner.core.momentum import attitude_along, attitude_gradient
 from ffplanner.model.dem import DEMParameters
 
@@ -70,7 +71,9 @@ def circle_loop(base: np.ndarray, u: np.ndarray, v: np.ndarray, radius: float,
     ``q(phi) = base + radius ((cos phi - 1) u + sin phi v)`` (``phi = 0`` at ``base``;
     increasing ``phi`` runs from ``u`` towards ``v``)."""
     phi = np.asarray(phi, dtype=float)[:, None]
-    return base + radius * ((np.cos(phi) - 1.0) * u + np.sin(phi) * v)
+    # (the C library's cos / sin: the reorientation steers with these points, and numpy's
+    # loops depend on the CPU, docs/determinism.md)
+    return base + radius * ((dm.cos(phi) - 1.0) * u + dm.sin(phi) * v)
 
 
 def loop_rotation(dem: DEMParameters, loop: np.ndarray) -> float:

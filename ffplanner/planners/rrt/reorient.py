@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ffplanner.collision.world import SATWorld
+from ffplanner.core import detmath as dm
 from ffplanner.core.curvature import circle_loop
 from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
 from ffplanner.core.momentum import attitude_along, base_rate
@@ -53,6 +54,8 @@ __all__ = ["ReorientSteer", "Reorientation", "LoopSpec", "min_jerk"]
 
 _RADII = np.array([0.3, 0.55, 0.8, 1.05, 1.3, 1.6, 2.0])  # rad: candidate loop radii
 _PHI = np.linspace(0.0, 2.0 * np.pi, 129)  # circle samples (one turn) for the path integral
+#: cos and sin of _PHI (the C library's: numpy's loops depend on the CPU, docs/determinism.md)
+_COS_PHI, _SIN_PHI = dm.cos(_PHI), dm.sin(_PHI)
 _LINE = np.linspace(0.0, 1.0, 33)[:, None]
 _MAX_TURNS = 40
 
@@ -130,7 +133,7 @@ def _loop_geom(spec: LoopSpec):
 
     def geom(sig):
         ph = (total * sig)[:, None]
-        c, s = np.cos(ph), np.sin(ph)
+        c, s = dm.cos(ph), dm.sin(ph)
         G = spec.base + r * ((c - 1.0) * u + s * v)
         dG = r * total * (-s * u + c * v)
         ddG = -r * total * total * (c * u + s * v)
@@ -192,8 +195,8 @@ class ReorientSteer:
                         C = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, self.n)
                     else:
                         C = rng.uniform(np.minimum(lo, hi), np.maximum(lo, hi), (300, self.n))
-                    L = (C[:, None, :] + r * (np.cos(_PHI)[None, :, None] * u
-                                              + np.sin(_PHI)[None, :, None] * v))
+                    L = (C[:, None, :] + r * (_COS_PHI[None, :, None] * u
+                                              + _SIN_PHI[None, :, None] * v))
                     rho = np.abs(attitude_along(self.dem, 0.0, L)[:, -1])
                     ok = self.self_world.valid_paths(
                         np.concatenate([np.zeros(L.shape[:2] + (1,)), L], axis=-1))
@@ -219,7 +222,7 @@ class ReorientSteer:
                 out.append((a_goal, u, v, r))
         for c, u, v, r in self.hot_loops():
             d = a_s - c
-            du = np.array([d @ u, d @ v])
+            du = np.array([dm.dot(d, u), dm.dot(d, v)])
             nd = float(np.hypot(*du))
             e = (du / nd) if nd > 1e-9 else np.array([1.0, 0.0])
             uu = e[0] * u + e[1] * v
@@ -258,8 +261,8 @@ class ReorientSteer:
         V = np.array([c[2] for c in cands])
         R = np.array([c[3] for c in cands])
         inside = np.ones(len(cands), bool)
-        loops = (E[:, None, :] + R[:, None, None] * ((np.cos(_PHI)[None, :, None] - 1.0)
-                 * U[:, None, :] + np.sin(_PHI)[None, :, None] * V[:, None, :]))
+        loops = (E[:, None, :] + R[:, None, None] * ((_COS_PHI[None, :, None] - 1.0)
+                 * U[:, None, :] + _SIN_PHI[None, :, None] * V[:, None, :]))
         inside = np.all((loops >= self.lo + 0.02) & (loops <= self.hi - 0.02), axis=(1, 2))
         inside &= self.self_world.valid_paths(
             np.concatenate([np.zeros(loops.shape[:2] + (1,)), loops], axis=-1))
