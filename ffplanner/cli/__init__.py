@@ -138,6 +138,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     html = output_file(args.html, "--html")
     scenario = load_scenario(args.scenario)
     # validate before any search (bad options: exit 2, nothing written)
+    from ffplanner.cli.robust import check_robust_options
+
+    check_robust_options(args)
     entry = _registered(args)
     t0 = time.perf_counter()
     if entry is not None and entry.family != "ffplanner":
@@ -179,6 +182,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     else:
         line += f": {result.message}"
     print(line)
+    if args.robust is not None and result.solved:
+        from ffplanner.cli.robust import robust_planned
+
+        robust_planned(result, args)
     if out is not None:
         out.write_text(result.to_json() + "\n")
         log.info("wrote %s", out)
@@ -354,6 +361,9 @@ def _add_plan_command(sub, scenarios: str) -> None:
                     help="a registered planner, as for bench (default birrt with the "
                     "scenario's options; ompl-* take no planner options)")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    from ffplanner.cli.robust import add_plan_robust_options
+
+    add_plan_robust_options(pl)
     from ffplanner.cli.refine import add_plan_refine_options
 
     add_plan_refine_options(pl)
