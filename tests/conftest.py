@@ -43,7 +43,7 @@ def view(plan_file):
     """The viewer's reading of ``plan_file``."""
     from ffplanner.viz import viewer
 
-    return viewer.plan_view(plan_file)
+    return viewer.as_rollout(plan_file)
 
 
 def benchmark_module(name: str):
@@ -56,3 +56,11 @@ def benchmark_module(name: str):
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
+
+
+def random_state(p):
+    """A random state target for planner ``p``: the state sampler's draw (q within the
+    bounds, valid when one is found, rates within +-sample_speed), from ``p``'s generator."""
+    from ffplanner.planners.rrt.samplers import StateSampler
+
+    return StateSampler(p.world, p.lo, p.hi, p.opts.sample_speed).sample(p.rng)

@@ -20,7 +20,7 @@ from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import end_effector
 from ffplanner.model.loading import models_dir
 from ffplanner.planners.rrt import plan
-from ffplanner.plans.result import PLAN_FORMAT
+from ffplanner.plans.plan import PLAN_FORMAT
 from ffplanner.problem.scenario import load_scenario
 
 PAPER_TASK = """\

@@ -23,7 +23,7 @@ from ffplanner.planners.fixed_base import (
     solve_fixed_base,
 )
 from ffplanner.plans.checks import goal_error
-from ffplanner.plans.result import PlanResult
+from ffplanner.plans.plan import Plan
 from ffplanner.problem.scenario import load_scenario, scenario_from_dict
 
 BUDGET = 2.0  # s; RRTConnect finds the paper task's fixed-base path in ~0.01-0.05 s
@@ -112,7 +112,7 @@ def test_same_seed_same_result(scenario, motions):
     timing = {"time_s"}
     assert ({k: v for k, v in again.result.stats.items() if k not in timing}
             == {k: v for k, v in first.result.stats.items() if k not in timing})
-    assert isinstance(solve_fixed_base(scenario, seed=1, time_budget=BUDGET), PlanResult)
+    assert isinstance(solve_fixed_base(scenario, seed=1, time_budget=BUDGET), Plan)
 
 
 def test_interpolate_path():

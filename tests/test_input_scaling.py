@@ -16,6 +16,7 @@ import json
 
 import numpy as np
 import pytest
+from conftest import random_state
 from test_nlinks import random_model
 from test_parts import NoEdgeValid, with_parts
 
@@ -175,7 +176,7 @@ def test_six_joint_expansions_integrate_max_input_sets_and_never_retry():
     p.prop = rec
     tree = p.new_tree(+1)
     p.add_node(tree, sc.start_state, np.zeros(6), -1)
-    target = p.target_features(p.sample_state())
+    target = p.target_features(random_state(p))
     table = input_table(tree.taus[0], p.delta, p.limits, p.opts.k)
     seen: set[int] = set()
     for e in range(40):
@@ -201,7 +202,7 @@ def test_dead_node_rule_in_the_six_joint_index_space(share):
     p = _planner(sc, seed=2, cvf_exhausted_share=share, parts={"validity": NoEdgeValid})
     tree = p.new_tree(+1)
     p.add_node(tree, sc.start_state, np.zeros(6), -1)
-    target = p.target_features(p.sample_state())
+    target = p.target_features(random_state(p))
     rounds, before = 0, 0
     while tree.alive[0]:
         assert p.expand_node(tree, 0, target) == -1
@@ -227,7 +228,7 @@ def test_tree_storage_per_node_does_not_grow_as_k_pow_n():
         tree = p.new_tree(+1)
         p.add_node(tree, sc.start_state, np.zeros(n), -1)
         for _ in range(2000):
-            p.extend(tree, p.target_features(p.sample_state()))
+            p.extend(tree, p.target_features(random_state(p)))
             if tree.size >= 150:
                 break
         assert tree.size >= 150

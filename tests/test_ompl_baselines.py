@@ -19,7 +19,7 @@ from ffplanner.core.kinematics import end_effector, solve_ik
 from ffplanner.planners.ompl import OMPL_PLANNERS, solve_ompl
 from ffplanner.planners.ompl.control import GOAL_STOP_MARGIN, INVALID_RATE, OmplProblem
 from ffplanner.plans.checks import goal_error, in_goal, resimulate, wrap_angle
-from ffplanner.plans.result import PlanResult
+from ffplanner.plans.plan import Plan
 from ffplanner.problem.scenario import fly_through, load_scenario, scenario_from_dict
 
 DT, STEPS, MAX_SPEED = 0.005, 30, 2.0
@@ -58,7 +58,7 @@ def test_pinned_seeds_solve_and_verify(small, name):
     for seed in PINNED[name]:
         result = solve_ompl(small, name, seed=seed, time_budget=60.0, dt=DT, steps=STEPS,
                             max_speed=MAX_SPEED)
-        assert isinstance(result, PlanResult)
+        assert isinstance(result, Plan)
         assert result.status == "solved", (name, seed, result.message)
         st = result.stats
         assert st["planner"] == f"ompl-{name}"

@@ -22,6 +22,7 @@ import multiprocessing as mp
 import numpy as np
 import pinocchio as pin
 import pytest
+from conftest import random_state
 from test_parts import NoEdgeValid, with_parts
 
 from ffplanner.collision import SATWorld
@@ -30,13 +31,13 @@ from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import end_effector, solve_ik
 from ffplanner.core.pinocchio_models import dem_pin_model
 from ffplanner.errors import InputError
-from ffplanner.planners.rrt import Control, KinodynamicRRT, PlannerOptions, PlanResult, plan
+from ffplanner.planners.rrt import Control, KinodynamicRRT, Plan, PlannerOptions, plan
 from ffplanner.planners.rrt.inputs import input_index, input_indices, input_table, sample_input_sets
 from ffplanner.planners.rrt.kinodynamic import collision_report
 from ffplanner.planners.rrt.metric import make_metric, paper_weights
 from ffplanner.planners.rrt.tree import Tree
 from ffplanner.plans.checks import continuous_check, goal_error, in_goal, resimulate
-from ffplanner.plans.result import PLAN_FORMAT, load_plan_json
+from ffplanner.plans.plan import PLAN_FORMAT, read_json
 from ffplanner.problem.scenario import BUILTIN_SCENARIOS, load_scenario, scenario_from_dict
 
 # ----------------------------------------------------------------------------- helpers
@@ -192,7 +193,7 @@ def test_expand_node_marks_tried_sets_and_never_retries_until_exhausted(paper):
     rec = RecordingPropagator(p.prop)
     p.prop = rec
     tree = rooted_tree(p, paper.start_state)
-    target = p.target_features(p.sample_state())
+    target = p.target_features(random_state(p))
     # at rest with tau = 0 the Table 1 columns are distinct (no clipping): torques <-> columns
     table = input_table(tree.taus[0], p.delta, p.limits, p.opts.k)
     assert all(len(np.unique(row)) == p.opts.k for row in table)
@@ -308,7 +309,7 @@ def test_node_with_all_tried_inputs_failed_dies(paper, share):
     p = make_planner(paper, seed=2, cvf_exhausted_share=share,
                      parts={"validity": NoEdgeValid})
     tree = rooted_tree(p, paper.start_state)
-    target = p.target_features(p.sample_state())
+    target = p.target_features(random_state(p))
     rounds = 0
     while tree.alive[0]:
         assert p.expand_node(tree, 0, target) == -1
@@ -345,7 +346,7 @@ def test_node_heading_into_an_obstacle_dies(paper):
     traj = p.prop.propagate(sc.start_state, taus, p.opts.steps, dt=p.opts.dt)
     assert not p.world.valid_paths(traj[..., : p.n1]).any()
     tree = rooted_tree(p, sc.start_state)
-    target = p.target_features(p.sample_state())
+    target = p.target_features(random_state(p))
     while tree.alive[0]:
         assert p.expand_node(tree, 0, target) == -1
     assert tree.size == 1 and tree.cvf[0] == 1.0
@@ -465,7 +466,7 @@ def test_goal_ik_needs_the_collision_filter_on_the_narrow_passage():
 
 def test_random_sampler_gives_valid_states_within_limits(paper):
     p = make_planner(paper, seed=8)
-    S = np.array([p.sample_state() for _ in range(400)])
+    S = np.array([random_state(p) for _ in range(400)])
     assert S.shape == (400, 6)
     assert np.all(S[:, :3] >= p.lo) and np.all(S[:, :3] <= p.hi)
     assert p.world.valid(S[:, :3]).all()
@@ -484,7 +485,7 @@ def test_backward_tree_children_resimulate_forward_onto_their_parents(paper):
     bwd = rooted_tree(p, goal, direction=-1)
     grow_chain(p, bwd, 6)
     for i in range(1, 4):  # some siblings too
-        p.expand_node(bwd, i, p.target_features(p.sample_state()))
+        p.expand_node(bwd, i, p.target_features(random_state(p)))
     fwd_prop = BatchPropagator(paper.dem, dt=p.opts.dt, method="rk4")
     moved = 0
     for c in range(1, bwd.size):
@@ -651,7 +652,7 @@ def test_restarts_counts_only_restarts_that_happened(paper, recorded_trees):
 # ----------------------------------------------------------------------------- end to end
 
 
-def check_solved_plan(result: PlanResult, scenario) -> None:
+def check_solved_plan(result: Plan, scenario) -> None:
     """Everything a solved plan promises, checked without the planner."""
     assert result.status == "solved" and result.solved
     # plans of the default options record the default integration (which the
@@ -724,7 +725,7 @@ def test_quick_plan_on_the_paper_task_passes_every_check(paper, quick_plan):
 
 
 def test_plans_are_reproducible(paper, quick_plan):
-    def blank(r: PlanResult) -> str:
+    def blank(r: Plan) -> str:
         d = json.loads(r.to_json())
         d["stats"]["time_s"] = None
         return json.dumps(d)
@@ -751,7 +752,7 @@ def test_paper_task_multi_seed_search(paper):
 
 def test_failed_result_is_the_same_type(paper, tmp_path, quick_plan):
     r = plan(paper, seed=0, options={"max_nodes": 50})
-    assert isinstance(r, PlanResult) and type(r) is type(quick_plan)
+    assert isinstance(r, Plan) and type(r) is type(quick_plan)
     assert r.status == "failed" and not r.solved
     assert r.controls == [] and r.states is None and r.duration == 0.0
     assert r.checks == {}
@@ -765,7 +766,7 @@ def test_failed_result_is_the_same_type(paper, tmp_path, quick_plan):
     assert r.message and r.seed == 0
     path = tmp_path / "failed.json"
     path.write_text(r.to_json())
-    d = load_plan_json(path)
+    d = read_json(path)
     assert d["format"] == PLAN_FORMAT and d["status"] == "failed"
     assert d["controls"] == [] and d["states"] == [] and d["stats"]["nodes"] == st["nodes"]
     assert d["start_state"] == paper.start_state.tolist()

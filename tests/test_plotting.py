@@ -14,8 +14,7 @@ from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import dem_joint_positions, end_effector
 from ffplanner.core.pinocchio_models import dem_angular_momentum as pin_momentum
 from ffplanner.core.pinocchio_models import dem_pin_model
-from ffplanner.plans.result import Control, PlanResult, load_plan_json
-from ffplanner.plans.rollout import plan_view, read_plan
+from ffplanner.plans.plan import Control, Plan, as_rollout, read_json
 from ffplanner.problem.scenario import load_scenario
 from ffplanner.viz.figures import (
     BACKWARD_COLOR,
@@ -32,11 +31,11 @@ from ffplanner.viz.files import save_figures
 
 
 def scenario_from_plan(plan):
-    return read_plan(plan).scenario
+    return Plan.coerce(plan).scenario
 
 
 def plan_trajectory(plan):
-    view = plan_view(plan)
+    view = as_rollout(plan)
     return view.times, view.states
 
 DT = 0.005
@@ -44,7 +43,7 @@ START_DQ = np.array([0.05, -0.1, 0.2])  # moving start: a non-zero angular momen
 
 
 def _make_plan(method: str = "rk4", with_dq: bool = True) -> dict:
-    """A PlanResult built by hand on the paper task: constant-torque controls, fake trees."""
+    """A Plan built by hand on the paper task: constant-torque controls, fake trees."""
     sc = load_scenario("paper_task")
     scenario = sc.to_dict()
     x0 = sc.start_state.copy()
@@ -63,7 +62,7 @@ def _make_plan(method: str = "rk4", with_dq: bool = True) -> dict:
     start_ee = end_effector(sc.dem, x0[:3])
     trees = {"forward": start_ee + rng.normal(0, 0.05, size=(300, 2)),
              "backward": sc.goal.end_effector + rng.normal(0, 0.05, size=(250, 2))}
-    result = PlanResult(status="solved", scenario=scenario, integrator=method, dt=DT,
+    result = Plan(status="solved", scenario=scenario, integrator=method, dt=DT,
                         start_state=x0, controls=controls, states=np.array(states),
                         stats={"nodes": 550, "iterations": 300, "restarts": 0},
                         checks={"goal_error_m": 0.05, "min_clearance_m": 0.02},
@@ -193,7 +192,7 @@ def test_time_series_momentum_is_flat(plan):
 def test_figures_from_a_plan_file(tmp_path):
     path = tmp_path / "plan.json"
     path.write_text(json.dumps(_make_plan(method="euler", with_dq=False)))
-    plan = load_plan_json(path)
+    plan = read_json(path)
     fig = plot_time_series(plan)
     h = next(ln for a in fig.axes for ln in a.get_lines()
              if ln.get_gid() == "angular-momentum").get_ydata()

@@ -17,8 +17,7 @@ from ffplanner.core.integrators import BatchPropagator
 from ffplanner.errors import InputError
 from ffplanner.planners.rrt import plan
 from ffplanner.plans.checks import goal_report, resimulate
-from ffplanner.plans.result import Control, PlanResult
-from ffplanner.plans.rollout import plan_view, read_plan
+from ffplanner.plans.plan import Control, Plan, as_rollout
 from ffplanner.problem.scenario import fly_through, load_scenario, scenario_from_dict
 from ffplanner.trajopt.clearance import ClearanceTerms
 from ffplanner.trajopt.problem import ProblemSpec, build_problem, terminal_residuals
@@ -67,7 +66,7 @@ def fly_files(tmp_path_factory, fly_scenario):
 
 def _independent_check(data: dict) -> None:
     """Re-simulate a plan file with the planner's checks (not the refiner's certificate)."""
-    sc = read_plan(data).scenario
+    sc = Plan.coerce(data).scenario
     controls = [Control(np.array(c["tau"]), c["steps"]) for c in data["controls"]]
     world = SATWorld(sc.model, sc.dem, sc.obstacle_polygons)
     sim = resimulate(sc, world, controls, data["dt"], data["integrator"],
@@ -297,9 +296,9 @@ def test_original_plan_replays_the_input(rest_files):
     src, out = rest_files
     before = json.loads(src.read_text())
     orig = original_plan(json.loads(out.read_text()))
-    view = plan_view(orig)
+    view = as_rollout(orig)
     np.testing.assert_allclose(view.states[-1], before["states"][-1], atol=1e-12)
-    assert plan_view(out).duration == pytest.approx(json.loads(out.read_text())["stats"][
+    assert as_rollout(out).duration == pytest.approx(json.loads(out.read_text())["stats"][
         "refine"]["duration_after"])
 
 
@@ -383,11 +382,11 @@ def test_no_valid_refinement_exits_1_and_writes_the_input_unchanged(rest_files, 
 
 
 def test_api_takes_a_plan_result_and_raises_when_nothing_certifies(rest_files):
-    """The API takes a PlanResult too and returns one (solved, certified)."""
+    """The API takes a Plan too and returns one (solved, certified)."""
     from ffplanner.trajopt import RefinementFailed, refine
 
     data = json.loads(rest_files[0].read_text())
-    result = PlanResult(status="solved", scenario=data["scenario"], integrator="rk4",
+    result = Plan(status="solved", scenario=data["scenario"], integrator="rk4",
                         dt=data["dt"], start_state=np.array(data["start_state"]),
                         controls=[Control(np.array(c["tau"]), c["steps"])
                                   for c in data["controls"]], options=data["options"])

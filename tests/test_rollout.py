@@ -9,11 +9,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-import ffplanner.plans.rollout as rollout_mod
+import ffplanner.plans.controls as controls_mod
+import ffplanner.plans.plan as plan_mod
 from ffplanner.cli import main
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.errors import InputError
-from ffplanner.plans.rollout import PlanFile, PlanView, plan_view, read_plan, rollout
+from ffplanner.plans.plan import Plan, as_rollout
+from ffplanner.plans.rollout import Rollout, rollout
 from ffplanner.problem.scenario import load_scenario
 from ffplanner.viz.files import save_figures
 
@@ -50,12 +52,12 @@ def test_rollout_does_not_depend_on_how_it_is_chunked(controls, chunk):
     taus = np.array([[a, b] for a, b, _ in controls])
     steps = np.array([k for _, _, k in controls])
     whole = rollout(SC.dem, SC.start_state, taus, steps, 0.005, "rk4")
-    old = rollout_mod._CHUNK
-    rollout_mod._CHUNK = chunk
+    old = controls_mod.CHUNK
+    controls_mod.CHUNK = chunk
     try:
         pieces = rollout(SC.dem, SC.start_state, taus, steps, 0.005, "rk4")
     finally:
-        rollout_mod._CHUNK = old
+        controls_mod.CHUNK = old
     np.testing.assert_array_equal(whole, pieces)
 
 
@@ -63,26 +65,26 @@ def test_read_plan_takes_a_path_a_dict_or_a_result(plan_file):
     from test_viewer import hand_plan
 
     result = hand_plan()
-    a, b, c = read_plan(plan_file), read_plan(json.loads(plan_file.read_text())), \
-        read_plan(result)
+    a, b, c = Plan.coerce(plan_file), Plan.coerce(json.loads(plan_file.read_text())), \
+        Plan.coerce(result)
     for pf in (a, b, c):
-        assert isinstance(pf, PlanFile)
+        assert isinstance(pf, Plan)
         np.testing.assert_array_equal(pf.steps, [2000, 2000, 1000, 1000])
         np.testing.assert_array_equal(pf.taus[0], [-0.010, -0.002])
         assert (pf.seed, pf.status, pf.integrator, pf.dt) == (0, "solved", "rk4", 0.001)
-        assert pf.planned_states.shape == (4, 6) and set(pf.trees) == {"forward", "backward"}
+        assert pf.states.shape == (4, 6) and set(pf.trees) == {"forward", "backward"}
         assert pf.duration == pytest.approx(6.0)
     assert a.source == str(plan_file) and c.source == "<plan>"
-    # numpy arrays where the JSON has lists are fine (a PlanResult's to_dict() in memory)
+    # numpy arrays where the JSON has lists are fine (a Plan's to_dict() in memory)
     d = result.to_dict()
     d["start_state"] = np.asarray(d["start_state"])
     d["trees"] = {k: np.asarray(v) for k, v in d["trees"].items()}
-    np.testing.assert_array_equal(read_plan(d).start_state, a.start_state)
+    np.testing.assert_array_equal(Plan.coerce(d).start_state, a.start_state)
 
 
 def test_plan_view_forwards_the_plan_and_holds_the_torques(view):
-    assert isinstance(view, PlanView) and plan_view(view) is view
-    assert read_plan(view) is view.plan
+    assert isinstance(view, Rollout) and as_rollout(view) is view
+    assert Plan.coerce(view) is view.plan
     assert (view.seed, view.status, view.scenario.name) == (0, "solved", "paper_task")
     tau = view.step_torques()
     assert tau.shape == (len(view.times) - 1, 2)
@@ -97,8 +99,8 @@ def test_plan_view_forwards_the_plan_and_holds_the_torques(view):
 def test_planner_states_far_from_the_resimulation_are_logged(plan_file, caplog):
     d = json.loads(plan_file.read_text())
     d["states"][1][0] += 0.1
-    with caplog.at_level("WARNING", logger="ffplanner.plans.rollout"):
-        plan_view(d)
+    with caplog.at_level("WARNING", logger="ffplanner.plans.plan"):
+        as_rollout(d)
     assert "differ from the planner's by 0.1" in caplog.text
 
 
@@ -106,18 +108,18 @@ def test_diverging_controls_are_bad_input(plan_file):
     d = json.loads(plan_file.read_text())
     d["controls"] = [{"tau": [1e200, 0.0], "steps": 50}]
     with pytest.raises(InputError, match="controls: the controls' re-simulation diverges"):
-        plan_view(d)
+        as_rollout(d)
 
 
 def _count_rollouts(monkeypatch) -> list:
     calls = []
-    real = rollout_mod.rollout
+    real = plan_mod.rollout
 
     def counting(*a, **k):
         calls.append(1)
         return real(*a, **k)
 
-    monkeypatch.setattr(rollout_mod, "rollout", counting)
+    monkeypatch.setattr(plan_mod, "rollout", counting)
     return calls
 
 

@@ -30,7 +30,7 @@ from ffplanner.core.integrators import simulate
 from ffplanner.core.pinocchio_models import dem_pin_model
 from ffplanner.model.loading import models_dir
 from ffplanner.plans.checks import goal_report
-from ffplanner.plans.result import load_plan_json
+from ffplanner.plans.plan import read_json
 from ffplanner.problem.scenario import load_scenario
 from ffplanner.tasks.obstacles import Box, body_sweep, sweep_distance
 from ffplanner.tasks.witness import (
@@ -103,7 +103,7 @@ def test_every_task_loads_and_its_witness_meets_the_goal(generated):
     assert len(files) == N_TASKS
     for y, w in files:
         scenario = load_scenario(y)
-        plan = load_plan_json(w)
+        plan = read_json(w)
         assert plan["status"] == "solved" and plan["stats"]["planner"] == "witness"
         assert plan["scenario"]["goal"] == scenario.goal.to_dict()
         assert 1 <= len(scenario.obstacles) <= 3
@@ -127,7 +127,7 @@ def test_witness_keeps_the_margin_every_millisecond(generated):
     out, _ = generated
     for y, w in task_files(out):
         scenario = load_scenario(y)
-        plan = load_plan_json(w)
+        plan = read_json(w)
         traj = replay(scenario, plan, 0.001)
         world = SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons)
         margin = scenario.task["margin_m"]

@@ -24,7 +24,7 @@ from ffplanner.core.dynamics import DEMDynamics, passive_inverse_dynamics
 from ffplanner.core.kinematics import end_effector, sm_body_frames
 from ffplanner.errors import InputError
 from ffplanner.plans.checks import goal_report
-from ffplanner.plans.rollout import plan_view, read_plan
+from ffplanner.plans.plan import Plan, as_rollout
 from ffplanner.problem.scenario import Goal, load_scenario
 from ffplanner.tracking.controllers import ComputedTorquePD, passive_torques
 from ffplanner.tracking.jacobians import (
@@ -43,12 +43,12 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def plan_trajectory(plan):
     """Times [s] and every state of a plan's own re-simulation (its integrator and step)."""
-    view = plan_view(plan)
+    view = as_rollout(plan)
     return view.times, view.states
 
 
 def scenario_from_plan(plan):
-    return read_plan(plan).scenario
+    return Plan.coerce(plan).scenario
 CONTROLLERS = ("open-loop", "pd", "ddp")
 
 

@@ -21,7 +21,7 @@ import umsgpack
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import build_sm
 from ffplanner.errors import InputError
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.problem.scenario import load_scenario
 from ffplanner.viz import viewer
 from ffplanner.viz.viewer import server as vserver
@@ -46,8 +46,8 @@ ANIMATED = {"/meshcat/ffplanner/sm/base", "/meshcat/ffplanner/sm/link2",
 
 
 def hand_plan(controls=HAND_CONTROLS, integrator: str = "rk4", dt: float = 0.001,
-              status: str = "solved", seed: int = 0) -> PlanResult:
-    """A PlanResult of the paper task with constant-torque controls and fake trees."""
+              status: str = "solved", seed: int = 0) -> Plan:
+    """A Plan of the paper task with constant-torque controls and fake trees."""
     sc = load_scenario("paper_task")
     prop = BatchPropagator(sc.dem, dt=dt, method=integrator)
     x = sc.start_state
@@ -63,7 +63,7 @@ def hand_plan(controls=HAND_CONTROLS, integrator: str = "rk4", dt: float = 0.001
     fwd = np.vstack([build_sm(sc.model, sc.dem, sc.start_q).end_effector[None], *ee])
     fwd = np.vstack([fwd, fwd[rng.integers(0, len(fwd), 25)] + rng.normal(0, 0.03, (25, 2))])
     bwd = goal + rng.normal(0, 0.03, (20, 2))
-    return PlanResult(status=status, scenario=sc.to_dict(), integrator=integrator, dt=dt,
+    return Plan(status=status, scenario=sc.to_dict(), integrator=integrator, dt=dt,
                       start_state=sc.start_state, controls=ctrls,
                       states=np.array(states) if states else None, seed=seed,
                       trees={"forward": fwd, "backward": bwd})
@@ -111,8 +111,8 @@ def test_plan_view_resimulates_every_step(view, plan_file):
 
 def test_plan_view_accepts_result_dict_and_euler():
     plan = hand_plan(controls=[((0.01, 0.0), 300)], integrator="euler")
-    a = viewer.plan_view(plan)
-    b = viewer.plan_view(plan.to_dict())
+    a = viewer.as_rollout(plan)
+    b = viewer.as_rollout(plan.to_dict())
     np.testing.assert_array_equal(a.states, b.states)
     assert a.integrator == "euler"
     np.testing.assert_allclose(a.states[-1], plan.states[-1], atol=1e-12)

@@ -294,11 +294,11 @@ def _text_file(path: str) -> None:
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from ffplanner.plans.rollout import plan_view
+    from ffplanner.plans.plan import as_rollout
     from ffplanner.viz.files import save_figures
 
     _text_file(args.plan)
-    view = plan_view(args.plan)  # validates (one-line errors) and re-simulates, once
+    view = as_rollout(args.plan)  # validates (one-line errors) and re-simulates, once
     for path in save_figures(view, output_dir(args.out, "--out")):
         print(path)
     return 0

@@ -23,7 +23,7 @@ def cli_view(args: argparse.Namespace) -> int:
     :class:`~ffplanner.errors.InputError` before anything is written.  Returns 0.
     """
     from ffplanner.errors import output_file
-    from ffplanner.plans.rollout import plan_view
+    from ffplanner.plans.plan import as_rollout
 
     html = output_file(getattr(args, "html", None), "--html")
     gif, mp4 = getattr(args, "gif", None), getattr(args, "mp4", None)
@@ -32,7 +32,7 @@ def cli_view(args: argparse.Namespace) -> int:
 
         gif = gif and output_path(gif, ".gif", "--gif")
         mp4 = mp4 and output_path(mp4, ".mp4", "--mp4")
-    view = plan_view(args.plan)
+    view = as_rollout(args.plan)
     fps = getattr(args, "fps", None)
     if html or gif or mp4:
         if html:

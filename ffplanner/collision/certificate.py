@@ -125,7 +125,7 @@ def pair_seminorms(world: SATWorld) -> tuple[np.ndarray, np.ndarray]:
     mask of the self pairs (which may be measured in a rotating frame)."""
     m = world.model
     n1 = m.n_bodies
-    lengths = world._lengths
+    lengths = world.lengths
     W = np.asarray(world.dem.W, dtype=float)
     shapes = [np.asarray(b.shape, dtype=float) for b in m.bodies]
     ex = np.array([1.0, 0.0])
@@ -274,7 +274,8 @@ def _cutoff(world: SATWorld, phi: np.ndarray, lip: np.ndarray, tube: np.ndarray)
 def _joint_margin(world: SATWorld, q: np.ndarray, ebar: np.ndarray) -> np.ndarray:
     if q.shape[1] < 2:
         return np.full(len(ebar), np.inf)
-    margin = np.minimum(q[:, 1:] - world._lo, world._hi - q[:, 1:]).min(axis=1)
+    lo, hi = world.joint_bounds
+    margin = np.minimum(q[:, 1:] - lo, hi - q[:, 1:]).min(axis=1)
     return np.minimum(margin[:-1], margin[1:]) - 2.0 * ebar
 
 

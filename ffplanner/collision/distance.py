@@ -192,6 +192,5 @@ def pair_distances(world: SATWorld, phi: np.ndarray, cutoff: float = math.inf) -
         raise ValueError(f"phi must have shape (K, {n1}), got {phi.shape}")
     P = n1 * len(world.obstacles) + len(world.self_pairs)
     out = np.empty((phi.shape[0], P))
-    _pair_kernel(phi, world._W, world._lengths, world._shapes, world._shape_n, world._obst,
-                 world._obst_n, world._omin, world._omax, world.self_pairs, float(cutoff), out)
+    _pair_kernel(phi, *world.geometry_arrays(), world.self_pairs, float(cutoff), out)
     return out

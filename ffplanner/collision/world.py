@@ -150,6 +150,22 @@ class SATWorld:
         pairs = [(i, j) for i in range(n) for j in range(i + 2, n)]
         self.self_pairs = np.array(pairs, dtype=np.int64).reshape(-1, 2)
 
+    @property
+    def lengths(self) -> np.ndarray:
+        """(n+1,) [m]: the SM lengths of the bodies (read-only use)."""
+        return self._lengths
+
+    @property
+    def joint_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The actuated joints' lower and upper limits (n,) [rad, relative angles]."""
+        return self._lo, self._hi
+
+    def geometry_arrays(self) -> tuple[np.ndarray, ...]:
+        """The packed arrays of the compiled kernels: ``(W, lengths, shapes, shape_n,
+        obstacles, obstacle_n, obstacle_min, obstacle_max)`` (read-only use)."""
+        return (self._W, self._lengths, self._shapes, self._shape_n, self._obst,
+                self._obst_n, self._omin, self._omax)
+
     def valid(self, Q: np.ndarray) -> np.ndarray:
         """Validity of each configuration in ``Q`` (..., n+1) -> bool (...)."""
         Q = np.asarray(Q, dtype=np.float64)

@@ -28,7 +28,7 @@ free-floating arm, whose base turns under zero angular momentum.
   reaction to a perfectly tracked joint path, whatever its timing), and every sample
   ``[theta1(s), q_a(s)]`` is checked with the same world.
 
-Outcomes (``PlanResult.status``): ``"solved"`` when the executed motion is collision-free
+Outcomes (``Plan.status``): ``"solved"`` when the executed motion is collision-free
 and ends in the scenario's goal region (luck), ``"collided"`` when a sample of it is
 invalid, ``"missed"`` when it is collision-free but ends outside the goal region, and
 ``"failed"`` when RRTConnect finds no fixed-base path in the time budget.  A geometric path
@@ -52,7 +52,7 @@ from ffplanner.core.momentum import attitude_along
 from ffplanner.errors import InputError
 from ffplanner.planners.ompl.control import ompl_session, planner_vertex_count, weak_callback
 from ffplanner.plans.checks import goal_error, in_goal
-from ffplanner.plans.result import PlanResult
+from ffplanner.plans.plan import Plan
 from ffplanner.problem.scenario import Scenario, load_scenario
 
 __all__ = ["FIXED_BASE_PLANNERS", "FixedBaseMotion", "FixedBaseProblem", "fixed_base_ik",
@@ -151,10 +151,10 @@ class FixedBaseMotion:
     interpolated joint path; ``planned`` and ``executed`` (N, n+1): the DEM configurations
     the planner assumed (``[theta1_0, qa]``) and the free-floating arm's
     (``[attitude_along, qa]``); ``executed_valid`` (N,): SATWorld validity of each executed
-    sample.  ``result`` is the :class:`PlanResult` (its status and checks).
+    sample.  ``result`` is the :class:`Plan` (its status and checks).
     """
 
-    result: PlanResult
+    result: Plan
     theta1_0: float
     goal_states: np.ndarray
     waypoints: np.ndarray
@@ -336,8 +336,8 @@ def fixed_base_motion(scenario: Scenario | str | None = None, seed: int = 0,
         "nodes": nodes, "iterations": problem.checks, "restarts": 0, "time_s": elapsed,
         "ompl_status": ompl_status, "planner": f"fixed-base-{planner}",
         "goal_states": len(problem.goal_states)}
-    result = PlanResult(
-        status="failed", scenario=scenario.to_dict(), integrator=integrator, dt=dt,
+    result = Plan(
+        status="failed", scenario=scenario, integrator=integrator, dt=dt,
         start_state=scenario.start_state, stats=stats, seed=seed,
         options={"fixed_base": planner, "time_budget": time_budget, "resolution": resolution,
                  "goal_count": goal_count})
@@ -406,8 +406,8 @@ def fixed_base_motion(scenario: Scenario | str | None = None, seed: int = 0,
 def solve_fixed_base(scenario: Scenario | str | None = None, seed: int = 0,
                      time_budget: float = 10.0, planner: str = "RRTConnect",
                      resolution: float = 0.005, goal_count: int = 8,
-                     ompl_log: bool = False) -> PlanResult:
-    """The :class:`PlanResult` of :func:`fixed_base_motion` (same arguments)."""
+                     ompl_log: bool = False) -> Plan:
+    """The :class:`Plan` of :func:`fixed_base_motion` (same arguments)."""
     return fixed_base_motion(scenario, seed=seed, time_budget=time_budget, planner=planner,
                              resolution=resolution, goal_count=goal_count,
                              ompl_log=ompl_log).result

@@ -6,7 +6,7 @@ The defaults and the assembly of a planner's parts are :mod:`ffplanner.planners.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -98,6 +98,9 @@ class GoalRegion(Protocol):
     point: np.ndarray | None
     #: the tolerance of the position condition [m, or rad for configuration goals]
     position_tolerance: float
+    #: the goal's specification (:class:`~ffplanner.problem.scenario.GoalSpec`): what the
+    #: arrival steering seeds its final angles and its rate target from
+    spec: Any
 
     def report(self, state: np.ndarray) -> GoalReport:
         """Every goal condition at ``state``, met or missed by how much."""
@@ -106,6 +109,11 @@ class GoalRegion(Protocol):
     def hits(self, traj: np.ndarray, radius: float) -> tuple[int, int] | None:
         """First (row, step) of trajectories (B, S, 2(n+1)) within ``radius`` of the
         goal position, or None."""
+        ...
+
+    def configuration_residual(self, Q: np.ndarray) -> np.ndarray:
+        """The position condition and (when asked) the base attitude of configurations
+        (B, n+1) as residuals scaled by their tolerances (B, M)."""
         ...
 
     def residual(self, X: np.ndarray, rate_weight: float) -> np.ndarray:

@@ -99,7 +99,7 @@ class PlannerEntry:
 
     def run(self, scenario, seed: int, options: Mapping[str, Any], progress=None):
         """One run with ``options`` (from :meth:`options`): a
-        :class:`~ffplanner.planners.rrt.PlanResult`."""
+        :class:`~ffplanner.planners.rrt.Plan`."""
         if self.family == "ffplanner":
             from ffplanner.planners.rrt import plan
 

@@ -19,7 +19,7 @@ import numpy as np
 from ffplanner.collision.world import SATWorld, collision_report, min_clearance
 from ffplanner.core.angles import wrap_angle
 from ffplanner.core.integrators import BatchPropagator
-from ffplanner.plans.result import Control
+from ffplanner.plans.controls import Control, as_arrays, propagate_controls
 from ffplanner.problem.conditions import (
     GoalReport,
     goal_error,
@@ -88,14 +88,9 @@ def resimulate(scenario: Scenario, world, controls: list[Control], dt: float,
     x = scenario.start_state if start_state is None else np.asarray(start_state, dtype=float)
     prop = (BatchPropagator(scenario.dem, dt=dt, method=integrator) if propagator is None
             else propagator)
-    states = np.empty((len(controls), len(x)))
-    pieces = [x[None]]
-    for i, c in enumerate(controls):
-        traj = prop.propagate(x, np.asarray(c.tau)[None], int(c.steps))[0]
-        pieces.append(traj)
-        x = traj[-1]
-        states[i] = x
-    trajectory = np.concatenate(pieces, axis=0)
+    taus, steps = as_arrays(controls, scenario.model.n_actuated)
+    trajectory = propagate_controls(prop, x, taus, steps)
+    states = trajectory[np.cumsum(steps)] if len(steps) else np.empty((0, len(x)))
     ok = _step_ok(world, trajectory, max_speed)
     bad = np.flatnonzero(~ok)
     report = (goal_report(scenario, trajectory[-1]) if goal is None
@@ -106,7 +101,8 @@ def resimulate(scenario: Scenario, world, controls: list[Control], dt: float,
 
 
 def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
-                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True) -> dict:
+                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True, *,
+                     goal=None, start_state: np.ndarray | None = None) -> dict:
     """Re-simulate with DOP853 (adaptive, 8th order) under the same piecewise torques, in
     ``world`` (the true obstacles), sampled every ``dt``; with ``certify``, also the
     continuous-time clearance certificate of that motion
@@ -114,14 +110,17 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
     clearance to obstacles and between the checked body pairs, between samples too).
 
     ``ok`` holds when the motion is collision-free at every sample, meets every goal
-    condition at its end and, with ``certify``, its certified clearance is > 0."""
+    condition at its end and, with ``certify``, its certified clearance is > 0.  ``goal``
+    (a :class:`~ffplanner.planners.protocols.GoalRegion`; default the scenario's) judges
+    the end, ``start_state`` (default the scenario's) is where the motion starts."""
     from scipy.integrate import solve_ivp
 
     from ffplanner.core.dynamics import DEMDynamics
 
     dyn = DEMDynamics(scenario.dem)
     n1 = scenario.model.n_bodies
-    x = scenario.start_state.copy()
+    x = (scenario.start_state if start_state is None
+         else np.asarray(start_state, dtype=float)).copy()
     samples = [x[None]]
     for c in controls:
         tau = np.asarray(c.tau, dtype=float)
@@ -139,7 +138,7 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         x = sol.y[:, -1]
     traj = np.concatenate(samples, axis=0)
     valid = bool(np.all(world.valid(traj[:, :n1])))
-    report = goal_report(scenario, traj[-1])
+    report = goal_report(scenario, traj[-1]) if goal is None else goal.report(traj[-1])
     out = {
         "method": "DOP853",
         "rtol": rtol,
@@ -156,8 +155,8 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
     if certify and valid:
         from ffplanner.collision.certificate import certify_clearance
 
-        taus = np.repeat(np.array([c.tau for c in controls], dtype=float).reshape(
-            len(controls), -1), [int(c.steps) for c in controls], axis=0)
+        taus, steps = as_arrays(controls, scenario.model.n_actuated)
+        taus = np.repeat(taus, steps, axis=0)
         # the certificate bounds the true geometry: the SAT world of the checker's
         # obstacles (a user's checker may add constraints, checked at the samples above)
         geometry = (world if isinstance(world, SATWorld)

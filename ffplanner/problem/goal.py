@@ -59,18 +59,29 @@ class ScenarioGoal:
         torques that reach the goal, slower arrivals win); the wrapped base attitude error
         over its tolerance when one is asked.  A condition holds when its part is <= 1."""
         g, n1 = self.spec, self.n1
-        if g.end_effector is not None:
-            err = (end_effector(self.dem, X[:, :n1]) - g.end_effector) / g.tolerance
-        else:
-            err = X[:, :n1] - g.q
-            err[:, 0] = wrap_angle(err[:, 0])
-            err = err / g.q_tolerance
+        parts = self._configuration_parts(X[:, :n1])
         rates = (X[:, n1:] / g.max_rate if g.max_rate is not None
                  else rate_weight * X[:, n1:] / g.position_tolerance)
-        parts = [err, rates]
+        return np.hstack([parts[0], rates, *parts[1:]])
+
+    def configuration_residual(self, Q: np.ndarray) -> np.ndarray:
+        """The position error of configurations Q (B, n+1) over its tolerance
+        (end-effector x, y [m / m] or the joint errors [rad / rad]) and, when one is
+        asked, the wrapped base attitude error over its tolerance: (B, M)."""
+        return np.hstack(self._configuration_parts(Q))
+
+    def _configuration_parts(self, Q: np.ndarray) -> list[np.ndarray]:
+        g = self.spec
+        if g.end_effector is not None:
+            err = (end_effector(self.dem, Q) - g.end_effector) / g.tolerance
+        else:
+            err = Q - g.q
+            err[:, 0] = wrap_angle(err[:, 0])
+            err = err / g.q_tolerance
+        parts = [err]
         if g.base_attitude is not None:
-            parts.append(wrap_angle(X[:, :1] - g.base_attitude) / g.attitude_tolerance)
-        return np.hstack(parts)
+            parts.append(wrap_angle(Q[:, :1] - g.base_attitude) / g.attitude_tolerance)
+        return parts
 
     def residual_ok(self, r: np.ndarray, margin: float = 0.5) -> bool:
         """Every goal condition of a scaled residual row holds within ``margin``."""

@@ -26,7 +26,7 @@ from ffplanner.model.dem import DEMParameters, compute_dem
 from ffplanner.errors import InputError
 from ffplanner.core.kinematics import end_effector
 from ffplanner.model.loading import ArmModel, builtin_model_path, load_model
-from ffplanner.plans.result import PlanResult
+from ffplanner.plans.plan import Plan
 from ffplanner.tasks.obstacles import Box, ObstacleOptions, place_obstacles, survey
 from ffplanner.tasks.witness import Witness, WitnessOptions, build_witness, sample_path
 from ffplanner.tasks.writer import TaskCheckError, load_task_text, model_reference, task_yaml, verify_task
@@ -60,7 +60,7 @@ class Task:
     index: int
     name: str  # file stem, task_000
     yaml_text: str
-    witness: PlanResult
+    witness: Plan
     blocking: list[bool]  # per obstacle: blocks the straight joint-space path
     time_s: float  # generation time (not written to the files)
 

@@ -41,7 +41,7 @@ from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import bend_profile  # b(s) = 64 s^3 (1 - s)^3, b', b''
 from ffplanner.planners.rrt.lsq import least_squares_batched
 from ffplanner.problem.options import DEFAULTS
-from ffplanner.plans.result import Control
+from ffplanner.plans.plan import Control
 
 __all__ = ["JointPath", "Witness", "WitnessOptions", "sample_path", "duration_for",
            "smooth_motion", "smooth_configurations", "discretise", "replay", "settle",

@@ -18,7 +18,7 @@ from ffplanner.core.integrators import BatchPropagator
 from ffplanner.problem.options import DEFAULTS
 from ffplanner.plans.verify import verify_plan
 from ffplanner.problem.options import PlannerOptions
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.problem.scenario import Scenario, scenario_from_dict
 
 __all__ = ["TaskCheckError", "dense_configurations", "verify_task", "model_reference",
@@ -115,10 +115,10 @@ def load_task_text(text: str, name: str, out_dir: Path) -> Scenario:
 
 def witness_result(scenario: Scenario, start_state: np.ndarray, controls: list[Control],
                    states: np.ndarray, dt: float, checks: dict[str, Any], seed: int,
-                   stats: dict[str, Any]) -> PlanResult:
+                   stats: dict[str, Any]) -> Plan:
     """The witness as an ``ffplanner.plan/1`` result (status solved, ``stats.planner``
     ``witness``; no timings, so the same seed gives the same file)."""
-    return PlanResult(status="solved", scenario=scenario.to_dict(), integrator="rk4", dt=dt,
+    return Plan(status="solved", scenario=scenario, integrator="rk4", dt=dt,
                       start_state=np.asarray(start_state, dtype=float), controls=controls,
                       states=states, stats={"planner": "witness", **stats}, checks=checks,
                       options={}, seed=seed,

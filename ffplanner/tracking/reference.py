@@ -23,8 +23,8 @@ import numpy as np
 from ffplanner.core.dynamics import passive_inverse_dynamics
 from ffplanner.core.momentum import base_rate
 from ffplanner.errors import InputError
-from ffplanner.plans.result import Control, PlanResult
-from ffplanner.plans.rollout import PlanFile, PlanLike, read_plan, rollout
+from ffplanner.plans.plan import Control, Plan, PlanLike
+from ffplanner.plans.rollout import rollout
 from ffplanner.problem.scenario import Scenario
 
 __all__ = ["Reference", "make_reference", "HarmonicPath", "min_jerk",
@@ -58,7 +58,7 @@ class Reference:
     """
 
     scenario: Scenario = field(repr=False)  # the nominal scenario of the plan
-    plan: PlanFile = field(repr=False)
+    plan: Plan = field(repr=False)
     dt: float  # s, simulation step
     period: float  # s, controller period
     settle: float  # s, settle window (0 for fly-through goals)
@@ -101,7 +101,7 @@ class Reference:
 
 def make_reference(plan: PlanLike, settle: float | None = None,
                    period: float = DEFAULT_PERIOD, dt: float | None = None) -> Reference:
-    """The :class:`Reference` of a solved plan (a plan file, its parsed JSON, a PlanResult).
+    """The :class:`Reference` of a solved plan (a plan file, its parsed JSON, a Plan).
 
     ``dt`` is the simulation step (default: 1 ms, or the plan's step if shorter); the plan's
     step and ``period`` must be whole multiples of it.  ``settle`` [s] (default
@@ -109,7 +109,7 @@ def make_reference(plan: PlanLike, settle: float | None = None,
     final configuration; goals without ``max_rate`` (fly-through) have none.  Malformed or
     failed plans raise InputError naming the file and the field.
     """
-    pf = read_plan(plan)
+    pf = Plan.coerce(plan)
     if pf.status != "solved":
         raise InputError(f"the plan is {pf.status!r}, not 'solved': nothing to execute",
                          source=pf.source, field="status")
@@ -185,7 +185,7 @@ class HarmonicPath:
 
 
 def rest_to_rest_plan(scenario: Scenario, path: HarmonicPath, duration: float,
-                      dt: float = DEFAULT_DT, period: float = DEFAULT_PERIOD) -> PlanResult:
+                      dt: float = DEFAULT_DT, period: float = DEFAULT_PERIOD) -> Plan:
     """A rest-to-rest plan along ``path`` in ``duration`` seconds, without the planner.
 
     The path must start at the scenario's start joint angles (the start at rest).  Each
@@ -223,8 +223,8 @@ def rest_to_rest_plan(scenario: Scenario, path: HarmonicPath, duration: float,
     checks = {**sim.checks(world), **report.checks(), "reached_goal": report.met,
               "peak_torque_share": float(share.max())}
     solved = sim.valid and report.met
-    return PlanResult(
-        status="solved" if solved else "failed", scenario=scenario.to_dict(), integrator="rk4",
+    return Plan(
+        status="solved" if solved else "failed", scenario=scenario, integrator="rk4",
         dt=dt, start_state=scenario.start_state, controls=controls, states=sim.states,
         stats={"source": "rest_to_rest_plan"}, checks=checks,
         options={"duration": duration, "period": per * dt,

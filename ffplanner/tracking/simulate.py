@@ -26,8 +26,7 @@ from ffplanner.collision.world import SATWorld, min_clearance
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import end_effector
 from ffplanner.plans.checks import GoalReport, goal_report
-from ffplanner.plans.result import Control, PlanResult
-from ffplanner.plans.rollout import PlanLike
+from ffplanner.plans.plan import Control, Plan, PlanLike
 from ffplanner.problem.scenario import Scenario
 from ffplanner.tracking.controllers import Controller
 from ffplanner.tracking.make import make_controller
@@ -84,8 +83,8 @@ class Trial:
                   "collision_free": self.collision_free,
                   "min_clearance_m": self.min_clearance, "resimulated": True,
                   "judged_at_s": self.judged_step * self.dt}
-        result = PlanResult(
-            status="solved" if self.success else "failed", scenario=self.scenario.to_dict(),
+        result = Plan(
+            status="solved" if self.success else "failed", scenario=self.scenario,
             integrator="rk4", dt=self.dt, start_state=self.trajectory[0],
             controls=self.controls, states=self.trajectory[ends], checks=checks,
             message="" if self.success else "; ".join(self._missed()))
@@ -165,7 +164,7 @@ def execute(plan: PlanLike,
             **controller_options: Any) -> Trial:
     """Execute ``plan`` with ``controller`` on the robot of ``perturbation``.
 
-    ``plan`` is a plan file, a :class:`PlanResult` or a plan dict (solved); ``controller``
+    ``plan`` is a plan file, a :class:`Plan` or a plan dict (solved); ``controller``
     a name (``open-loop``, ``pd``, ``ddp``, built with ``controller_options``) or a
     :class:`Controller` already built for this plan (then ``settle``, ``period`` and ``dt``
     are its reference's).  ``perturbation`` None runs the nominal robot.

@@ -2,7 +2,7 @@
 
 ``ffplanner.refine(plan, scenario=None, objective="effort", duration=None, ...)`` (the
 public API's name for :func:`ffplanner.trajopt.api.refine`) returns a certified
-:class:`~ffplanner.plans.result.PlanResult` or raises :class:`RefinementFailed`.
+:class:`~ffplanner.plans.plan.Plan` or raises :class:`RefinementFailed`.
 
 Modules: :mod:`.clearance` (signed distances and their gradients), :mod:`.kernels` (the
 compiled step and running cost), :mod:`.problem` (the Crocoddyl problem), :mod:`.solver`

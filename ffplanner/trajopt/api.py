@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ffplanner.plans.result import PlanResult
+from ffplanner.plans.plan import Plan
 from ffplanner.problem.scenario import Scenario
 from ffplanner.trajopt.inputs import PlanLike, RefineInput, read_plan
 from ffplanner.trajopt.solver import SOLVER_NAME, Attempts, RefineOptions, Solution, solve_duration
@@ -52,10 +52,10 @@ class RefinementFailed(RuntimeError):
 
 def refine(plan: PlanLike, scenario: Scenario | str | Path | None = None,
            objective: str = "effort", duration: float | None = None,
-           **options: Any) -> PlanResult:
+           **options: Any) -> Plan:
     """Refine a solved plan into a smooth, minimum-effort (or shortest) motion.
 
-    ``plan``: a :class:`PlanResult`, a plan dict or a plan file; ``scenario``: what the
+    ``plan``: a :class:`Plan`, a plan dict or a plan file; ``scenario``: what the
     refined plan must satisfy (default: the plan's own; it must be for the same model and
     start).  ``options``: fields of :class:`RefineOptions` (``step``, ``margin``, ...).
     The refined plan keeps the plan's dt, integrator and planner options; its controls
@@ -126,7 +126,7 @@ def _shortest(inp: RefineInput, opts: RefineOptions, best: Solution, k: int,
 
 
 def _result(inp: RefineInput, opts: RefineOptions, sol: Solution, attempts: Attempts,
-            elapsed: float) -> PlanResult:
+            elapsed: float) -> Plan:
     data = inp.data
     stats = dict(data.get("stats") or {})
     stats["refine"] = {
@@ -149,7 +149,7 @@ def _result(inp: RefineInput, opts: RefineOptions, sol: Solution, attempts: Atte
         "checks": data.get("checks", {}),
         "stats": data.get("stats", {}),
     }
-    return PlanResult(status="solved", scenario=inp.scenario.to_dict(),
+    return Plan(status="solved", scenario=inp.scenario,
                       integrator=inp.integrator, dt=inp.dt, start_state=inp.start_state.copy(),
                       controls=sol.controls, states=sol.certificate.states, stats=stats,
                       checks=sol.certificate.checks, options=dict(data.get("options") or {}),

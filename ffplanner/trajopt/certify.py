@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ffplanner.collision.world import SATWorld, inflate_polygon
-from ffplanner.plans.result import Control
+from ffplanner.plans.plan import Control
 from ffplanner.plans.verify import verify_plan
 from ffplanner.problem.scenario import Scenario
 

@@ -17,13 +17,13 @@ from typing import Any
 import numpy as np
 
 from ffplanner.errors import InputError
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.problem.options import PlannerOptions
 from ffplanner.problem.scenario import Scenario, load_scenario
 
 __all__ = ["RefineInput", "read_plan", "PlanLike"]
 
-PlanLike = PlanResult | Mapping[str, Any] | str | os.PathLike
+PlanLike = Plan | Mapping[str, Any] | str | os.PathLike
 
 
 @dataclass
@@ -47,15 +47,15 @@ class RefineInput:
 
 
 def _plan_dict(plan: PlanLike) -> tuple[dict[str, Any], str]:
-    from ffplanner.plans.result import load_plan_json
+    from ffplanner.plans.plan import read_json
 
-    if isinstance(plan, PlanResult):
+    if isinstance(plan, Plan):
         return plan.to_dict(), "<plan>"
     if isinstance(plan, (str, os.PathLike)):
-        return load_plan_json(plan), str(plan)
+        return read_json(plan), str(plan)
     if isinstance(plan, Mapping):
         return dict(plan), "<plan>"
-    raise InputError(f"a plan must be a PlanResult, a mapping or a file (got {type(plan)})")
+    raise InputError(f"a plan must be a Plan, a mapping or a file (got {type(plan)})")
 
 
 def _option(options: Mapping[str, Any], key: str, src: str, positive: bool) -> float:
@@ -88,10 +88,10 @@ def _same_model(a: Scenario, b: Scenario) -> bool:
 def read_plan(plan: PlanLike, scenario: Scenario | str | Path | None = None) -> RefineInput:
     """Read and check a solved plan; ``scenario`` (default: the plan's own) must be for
     the plan's model and start state."""
-    from ffplanner.plans.rollout import plan_view
+    from ffplanner.plans.plan import as_rollout
 
     data, src = _plan_dict(plan)
-    view = plan_view(data, source=src)  # validates every field the motion needs
+    view = as_rollout(data, source=src)  # validates every field the motion needs
     status = data.get("status", "solved")
     if status != "solved":
         raise InputError(f"is {status!r}: only a solved plan can be refined", source=src,

@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from ffplanner.plans.result import PlanResult, load_plan_json
+from ffplanner.plans.plan import Plan, read_json
 
 __all__ = ["original_plan", "refined_plan"]
 
@@ -31,16 +31,16 @@ def original_plan(refined: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def refined_plan(plan: Any, source: str | None = None) -> dict[str, Any] | None:
-    """The plan dict of ``plan`` (a mapping, a PlanResult, a file; else the file
+    """The plan dict of ``plan`` (a mapping, a Plan, a file; else the file
     ``source``) if it is a refined plan (``stats.refine`` and ``refined_from``), else None."""
-    if isinstance(plan, PlanResult):
+    if isinstance(plan, Plan):
         data: Any = plan.to_dict()
     elif isinstance(plan, Mapping):
         data = plan
     elif isinstance(plan, (str, os.PathLike)):
-        data = load_plan_json(plan)
+        data = read_json(plan)
     elif source and Path(source).is_file():
-        data = load_plan_json(source)
+        data = read_json(source)
     else:
         return None
     ok = isinstance(data.get("refined_from"), Mapping) and (data.get("stats") or {}).get("refine")

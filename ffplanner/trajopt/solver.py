@@ -29,7 +29,7 @@ import crocoddyl
 import numpy as np
 
 from ffplanner.errors import InputError
-from ffplanner.plans.result import Control
+from ffplanner.plans.plan import Control
 from ffplanner.trajopt.certify import Certificate, certify
 from ffplanner.trajopt.inputs import RefineInput
 from ffplanner.trajopt.problem import ProblemSpec, build_problem

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from ffplanner.plans.result import Control
+from ffplanner.plans.plan import Control
 
 __all__ = ["effort", "duration", "max_torque_jump", "torque_profile", "comparison"]
 

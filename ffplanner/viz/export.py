@@ -1,7 +1,7 @@
 """A plan's re-simulated time series as a CSV file.
 
 One row per integration step of the forward re-simulation
-(:func:`ffplanner.plans.rollout.plan_view`),
+(:func:`ffplanner.plans.plan.as_rollout`),
 the start included: time ``t`` [s], the DEM state (relative joint angles ``theta_1`` (the
 base attitude) .. ``theta_{n+1}`` [rad] and their rates [rad/s]) and the actuated torques
 ``tau_2`` .. ``tau_{n+1}`` [N m] held from ``t`` to ``t + dt``.  On the last row (the end of
@@ -22,7 +22,7 @@ from ffplanner.errors import InputError
 if TYPE_CHECKING:  # keep the import light (the command line loads this module)
     import numpy as np
 
-    from ffplanner.plans.rollout import PlanLike, PlanView
+    from ffplanner.plans.plan import PlanLike, Rollout
 
 __all__ = ["csv_columns", "time_series", "write_csv"]
 
@@ -36,7 +36,7 @@ def csv_columns(n_bodies: int) -> list[str]:
             + [f"tau_{j} [N m]" for j in range(2, n_bodies + 1)])
 
 
-def time_series(view: PlanView) -> np.ndarray:
+def time_series(view: Rollout) -> np.ndarray:
     """(N+1, 1 + 2(n+1) + n): the rows of the CSV file (see the module docstring)."""
     import numpy as np
 
@@ -50,9 +50,9 @@ def write_csv(plan: PlanLike, path: str | os.PathLike) -> Path:
     """Write the plan's time series (:func:`time_series`) as CSV; returns the path."""
     import numpy as np
 
-    from ffplanner.plans.rollout import plan_view
+    from ffplanner.plans.plan import as_rollout
 
-    view = plan_view(plan)
+    view = as_rollout(plan)
     out = Path(path)
     buf = io.StringIO()
     np.savetxt(buf, time_series(view), delimiter=",", fmt="%.17g",

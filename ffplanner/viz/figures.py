@@ -1,10 +1,10 @@
 """Figures of a plan, after the paper's Figs. 6-8, from the plan alone.
 
-Every function takes a plan as :func:`ffplanner.plans.rollout.plan_view` does (a plan file's
-path, its parsed JSON, a :class:`~ffplanner.plans.result.PlanResult`, or a
-:class:`~ffplanner.plans.rollout.PlanView`): the scenario (model, start, goal, obstacles) comes
+Every function takes a plan as :func:`ffplanner.plans.plan.as_rollout` does (a plan file's
+path, its parsed JSON, a :class:`~ffplanner.plans.plan.Plan`, or a
+:class:`~ffplanner.plans.rollout.Rollout`): the scenario (model, start, goal, obstacles) comes
 from the plan's ``scenario``, the motion from re-simulating its ``controls`` forward from
-its ``start_state`` with the plan's integrator and step.  Pass a PlanView to draw several
+its ``start_state`` with the plan's integrator and step.  Pass a Rollout to draw several
 figures from one re-simulation (:func:`ffplanner.viz.files.save_figures` does).  Coordinates are
 the inertial
 frame (origin = system CoM) in metres, angles in radians, time in seconds.
@@ -37,7 +37,7 @@ from matplotlib.patches import Circle, Polygon
 from ffplanner.collision.world import body_polygons
 from ffplanner.core.kinematics import dem_joint_positions, end_effector
 from ffplanner.model.dem import DEMParameters
-from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
+from ffplanner.plans.plan import PlanLike, Rollout, as_rollout
 from ffplanner.problem.scenario import Scenario
 
 __all__ = [
@@ -146,7 +146,7 @@ def _finish(ax: Axes, title: str) -> None:
     ax.autoscale_view()
 
 
-def _label(view: PlanView) -> str:
+def _label(view: Rollout) -> str:
     """``<scenario>, seed <seed>`` (figure titles name both)."""
     return f"{view.scenario.name}, seed {'?' if view.seed is None else view.seed}"
 
@@ -158,7 +158,7 @@ def plot_trees(plan: PlanLike, ax: Axes | None = None) -> Axes:
     vermillion, one dot per node; the start and goal end-effectors marked.
     """
     ax = _new_axes(ax)
-    view = plan_view(plan)
+    view = as_rollout(plan)
     sc = view.scenario
     empty = np.zeros((0, 2))
     fwd, bwd = view.trees.get("forward", empty), view.trees.get("backward", empty)
@@ -201,7 +201,7 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
     end-effector trace (orange).
     """
     ax = _new_axes(ax)
-    view = plan_view(plan)
+    view = as_rollout(plan)
     sc = view.scenario
     n1 = sc.model.n_bodies
     Q = view.states[:, :n1]
@@ -242,7 +242,7 @@ def _wrapped_near(target: float, value: float) -> float:
     return target + 2 * math.pi * round((value - target) / (2 * math.pi))
 
 
-def _plot_base(a: Axes, view: PlanView) -> None:
+def _plot_base(a: Axes, view: Rollout) -> None:
     """Base attitude theta_1 [rad]; the goal's band base_attitude +- attitude_tolerance
     (gid ``attitude-band``, at the 2 pi turn nearest the final attitude) when asked."""
     t, X = view.times, view.states
@@ -263,7 +263,7 @@ def _plot_base(a: Axes, view: PlanView) -> None:
     a.legend(loc="best", fontsize=7)
 
 
-def _plot_rates(a: Axes, view: PlanView) -> None:
+def _plot_rates(a: Axes, view: Rollout) -> None:
     """The DEM rates [rad/s]; with a rest goal, the band +-max_rate (gid ``rate-limit``) and
     an inset (gid ``rate-inset``) zoomed on the end of the motion, where the band applies."""
     t, X = view.times, view.states
@@ -295,7 +295,7 @@ def _plot_rates(a: Axes, view: PlanView) -> None:
     a.legend(loc="lower left", fontsize=7, ncol=n1 + 1)
 
 
-def _plot_torques(a: Axes, view: PlanView) -> None:
+def _plot_torques(a: Axes, view: Rollout) -> None:
     """The actuated torques [N m], a step plot of the controls, with the limits dotted."""
     limits = [b.torque_limit for b in view.model.bodies[1:]]
     pf = view.plan
@@ -326,7 +326,7 @@ def plot_time_series(plan: PlanLike, fig: Figure | None = None) -> Figure:
     if fig is None:
         fig = Figure(figsize=(8.0, 11.0), dpi=DPI)
         FigureCanvasAgg(fig)
-    view = plan_view(plan)
+    view = as_rollout(plan)
     sc = view.scenario
     n1 = sc.model.n_bodies
     t, X = view.times, view.states
@@ -384,7 +384,7 @@ def save_png(fig: Figure, path: Path) -> Path:
 
 def plan_figure(plan: PlanLike, path: str | Path) -> Path:
     """One PNG with the trees (Fig. 6/7, left) and the path (Fig. 8, right)."""
-    view = plan_view(plan)
+    view = as_rollout(plan)
     fig = Figure(figsize=(12.0, 6.0), dpi=DPI)
     FigureCanvasAgg(fig)
     left, right = fig.subplots(1, 2)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ffplanner.plans.rollout import PlanLike, plan_view
+from ffplanner.plans.plan import PlanLike, as_rollout
 from ffplanner.viz.figures import plot_path, plot_time_series, plot_trees, save_png
 from ffplanner.viz.refine_figure import refinement_png
 
@@ -15,7 +15,7 @@ __all__ = ["save_figures"]
 def save_figures(plan: PlanLike, out_dir: str | Path) -> list[Path]:
     """Write ``trees.png``, ``path.png`` and ``timeseries.png`` into ``out_dir``
     (one re-simulation for the three), and ``refine.png`` for a refined plan."""
-    view = plan_view(plan)
+    view = as_rollout(plan)
     out = Path(out_dir)
     files = []
     ax = plot_trees(view)

@@ -1,7 +1,7 @@
 """The before / after figure of a refined plan (``ffplanner plot`` draws it as refine.png).
 
 Four panels, from the plan dict alone (both motions are re-simulated from their controls,
-:func:`ffplanner.plans.rollout.plan_view`): the actuated torques over time [N m] with the
+:func:`ffplanner.plans.plan.as_rollout`): the actuated torques over time [N m] with the
 limits; the joint angles over time [rad]; the end-effector paths in the inertial frame [m]
 with the obstacles and the goal region; the joint-space paths (theta_2, theta_3, ...).
 The plan before refinement is thin and light, the refined one bold.
@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 
 from ffplanner.core.kinematics import end_effector
-from ffplanner.plans.rollout import plan_view
+from ffplanner.plans.plan import as_rollout
 from ffplanner.trajopt.plans import original_plan, refined_plan
 from ffplanner.viz.figures import DPI, goal_region
 
@@ -48,7 +48,7 @@ def refinement_figure(plan: Mapping[str, Any], fig: Figure | None = None) -> Fig
         fig = Figure(figsize=(12.0, 9.0), dpi=DPI)
         FigureCanvasAgg(fig)
     before = original_plan(plan)
-    view0, view1 = plan_view(before), plan_view(plan)
+    view0, view1 = as_rollout(before), as_rollout(plan)
     sc = view1.scenario
     n1 = sc.model.n_bodies
     t0, X0 = view0.times, view0.states

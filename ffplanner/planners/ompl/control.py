@@ -58,7 +58,7 @@ from ffplanner.planners.ompl.spaces import (
     scaled_goal_distance,
 )
 from ffplanner.plans.checks import goal_error, goal_met_steps
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.plans.verify import verify_plan
 from ffplanner.problem.options import DEFAULTS
 from ffplanner.problem.scenario import Scenario, load_scenario
@@ -319,7 +319,7 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
                goal_bias: float = DEFAULTS.goal_bias,
                velocity_weight: float = DEFAULTS.velocity_weight,
                attitude_weight: float = DEFAULTS.attitude_weight,
-               cpu_limit: float | None = None) -> PlanResult:
+               cpu_limit: float | None = None) -> Plan:
     """Plan with OMPL's control ``planner`` ("RRT", "KPIECE1" or "EST") in ``time_budget`` s
     of OMPL's search (``setup`` "fair" or "basic", see the module).
 
@@ -348,7 +348,7 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
                               integrator=integrator, quantize=quantize, setup=setup,
                               goal_bias=goal_bias, velocity_weight=velocity_weight,
                               attitude_weight=attitude_weight, seed=seed)
-        base = {"status": "failed", "scenario": scenario.to_dict(), "integrator": integrator,
+        base = {"status": "failed", "scenario": scenario, "integrator": integrator,
                 "dt": dt, "start_state": scenario.start_state,
                 "options": {"ompl": planner, "setup": setup, "time_budget": time_budget,
                             "cpu_limit": cpu_limit,
@@ -358,11 +358,11 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
                             else None},
                 "seed": seed}
         if not problem.valid_array(scenario.start_state):
-            return PlanResult(**base, message="start state is invalid")
+            return Plan(**base, message="start state is invalid")
         problem.ss.setup()
         if problem.projection is not None:  # the registered copy is the one used
             _set_cell_size(problem.space.getDefaultProjection(), EE_CELL)
-        result = PlanResult(**base, stats={})
+        result = Plan(**base, stats={})
         cpu_deadline = None if cpu_limit is None else cpu0 + float(cpu_limit)
         status, search, demoted = _search(problem, result, time_budget, cpu_deadline)
         elapsed, cpu = time.perf_counter() - t0, time.process_time() - cpu0
@@ -390,7 +390,7 @@ def solve_ompl(scenario: Scenario | str | None = None, planner: str = "RRT", see
         return result
 
 
-def _search(problem: OmplProblem, result: PlanResult, budget: float | None,
+def _search(problem: OmplProblem, result: Plan, budget: float | None,
             cpu_deadline: float | None = None):
     """OMPL's search within ``budget`` wall seconds (None: no wall cap) and until the
     process CPU time ``time.process_time()`` reaches ``cpu_deadline`` (None: no CPU cap);
@@ -426,7 +426,7 @@ def _termination(wall_left: float, cpu_deadline: float | None):
         ob.timedPlannerTerminationCondition(float(wall_left)), cpu)
 
 
-def _verify(problem: OmplProblem, result: PlanResult) -> bool:
+def _verify(problem: OmplProblem, result: Plan) -> bool:
     """Whether OMPL's exact solution passes our verification (into ``result``): the one
     every solved plan passes (:func:`~ffplanner.plans.verify.verify_plan`, as our
     planner's)."""

@@ -10,11 +10,11 @@ import numpy as np
 
 from ffplanner.planners.parts import PlannerParts, default_parts
 from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.problem.options import PlannerOptions
 from ffplanner.problem.scenario import Scenario, load_scenario
 
-__all__ = ["plan", "PlannerOptions", "PlanResult", "Control", "KinodynamicRRT", "PlannerParts",
+__all__ = ["plan", "PlannerOptions", "Plan", "Control", "KinodynamicRRT", "PlannerParts",
            "default_parts"]
 
 
@@ -22,7 +22,7 @@ def plan(scenario: Scenario | str | Path | None = None, seed: int = 0,
          options: PlannerOptions | dict[str, Any] | None = None,
          progress: Callable[[dict], None] | None = None,
          parts: PlannerParts | Callable[[Scenario, PlannerOptions], PlannerParts] | None = None
-         ) -> PlanResult:
+         ) -> Plan:
     """Plan a torque sequence for ``scenario`` (a Scenario, a file, a built-in name or None
     for the paper task).
 

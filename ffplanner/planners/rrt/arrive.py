@@ -39,11 +39,11 @@ import numpy as np
 from ffplanner.collision.world import SATWorld
 from ffplanner.core.dynamics import passive_inverse_dynamics
 from ffplanner.core.integrators import BatchPropagator
-from ffplanner.core.kinematics import end_effector, ik_last_two
+from ffplanner.core.kinematics import ik_last_two
 from ffplanner.core.momentum import attitude_along, attitude_gradient
 from ffplanner.planners.rrt.lsq import levenberg_marquardt_batched
-from ffplanner.plans.checks import goal_report, wrap_angle
-from ffplanner.plans.result import Control
+from ffplanner.plans.controls import Control
+from ffplanner.problem.goal import ScenarioGoal
 from ffplanner.problem.scenario import Scenario
 
 __all__ = ["ArrivalSteer", "Arrival", "bend_profile"]
@@ -83,8 +83,10 @@ class ArrivalSteer:
     """The steering function for one scenario (goal, world, limits) and planner options."""
 
     def __init__(self, scenario: Scenario, world: SATWorld, opts, max_speed: float,
-                 propagator=None):
+                 propagator=None, goal=None):
         self.sc = scenario
+        #: the goal part (a :class:`~.parts.GoalRegion`; default the scenario's)
+        self.goal = ScenarioGoal(scenario) if goal is None else goal
         self.dem = scenario.dem
         self.world = world
         self.opts = opts
@@ -134,23 +136,13 @@ class ArrivalSteer:
         a, da, _ = self.path(a0, v0, a1, w, s=_GS, bump=_GB)
         # the zero-momentum attitude change, integral of (d theta_1 / d q_a) . a'(s) ds
         th1 = th0 + np.einsum("k,bkj,bkj->b", _GW, attitude_gradient(self.dem, a), da)
-        g = self.sc.goal
-        q1 = np.column_stack([th1, a1])
-        if g.end_effector is not None:
-            parts = [(end_effector(self.dem, q1) - g.end_effector) / g.tolerance]
-        else:
-            e = q1 - g.q
-            e[:, 0] = wrap_angle(e[:, 0])
-            parts = [e / g.q_tolerance]
-        if g.base_attitude is not None:
-            parts.append(wrap_angle(th1 - g.base_attitude)[:, None] / g.attitude_tolerance)
-        parts.append(self.opts.arrive_bump_weight * (w - w0))
-        return np.hstack(parts)
+        goal = self.goal.configuration_residual(np.column_stack([th1, a1]))
+        return np.hstack([goal, self.opts.arrive_bump_weight * (w - w0)])
 
     def _initial_ends(self, q0: np.ndarray) -> list[np.ndarray]:
         """Candidate final angles: the goal angles, or both elbows of the closed-form IK
         with the present first joints and base attitude (the asked one, if any)."""
-        g = self.sc.goal
+        g = self.goal.spec
         if g.q is not None:
             return [g.q[1:].copy()]
         free = np.tile(q0[: self.n1 - 2], (2, 1))
@@ -202,7 +194,7 @@ class ArrivalSteer:
         kp, kd = wn * wn, 2.0 * wn
         a0, v0 = x0[1:n1], x0[n1 + 1:] * T
         c3, c4, c5 = self._coeffs(a0, v0, a1)
-        g = self.sc.goal
+        g = self.goal.spec
         rate_goal = 0.3 * g.max_rate if g.max_rate is not None else math.inf
         x = np.asarray(x0, dtype=float)
         controls, pieces = [], [x[None]]
@@ -218,8 +210,8 @@ class ArrivalSteer:
             controls.append(Control(tau=tau, steps=self.steps))
             pieces.append(traj)
             x = traj[-1]
-            if k >= n_track and np.abs(x[n1:]).max() <= rate_goal and goal_report(
-                    self.sc, x).met:
+            if k >= n_track and np.abs(x[n1:]).max() <= rate_goal and self.goal.report(
+                    x).met:
                 break
         trajectory = np.concatenate(pieces)
         return controls, trajectory, x
@@ -266,7 +258,7 @@ class ArrivalSteer:
         if not self._poses_valid(x0, T, a1, w):
             return self._fail("collision")
         controls, traj, x = self._track(x0, T, a1, w)
-        if not goal_report(self.sc, x).met:
+        if not self.goal.report(x).met:
             return self._fail("tracking")
         if not np.all(self.world.valid(traj[:, :n1])) or np.abs(traj[:, n1:]).max() > \
                 self.max_speed:

@@ -5,7 +5,7 @@ Blocks of Fig. 5 and where they live:
 * Init Parameters / Init Map — :class:`PlannerOptions`,
 :class:`~ffplanner.problem.scenario.Scenario`;
 * IK Solver — :func:`ffplanner.core.kinematics.solve_ik` (goal roots, at rest, collision-free);
-* Random Sampler — :meth:`KinodynamicRRT.sample_state`;
+* Random Sampler — the injected sampler part (:mod:`~ffplanner.planners.rrt.samplers`);
 * Closest Neighbor — :meth:`KinodynamicRRT.nearest` (CVF rejection, dead nodes skipped);
 * Input Sampler — :func:`~ffplanner.planners.rrt.inputs.sample_input_sets` over Table 1
   (all m**n sets, or ``max_input_sets`` of them drawn at random);
@@ -44,11 +44,11 @@ from ffplanner.planners.rrt.inputs import (
     input_table,
     sample_input_sets,
 )
-from ffplanner.planners.rrt.samplers import StateSampler, configuration_bounds
+from ffplanner.planners.rrt.samplers import configuration_bounds
 from ffplanner.planners.rrt.steering import Steering
 from ffplanner.planners.rrt.tree import Tree
 from ffplanner.plans.checks import collision_report
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.plans.verify import verify_plan
 from ffplanner.problem.options import PlannerOptions
 from ffplanner.problem.scenario import Scenario
@@ -89,7 +89,6 @@ class KinodynamicRRT:
             raise InputError(f"k**n = {options.k}**{self.n} input sets overflow the int64 "
                              "indices of eq. 3", source="planner options", field="k")
         self.lo, self.hi = configuration_bounds(scenario)
-        self._state_sampler = StateSampler(self.world, self.lo, self.hi, options.sample_speed)
         #: the goal point as a target (end-effector goals aimed at with the default metric)
         self._goal_point = (PointTarget(self.goal.point)
                             if self.goal.point is not None and options.metric == "default"
@@ -103,7 +102,7 @@ class KinodynamicRRT:
         # the arrival and the verification integrate with copies of the propagator (their
         # own step counters: the verification's steps are not search work)
         self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed,
-                                    propagator=copy.copy(self.prop))
+                                    propagator=copy.copy(self.prop), goal=self.goal)
         self._verify_prop = copy.copy(self.prop)
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
@@ -140,10 +139,6 @@ class KinodynamicRRT:
         ee = end_effector(self.dem, state[: self.n1])
         self.stats["nodes"] += 1
         return tree.add(state, tau, parent, feat, ee, self.opts.steps if steps is None else steps)
-
-    def sample_state(self) -> np.ndarray:
-        """A random state of the configuration sampler (:class:`~.samplers.StateSampler`)."""
-        return self._state_sampler.sample(self.rng)
 
     def target_features(self, state: np.ndarray, tau: np.ndarray | None = None) -> np.ndarray:
         if tau is None:
@@ -404,7 +399,7 @@ class KinodynamicRRT:
             return float(np.hypot(*(tree.ee[i] - target.point)))
         return float(self.metric.distance(tree.feats[i:i + 1], target)[0])
 
-    def solve(self, progress: Callable[[dict], None] | None = None) -> PlanResult:
+    def solve(self, progress: Callable[[dict], None] | None = None) -> Plan:
         """Run the search until a verified plan is found or the budget is spent: attempts
         (fresh trees) until one finds a plan, the node budget is spent or a time cap hits."""
         opts = self.opts
@@ -509,8 +504,8 @@ class KinodynamicRRT:
         return None, False
 
     def _result(self, found, out_of_time: bool, fwd: Tree, bwd: Tree | None,
-                goals: np.ndarray) -> PlanResult:
-        """The search's :class:`PlanResult`: the verified plan, or why there is none."""
+                goals: np.ndarray) -> Plan:
+        """The search's :class:`Plan`: the verified plan, or why there is none."""
         opts = self.opts
         self.stats["tree_nodes"] = [int(fwd.size), int(bwd.size) if bwd is not None else 0]
         # integration steps of the search (expansions, bridges, repairs, arrivals; not the
@@ -523,7 +518,7 @@ class KinodynamicRRT:
         trees = {"forward": fwd.ee[: fwd.size].copy()}
         if bwd is not None:
             trees["backward"] = bwd.ee[: bwd.size].copy()
-        common = dict(scenario=self.scenario.to_dict(), integrator=opts.integrator, dt=opts.dt,
+        common = dict(scenario=self.scenario, integrator=opts.integrator, dt=opts.dt,
                       start_state=self.scenario.start_state.copy(), stats=stats,
                       options=opts.to_dict(), trees=trees)
         if found is None:
@@ -532,7 +527,7 @@ class KinodynamicRRT:
                       if time.perf_counter() > self._deadline
                       else f"the CPU limit of {opts.cpu_limit:g} s")
             missed = "; ".join(self.closest.missed()) or "all goal conditions met"
-            return PlanResult(status="failed",
+            return Plan(status="failed",
                               message=f"no path within {budget}; closest forward node: "
                                       f"{missed}; the goal is reachable ({len(goals)} "
                                       "collision-free goal configurations, at rest, root "
@@ -540,5 +535,5 @@ class KinodynamicRRT:
         controls, sim = found
         checks = sim.checks(self.true_world)
         checks["certified_clearance_m"] = sim.continuous["certified_clearance_m"]
-        return PlanResult(status="solved", controls=controls, states=sim.states, checks=checks,
+        return Plan(status="solved", controls=controls, states=sim.states, checks=checks,
                           message="solved", **common)

@@ -14,7 +14,7 @@ import numpy as np
 from ffplanner.planners.parts import GoalRegion, StatePropagator
 from ffplanner.planners.rrt.lsq import least_squares_batched as _least_squares
 from ffplanner.plans.checks import wrap_angle
-from ffplanner.plans.result import Control
+from ffplanner.plans.plan import Control
 from ffplanner.problem.options import PlannerOptions
 
 __all__ = ["Steering"]

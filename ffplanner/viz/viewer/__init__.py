@@ -11,7 +11,7 @@ The parts:
 * :mod:`.video` — GIF and MP4 export (:func:`write_gif`, :func:`write_mp4`);
 * :mod:`.cli` — ``ffplanner view``.
 
-Plans are read and re-simulated by :mod:`ffplanner.plans.rollout` (:func:`plan_view`).  The
+Plans are read and re-simulated by :meth:`ffplanner.plans.plan.Plan.rollout`.  The
 names below load their module on first use, so ``import ffplanner.viz.viewer`` is cheap.
 """
 
@@ -21,8 +21,8 @@ import importlib
 from typing import Any
 
 _EXPORTS = {
-    "PlanView": "ffplanner.plans.rollout",
-    "plan_view": "ffplanner.plans.rollout",
+    "Rollout": "ffplanner.plans.rollout",
+    "as_rollout": "ffplanner.plans.plan",
     "COLORS": ".scene",
     "HOLD_S": ".scene",
     "build_scene": ".scene",

@@ -19,7 +19,7 @@ from pathlib import Path
 import umsgpack
 
 from ffplanner.errors import InputError
-from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
+from ffplanner.plans.plan import PlanLike, Rollout, as_rollout
 from ffplanner.viz.viewer.scene import (
     build_scene,
     final_summary,
@@ -137,7 +137,7 @@ def _css(color: int) -> str:
     return f"#{color:06x}"
 
 
-def overlay_html(view: PlanView) -> str:
+def overlay_html(view: Rollout) -> str:
     """Our part of the viewer page: the title (scenario, seed, status), the goal, the legend
     and the time readout (``#ffplanner-title``, ``-goal``, ``-legend``, ``-time``)."""
     esc = _html.escape
@@ -162,7 +162,7 @@ def overlay_html(view: PlanView) -> str:
     ])
 
 
-def add_overlay(page: str, view: PlanView) -> str:
+def add_overlay(page: str, view: Rollout) -> str:
     """``page`` (meshcat's HTML) with the overlay before ``</body>`` and the plan's title."""
     head, sep, tail = page.rpartition("</body>")
     if not sep:
@@ -174,7 +174,7 @@ def add_overlay(page: str, view: PlanView) -> str:
 
 def scene_html(plan: PlanLike, fps: float = 30.0) -> str:
     """The self-contained HTML page (viewer, scene, animation and overlay) of a plan."""
-    view = plan_view(plan)
+    view = as_rollout(plan)
     vis = offline_visualizer()
     build_scene(vis, view)
     if view.duration > 0:

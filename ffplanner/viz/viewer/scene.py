@@ -35,7 +35,7 @@ import numpy as np
 
 from ffplanner.core.kinematics import dem_joint_positions, end_effector, sm_body_frames
 from ffplanner.errors import InputError
-from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
+from ffplanner.plans.plan import PlanLike, Rollout, as_rollout
 from ffplanner.viz.figures import OKABE_ITO, goal_region
 
 with warnings.catch_warnings():  # meshcat imports its server, which imports a deprecated zmq API
@@ -96,13 +96,13 @@ _MAX_TRACE_POINTS = 4000
 # ----------------------------------------------------------------------------- text
 
 
-def plan_title(view: PlanView) -> str:
+def plan_title(view: Rollout) -> str:
     """``<scenario> · seed <seed> · <status>``: what every view of a plan is titled."""
     seed = "?" if view.seed is None else str(view.seed)
     return f"{view.scenario.name} · seed {seed} · {view.status}"
 
 
-def goal_summary(view: PlanView) -> str:
+def goal_summary(view: Rollout) -> str:
     """The goal conditions in words, with units (one line)."""
     goal = view.scenario.goal
     if goal.end_effector is not None:
@@ -117,7 +117,7 @@ def goal_summary(view: PlanView) -> str:
     return "goal: " + ", ".join(parts)
 
 
-def final_summary(view: PlanView) -> str:
+def final_summary(view: Rollout) -> str:
     """Every goal condition at the re-simulated final state: met (✓) or missed (✗), with
     the value and its unit (one line)."""
     from ffplanner.plans.checks import goal_report
@@ -138,7 +138,7 @@ def final_summary(view: PlanView) -> str:
     return "at the end: " + ", ".join(parts)
 
 
-def legend_entries(view: PlanView) -> list[tuple[str, str, tuple[int, ...]]]:
+def legend_entries(view: Rollout) -> list[tuple[str, str, tuple[int, ...]]]:
     """(key, label, colours) of what the scene draws, in legend order."""
     out: list[tuple[str, str, tuple[int, ...]]] = [
         ("sm", "space manipulator (base, links)", (COLORS["base"], COLORS["link"])),
@@ -202,7 +202,7 @@ def _pose(x: float, y: float, yaw: float, z: float = 0.0) -> np.ndarray:
     return T
 
 
-def body_poses(view: PlanView, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def body_poses(view: Rollout, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """SM body frames and DEM joints for configurations ``Q`` (K, n+1) [rad].
 
     Returns ``origins`` (K, n+1, 2) [m] and ``phi`` (K, n+1) [rad] of the SM bodies (base CoM,
@@ -214,7 +214,7 @@ def body_poses(view: PlanView, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray, n
     return origins, phi, joints
 
 
-def sample_times(view: PlanView, fps: float, max_frames: int
+def sample_times(view: Rollout, fps: float, max_frames: int
                  ) -> tuple[np.ndarray, np.ndarray, float]:
     """Step indices and frame numbers (time * fps) of the frames of the motion, and the fps.
 
@@ -242,7 +242,7 @@ def sample_times(view: PlanView, fps: float, max_frames: int
     return idx, frames, fps
 
 
-def scene_bounds(view: PlanView) -> tuple[np.ndarray, np.ndarray]:
+def scene_bounds(view: Rollout) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper x/y corners [m, inertial frame] of everything the scene draws."""
     n1 = view.model.n_bodies
     step = max(1, len(view.times) // 200)
@@ -278,7 +278,7 @@ def _path_name(name: str, fallback: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "-_." else "_" for ch in name) or fallback
 
 
-def _body_names(view: PlanView) -> list[str]:
+def _body_names(view: Rollout) -> list[str]:
     """The bodies' meshcat path elements (their model names, made safe and unique)."""
     names: list[str] = []
     for i, b in enumerate(view.model.bodies):
@@ -293,7 +293,7 @@ def build_scene(vis, plan: PlanLike) -> list[str]:
     Returns the meshcat paths of the objects it set (below ``vis``'s own path), e.g.
     ``/meshcat/ffplanner/sm/base``.  See the module docstring for what each one is.
     """
-    view = plan_view(plan)
+    view = as_rollout(plan)
     model, n1 = view.model, view.model.n_bodies
     root = vis[ROOT]
     added: list[str] = []
@@ -383,7 +383,7 @@ def plan_animation(vis, plan: PlanLike, fps: float = 30.0, max_frames: int = 300
     """
     if not (math.isfinite(hold) and hold >= 0):
         raise InputError(f"must be >= 0 (got {hold})", field="hold")
-    view = plan_view(plan)
+    view = as_rollout(plan)
     n1 = view.model.n_bodies
     idx, frames, fps = sample_times(view, float(fps), int(max_frames))
     if hold > 0 and view.duration > 0:  # one more key, the final pose again

@@ -28,7 +28,7 @@ from typing import Any
 import zmq
 
 from ffplanner.errors import InputError
-from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
+from ffplanner.plans.plan import PlanLike, Rollout, as_rollout
 from ffplanner.viz.viewer.html import add_overlay
 from ffplanner.viz.viewer.scene import build_scene, plan_animation
 
@@ -168,13 +168,13 @@ def _end(proc: subprocess.Popen) -> None:
         proc.stdout.close()
 
 
-def live_page(view: PlanView) -> str:
+def live_page(view: Rollout) -> str:
     """meshcat's live viewer page (it connects to its server) with our overlay."""
     page = (Path(VIEWER_ROOT) / VIEWER_HTML).read_text(encoding="utf-8")
     return add_overlay(page, view)
 
 
-def _start_viewer(view: PlanView, port: int | None, fps: float, detach: bool) -> ViewerServer:
+def _start_viewer(view: Rollout, port: int | None, fps: float, detach: bool) -> ViewerServer:
     """Start a server, send it the scene and the animation, register it; returns it."""
     proc, zmq_url, url = _start_server(port, page=live_page(view))
     server = ViewerServer(process=proc, url=url, zmq_url=zmq_url)
@@ -207,7 +207,7 @@ def serve(plan: PlanLike, open_browser: bool = False, block: bool = True,
     :func:`stop_server` or the end of this Python process (or, with ``detach``, until it is
     killed: its pid is logged).
     """
-    view = plan_view(plan)
+    view = as_rollout(plan)
     if not block:
         server = _start_viewer(view, port, fps, detach)
         log.info("meshcat viewer of %s at %s", view.source, server.url)

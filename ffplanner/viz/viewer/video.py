@@ -28,7 +28,7 @@ from matplotlib.patches import Circle, Patch, Polygon
 
 from ffplanner.core.kinematics import dem_joint_positions, end_effector
 from ffplanner.errors import InputError
-from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
+from ffplanner.plans.plan import PlanLike, Rollout, as_rollout
 from ffplanner.viz.figures import goal_region
 from ffplanner.viz.viewer.scene import (
     COLORS,
@@ -56,7 +56,7 @@ def _c(key: str) -> str:
     return f"#{COLORS[key]:06x}"
 
 
-def _legend_handles(view: PlanView) -> list:
+def _legend_handles(view: Rollout) -> list:
     """Proxy artists for the figure legend, the same entries as the viewer's legend."""
     handles = []
     for key, label, colors in legend_entries(view):
@@ -84,7 +84,7 @@ def _legend_handles(view: PlanView) -> list:
 class _FrameRenderer:
     """One figure: the still parts drawn once, the moving ones blitted over them per frame."""
 
-    def __init__(self, view: PlanView, size: tuple[int, int]) -> None:
+    def __init__(self, view: Rollout, size: tuple[int, int]) -> None:
         self.view = view
         w, h = size
         self.fig = Figure(figsize=(w / _DPI, h / _DPI), dpi=_DPI)
@@ -178,7 +178,7 @@ def render_frames(plan: PlanLike, fps: float = 15.0, size: tuple[int, int] = FRA
     would be needed) plus the final state; every frame shows for 1/fps s, the last one for
     1/fps + HOLD_S.  ``size`` = (width, height) [px].
     """
-    view = plan_view(plan)
+    view = as_rollout(plan)
     idx, _, fps = sample_times(view, float(fps), int(max_frames))
     r = _FrameRenderer(view, size)
     for k, i in enumerate(idx):
@@ -207,7 +207,7 @@ def write_gif(plan: PlanLike, path: str | os.PathLike, fps: float = 15.0,
     from PIL import Image
 
     out = output_path(path, ".gif", "--gif")
-    view = plan_view(plan)
+    view = as_rollout(plan)
     frames: list = []
     durations: list[int] = []
     palette = None
@@ -236,7 +236,7 @@ def write_mp4(plan: PlanLike, path: str | os.PathLike, fps: float = 30.0,
     import imageio_ffmpeg
 
     out = output_path(path, ".mp4", "--mp4")
-    view = plan_view(plan)
+    view = as_rollout(plan)
     writer = None
     count = 0
     try:
