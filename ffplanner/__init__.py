@@ -1,24 +1,27 @@
 """ffplanner: motion planning for free-floating planar space manipulators.
 
-Model / data separation as in Pinocchio, swappable planning parts as in OMPL:
+The public API (docs/api.md), named as on the command line::
 
-* :mod:`ffplanner.model.loading` — the arm (model YAML loader), :mod:`ffplanner.model.dem` — eq.
-(1);
-* :mod:`ffplanner.core.kinematics` — DEM forward kinematics, Build SM, inverse kinematics;
-* :mod:`ffplanner.core.dynamics`, :mod:`ffplanner.core.integrators` — DEM dynamics and propagation;
-* :mod:`ffplanner.model.urdf_write`, :mod:`ffplanner.core.pinocchio_models` — URDFs and Pinocchio
-models;
-* :mod:`ffplanner.collision` — the paper's SAT and Coal, cross-checked;
-* :mod:`ffplanner.planners.rrt` — the kinodynamic RRT, assembled from named parts
-  (:mod:`ffplanner.planners.parts`); :mod:`ffplanner.planners.registry` — the planner registry
-  (ours, the paper's algorithm, OMPL's), callable as ``ffplanner.solve(scenario,
-  planner="birrt", seed=0)``;
-* :mod:`ffplanner.tracking` — plans executed by controllers on perturbed robots
-  (:func:`execute`, imported lazily);
-* :mod:`ffplanner.trajopt` — trajectory optimisation of plans with Crocoddyl (callable:
-  ``ffplanner.refine(plan, ...)``, imported lazily).
+    import ffplanner
+    scenario = ffplanner.load_scenario("paper_task")
+    plan = ffplanner.plan(scenario, planner="birrt", seed=1,
+                          budget=ffplanner.Budget(max_nodes=3000))
+    verdict = ffplanner.verify(plan)               # every check, named
+    plan.save("plan.json"); plan = ffplanner.Plan.load("plan.json")
+    refined = ffplanner.refine(plan)               # Crocoddyl (ffplanner refine)
+    trial = ffplanner.track(plan, None, "pd")      # a controller flies it (ffplanner track)
+
+Everything but the model loader is imported on first use (PEP 562), so ``import ffplanner``
+stays light.  The layers below (docs/architecture.md): :mod:`ffplanner.model`,
+:mod:`ffplanner.core`, :mod:`ffplanner.collision`, :mod:`ffplanner.problem`,
+:mod:`ffplanner.plans`, :mod:`ffplanner.planners`, :mod:`ffplanner.trajopt`,
+:mod:`ffplanner.tracking`, :mod:`ffplanner.tasks`, :mod:`ffplanner.viz`,
+:mod:`ffplanner.bench`, :mod:`ffplanner.cli`.
 """
 
+from __future__ import annotations
+
+import importlib
 from typing import Any
 
 from ffplanner._version import __version__
@@ -26,25 +29,76 @@ from ffplanner.errors import InputError
 from ffplanner.model.dem import DEMParameters, compute_dem
 from ffplanner.model.loading import ArmModel, Body, load_model
 
-__all__ = ["ArmModel", "Body", "DEMParameters", "InputError", "__version__", "compute_dem",
-           "execute", "load_model", "refine", "solve"]
+#: name -> the module that defines it (imported on first use)
+_LAZY = {
+    "load_scenario": "ffplanner.problem.scenario",
+    "Scenario": "ffplanner.problem.scenario",
+    "PlannerOptions": "ffplanner.problem.options",
+    "Plan": "ffplanner.plans.plan",
+    "Verdict": "ffplanner.plans.verify",
+    "Budget": "ffplanner.planners.registry",
+    "planner_names": "ffplanner.planners.registry",
+    "register_planner": "ffplanner.planners.registry",
+    "PlannerEntry": "ffplanner.planners.registry",
+    "default_parts": "ffplanner.planners.parts",
+    "PlannerParts": "ffplanner.planners.parts",
+    "RefinementFailed": "ffplanner.trajopt.api",
+}
+
+__all__ = sorted(["ArmModel", "Body", "DEMParameters", "InputError", "__version__",
+                  "compute_dem", "load_model", "plan", "verify", "refine", "track",
+                  *_LAZY])
 
 
 def __getattr__(name: str) -> Any:
-    """``ffplanner.solve`` / ``execute`` without importing their packages up front (PEP 562)."""
-    if name == "solve":  # any registered planner by name (ffplanner.planners.registry)
-        from ffplanner.planners.registry import solve
-
-        return solve
-    if name == "execute":
-        from ffplanner.tracking.simulate import execute
-
-        return execute
+    """The lazily imported names of :data:`__all__` (PEP 562)."""
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def refine(plan: Any, *args: Any, **kwargs: Any) -> Any:
-    """Refine a solved plan with Crocoddyl (:func:`ffplanner.trajopt.api.refine`)."""
+def plan(scenario: Any = None, planner: str = "birrt", seed: int = 0, budget: Any = None,
+         options: Any = None, parts: Any = None, progress: Any = None) -> Any:
+    """Plan ``scenario`` (a Scenario, a file, a built-in name; None: the paper task) with
+    the registered ``planner`` (``ffplanner plan --planner``; ``ffplanner.planner_names()``)
+    within ``budget`` (a :class:`Budget`; None: the default) and return a :class:`Plan`.
+
+    ``options`` (a mapping or :class:`PlannerOptions`; our planners only) override the
+    entry's settings; ``parts`` (a :class:`PlannerParts` or a function ``(scenario,
+    options) -> PlannerParts``; our planners only) swaps the planner's parts.  The same
+    scenario, planner, budget, options and seed give the same plan.  A ``solved`` plan has
+    passed :func:`verify`'s checks."""
+    from ffplanner.planners.registry import Budget, solve
+
+    return solve(scenario, planner=planner, seed=seed,
+                 budget=Budget() if budget is None else budget, options=options,
+                 progress=progress, parts=parts)
+
+
+def verify(plan: Any, scenario: Any = None, *, continuous: bool = True) -> Any:
+    """Every check of ``plan`` (a :class:`Plan` or a plan file's path), named, against
+    ``scenario`` (default the plan's own): a :class:`Verdict` (``ok``, ``checks``: each
+    check and whether it held, ``failed``: the failed conditions, ``summary()``)."""
+    from ffplanner.plans.plan import Plan
+
+    return Plan.coerce(plan).verify(scenario, continuous=continuous)
+
+
+def refine(plan: Any, scenario: Any = None, objective: str = "effort",
+           duration: float | None = None, **options: Any) -> Any:
+    """Refine a solved plan with Crocoddyl (``ffplanner refine``;
+    :func:`ffplanner.trajopt.api.refine`): a certified :class:`Plan`, or
+    :class:`RefinementFailed`."""
     from ffplanner.trajopt.api import refine as _refine
 
-    return _refine(plan, *args, **kwargs)
+    return _refine(plan, scenario, objective=objective, duration=duration, **options)
+
+
+def track(plan: Any, perturbation: Any = None, controller: Any = "open-loop",
+          **kwargs: Any) -> Any:
+    """Fly a solved plan with ``controller`` (``open-loop``, ``pd``, ``ddp``) on the robot
+    of ``perturbation`` (None: the nominal one) — one trial of ``ffplanner track``
+    (:func:`ffplanner.tracking.simulate.track`)."""
+    from ffplanner.tracking.simulate import track as _track
+
+    return _track(plan, perturbation, controller, **kwargs)

@@ -69,9 +69,12 @@ def test_solve_is_plan_for_ours_and_refuses_options_for_ompl(fly):
     b = plan(fly, seed=3, options={"algorithm": "rrt"})
     assert a.solved and a.seed == 3
     np.testing.assert_array_equal(_taus(a), _taus(b))
-    assert ffplanner.solve is solve
+    c = ffplanner.plan(fly, "rrt", seed=3, budget=Budget(max_nodes=25000))
+    np.testing.assert_array_equal(_taus(a), _taus(c))  # the public plan() is solve()
     with pytest.raises(InputError, match="takes no planner options"):
         solve(fly, planner="ompl-RRT", options={"k": 3})
+    with pytest.raises(InputError, match="takes no parts"):
+        ffplanner.plan(fly, "ompl-RRT", parts=lambda sc, opts: None)
 
 
 def test_a_registered_planner_runs_in_bench_by_name(fly, tmp_path):

@@ -135,10 +135,10 @@ def test_zero_perturbation_reproduces_the_plan(plan, reference, controllers, nam
         assert np.array_equal(trial.trajectory[reference.plan_steps], X[-1])
 
 
-def test_execute_is_exported_and_takes_a_plan_file(plan, tmp_path):
+def test_track_is_exported_and_takes_a_plan_file(plan, tmp_path):
     path = tmp_path / "plan.json"
     path.write_text(json.dumps(plan))
-    trial = ffplanner.execute(path, None, "open-loop", settle=0.5)
+    trial = ffplanner.track(path, None, "open-loop", settle=0.5)
     _, X = plan_trajectory(plan)
     assert np.array_equal(trial.trajectory[len(X) - 1], X[-1])
     assert trial.settle == 0.5 and trial.success

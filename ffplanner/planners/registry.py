@@ -97,13 +97,18 @@ class PlannerEntry:
 
             FixedBaseProblem(scenario, options["fixed_base"])
 
-    def run(self, scenario, seed: int, options: Mapping[str, Any], progress=None):
-        """One run with ``options`` (from :meth:`options`): a
-        :class:`~ffplanner.planners.rrt.Plan`."""
+    def run(self, scenario, seed: int, options: Mapping[str, Any], progress=None,
+            parts=None):
+        """One run with ``options`` (from :meth:`options`; ``parts`` ours only): a
+        :class:`~ffplanner.plans.plan.Plan`."""
         if self.family == "ffplanner":
             from ffplanner.planners.rrt import plan
 
-            return plan(scenario, seed=seed, options=dict(options), progress=progress)
+            return plan(scenario, seed=seed, options=dict(options), progress=progress,
+                        parts=parts)
+        if parts is not None:
+            raise InputError(f"takes no parts (it is an {self.family} planner; parts swap "
+                             "the pieces of our planners)", field="parts")
         if self.family == "ompl":
             return _run_ompl(scenario, options, seed)
         from ffplanner.planners.fixed_base import solve_fixed_base
@@ -170,24 +175,31 @@ class SettingsView(Mapping):
 
 
 def solve(scenario=None, planner: str = "birrt", seed: int = 0, budget: Budget = Budget(),
-          options: Mapping[str, Any] | None = None, progress=None):
+          options: Mapping[str, Any] | None = None, progress=None, parts=None):
     """Plan ``scenario`` (a Scenario, a file, a built-in name, None: the paper task) with
-    the registered ``planner`` within ``budget``; ``options`` (ours only) override the
-    entry's settings.  Every solved plan, whatever the planner, has passed the same
-    re-simulation, DOP853 check and clearance certificate."""
+    the registered ``planner`` within ``budget`` (what :func:`ffplanner.plan` calls);
+    ``options`` (a mapping or a :class:`~ffplanner.problem.options.PlannerOptions`; ours
+    only) override the entry's settings, ``parts`` (ours only) swap the planner's parts
+    (:func:`ffplanner.planners.rrt.plan`).  Every solved plan, whatever the planner, has
+    passed the same re-simulation, DOP853 check and clearance certificate."""
+    from ffplanner.problem.options import PlannerOptions
     from ffplanner.problem.scenario import Scenario, load_scenario
 
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     entry = get_planner(planner)
     opts = entry.options(budget)
-    if options:
+    if isinstance(options, PlannerOptions):  # all of it but the budget's caps
+        options = {k: v for k, v in options.to_dict().items()
+                   if k not in ("max_nodes", "time_limit", "cpu_limit")}
+    if options or parts is not None:
         if entry.family != "ffplanner":
-            raise InputError(f"takes no planner options (it is an {entry.family} planner)",
-                             field="options")
-        opts = {**opts, **options}
+            what = "planner options" if options else "parts"
+            raise InputError(f"takes no {what} (it is an {entry.family} planner)",
+                             field="options" if options else "parts")
+        opts = {**opts, **(options or {})}
     entry.check(scenario, opts)
-    result = entry.run(scenario, seed, opts, progress)
+    result = entry.run(scenario, seed, opts, progress, parts=parts)
     result.seed = seed
     return result
 

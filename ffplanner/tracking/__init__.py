@@ -11,7 +11,7 @@ only the nominal plan and model and measures the state:
   robot's scenario (:func:`true_scenario`);
 * :mod:`.controllers` — ``open-loop``, ``pd`` (computed torque through the nominal DEM),
   and :mod:`.ddp` — ``ddp`` (Crocoddyl's DDP feedback gains around the plan);
-* :mod:`.simulate` — :func:`execute` / :func:`simulate_trial`, the :class:`Trial` and its
+* :mod:`.simulate` — :func:`track` / :func:`simulate_trial`, the :class:`Trial` and its
   ``ffplanner.plan/1`` trial file;
 * :mod:`.trials` — seeded campaigns and their summary; :mod:`.cli` — ``ffplanner track``.
 
@@ -31,7 +31,7 @@ _EXPORTS = {
     "Controller": "controllers", "OpenLoop": "controllers", "ComputedTorquePD": "controllers",
     "make_controller": "make", "CONTROLLERS": "controllers",
     "DDPController": "ddp", "DDPWeights": "ddp",
-    "Trial": "simulate", "execute": "simulate", "simulate_trial": "simulate",
+    "Trial": "simulate", "track": "simulate", "simulate_trial": "simulate",
     "run_trials": "trials", "summarize": "trials", "format_table": "trials",
     "trial_perturbation": "trials",
 }

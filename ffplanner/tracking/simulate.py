@@ -33,7 +33,7 @@ from ffplanner.tracking.make import make_controller
 from ffplanner.tracking.perturbation import Perturbation, true_scenario
 from ffplanner.tracking.reference import DEFAULT_PERIOD, Reference, make_reference
 
-__all__ = ["Trial", "simulate_trial", "execute", "trial_outcome"]
+__all__ = ["Trial", "simulate_trial", "track", "trial_outcome"]
 
 log = logging.getLogger(__name__)
 
@@ -157,12 +157,13 @@ def simulate_trial(controller: Controller, perturbation: Perturbation | None = N
                  saturated_share=saturated / len(controls), settle=ref.settle)
 
 
-def execute(plan: PlanLike,
-            perturbation: Perturbation | None = None,
-            controller: str | Controller = "open-loop", *, settle: float | None = None,
-            period: float = DEFAULT_PERIOD, dt: float | None = None,
-            **controller_options: Any) -> Trial:
-    """Execute ``plan`` with ``controller`` on the robot of ``perturbation``.
+def track(plan: PlanLike,
+          perturbation: Perturbation | None = None,
+          controller: str | Controller = "open-loop", *, settle: float | None = None,
+          period: float = DEFAULT_PERIOD, dt: float | None = None,
+          **controller_options: Any) -> Trial:
+    """Fly ``plan`` with ``controller`` on the robot of ``perturbation`` (one trial of
+    ``ffplanner track``).
 
     ``plan`` is a plan file, a :class:`Plan` or a plan dict (solved); ``controller``
     a name (``open-loop``, ``pd``, ``ddp``, built with ``controller_options``) or a
