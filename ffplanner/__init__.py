@@ -45,9 +45,10 @@ _LAZY = {
     "RefinementFailed": "ffplanner.trajopt.api",
 }
 
-__all__ = sorted(["ArmModel", "Body", "DEMParameters", "InputError", "__version__",
-                  "compute_dem", "load_model", "plan", "verify", "refine", "track",
-                  *_LAZY])
+__all__ = ["ArmModel", "Body", "Budget", "DEMParameters", "InputError", "Plan", "PlannerEntry",
+           "PlannerOptions", "PlannerParts", "RefinementFailed", "Scenario", "Verdict",
+           "__version__", "compute_dem", "default_parts", "load_model", "load_scenario",
+           "plan", "planner_names", "refine", "register_planner", "track", "verify"]
 
 
 def __getattr__(name: str) -> Any:

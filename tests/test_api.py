@@ -61,3 +61,9 @@ def test_the_api_page_runs(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "valid {" in out and "INVALID: " in out and "tracked: True" in out
     assert (tmp_path / "plan.json").is_file()
+
+
+def test_all_names_every_lazy_name():
+    from ffplanner import _LAZY
+
+    assert set(_LAZY) <= set(ffplanner.__all__)

@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 import umsgpack
 
+from ffplanner.cli.view import cli_view
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import build_sm
 from ffplanner.errors import InputError
@@ -154,7 +155,7 @@ def test_cli_view_malformed_plan_raises_input_error(tmp_path, plan_file, what):
     args = argparse.Namespace(plan=str(bad), html=str(tmp_path / "out.html"), no_block=True,
                               port=None)
     with pytest.raises(InputError) as exc:
-        viewer.cli_view(args)
+        cli_view(args)
     msg = str(exc.value)
     assert str(bad) in msg and "\n" not in msg
     assert not (tmp_path / "out.html").exists()  # nothing written
@@ -166,9 +167,9 @@ def test_cli_view_not_a_plan(tmp_path, text):
     bad.write_text(text)
     args = argparse.Namespace(plan=str(bad), html=None, no_block=True, port=None)
     with pytest.raises(InputError, match="bad.json"):
-        viewer.cli_view(args)
+        cli_view(args)
     with pytest.raises(InputError, match="cannot read"):
-        viewer.cli_view(argparse.Namespace(plan=str(tmp_path / "missing.json"), html=None,
+        cli_view(argparse.Namespace(plan=str(tmp_path / "missing.json"), html=None,
                                            no_block=True, port=None))
 
 
@@ -324,7 +325,7 @@ def test_camera_looks_straight_down_with_x_to_the_right(view):
 def test_cli_view_html(tmp_path, plan_file):
     out = tmp_path / "play.html"
     args = argparse.Namespace(plan=str(plan_file), html=str(out), no_block=False, port=None)
-    assert viewer.cli_view(args) == 0
+    assert cli_view(args) == 0
     assert out.stat().st_size > 100_000
 
 
@@ -367,7 +368,7 @@ def test_cli_view_no_block_serves_on_the_port(plan_file):
     port = _free_port()
     args = argparse.Namespace(plan=str(plan_file), html=None, no_block=True, port=port)
     try:
-        assert viewer.cli_view(args) == 0
+        assert cli_view(args) == 0
         url = f"http://127.0.0.1:{port}/static/"
         assert url in vserver._SERVERS
         with urllib.request.urlopen(url, timeout=10) as r:
@@ -398,9 +399,9 @@ def test_cli_view_blocks_until_ctrl_c_then_stops_the_server(plan_file, signame):
     import time
 
     port = _free_port()
-    code = ("import argparse, logging, sys; from ffplanner.viz import viewer; "
+    code = ("import argparse, logging, sys; from ffplanner.cli.view import cli_view; "
             "logging.basicConfig(level=logging.INFO); "
-            f"sys.exit(viewer.cli_view(argparse.Namespace(plan={str(plan_file)!r}, html=None, "
+            f"sys.exit(cli_view(argparse.Namespace(plan={str(plan_file)!r}, html=None, "
             f"no_block=False, port={port})))")
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE)
@@ -435,7 +436,7 @@ def test_add_view_command_parses_the_documented_options(tmp_path, plan_file):
     parser = argparse.ArgumentParser(prog="ffplanner")
     viewer.add_view_command(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["view", str(plan_file), "--html", str(tmp_path / "p.html")])
-    assert args.func is viewer.cli_view
+    assert args.func is cli_view
     assert (args.plan, args.no_block, args.port) == (str(plan_file), False, None)
     assert args.func(args) == 0 and (tmp_path / "p.html").is_file()
     args = parser.parse_args(["view", "p.json", "--no-block", "--port", "7100"])

@@ -172,8 +172,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                  f"{c['final_max_rate']:.4f} rad/s")
         if "base_attitude_error_rad" in c:
             line += f", attitude error {c['base_attitude_error_rad']:.4f} rad"
-        line += (f", clearance {c['min_clearance_m'] * 1000:.1f} mm (certified "
-                 f"{c['certified_clearance_m'] * 1000:.2f} mm over the continuous motion)")
+        line += ", " + clearance_summary(c)
         if "continuous" in c:
             line += f", DOP853 check {'passed' if c['continuous']['ok'] else 'FAILED'}"
     else:
@@ -194,6 +193,23 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         log.info("wrote %s", html)
     log.debug("total %.2f s", time.perf_counter() - t0)
     return status
+
+
+def _mm(value: float | None) -> str:
+    return "none near (free space)" if value is None or value == float("inf") else \
+        f"{value * 1000:.2f} mm"
+
+
+def clearance_summary(checks: dict) -> str:
+    """What each clearance of a plan is: the sampled one to the obstacles (at every
+    integration step) and the certified one (a proven bound over the continuous motion,
+    obstacles and self pairs, naming the pair that sets it)."""
+    pair = (checks.get("continuous") or {}).get("certified_weakest_pair") or ""
+    kind = "self" if pair and "obstacle" not in pair else "obstacle" if pair else ""
+    where = f", set by {pair} ({kind})" if pair else ""
+    return (f"obstacle clearance {_mm(checks.get('min_clearance_m'))} (sampled at every "
+            f"step), certified clearance {_mm(checks.get('certified_clearance_m'))} "
+            f"(obstacles and self pairs, continuous motion{where})")
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
@@ -294,6 +310,7 @@ def _text_file(path: str) -> None:
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
+    from ffplanner.cli.verdicts import report_display
     from ffplanner.plans.plan import as_rollout
     from ffplanner.viz.files import save_figures
 
@@ -301,7 +318,7 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     view = as_rollout(args.plan)  # validates (one-line errors) and re-simulates, once
     for path in save_figures(view, output_dir(args.out, "--out")):
         print(path)
-    return 0
+    return report_display(view)
 
 
 def _add_check_and_new(sub, scenarios: str) -> None:

@@ -42,16 +42,21 @@ def _options(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _cmd_refine(args: argparse.Namespace) -> int:
+    from ffplanner.cli.verdicts import refuse_invalid
     from ffplanner.errors import InputError, output_file
+    from ffplanner.plans.plan import Plan
     from ffplanner.trajopt import RefinementFailed, refine
 
     out = output_file(args.out, "--out")
+    plan = Plan.load(args.plan)
+    if refuse_invalid(plan, args.force, "refine"):
+        return 1
     try:
         raw = Path(args.plan).read_bytes()
     except OSError as exc:
         raise InputError(f"cannot read file ({exc.strerror})", source=args.plan) from None
     try:
-        result = refine(args.plan, scenario=args.scenario, objective=args.objective,
+        result = refine(plan, scenario=args.scenario, objective=args.objective,
                         duration=args.duration, **_options(args))
     except RefinementFailed as exc:
         out.write_bytes(raw)
@@ -81,6 +86,8 @@ def add_refine_command(subparsers) -> argparse.ArgumentParser:
     r.add_argument("--step", type=float, help="optimiser step [s] (default 0.1)")
     r.add_argument("--margin", type=float, help="clearance [m] the optimiser keeps beyond "
                    "the planner's (default 0.005)")
+    r.add_argument("--force", action="store_true",
+                   help="refine a plan that fails its verification (INVALID) anyway")
     r.set_defaults(func=_cmd_refine)
     return r
 

@@ -46,6 +46,8 @@ def add_track_command(subparsers) -> argparse.ArgumentParser:
                    "DIR/<controller>/trial_000.json ...)")
     t.add_argument("--json", action="store_true", help="print a JSON document of the stats")
     t.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    t.add_argument("--force", action="store_true",
+                   help="track a plan that fails its verification (INVALID) anyway")
     t.set_defaults(func=_cmd_track)
     return t
 
@@ -68,12 +70,17 @@ def _check_args(args: argparse.Namespace) -> Path:
 
 
 def _cmd_track(args: argparse.Namespace) -> int:
+    from ffplanner.cli.verdicts import refuse_invalid
+    from ffplanner.plans.plan import Plan
     from ffplanner.tracking.reference import make_reference
     from ffplanner.tracking.trials import format_table, run_trials, summarize
 
     out = _check_args(args)
+    plan = Plan.load(args.plan)
+    if refuse_invalid(plan, args.force, "track"):
+        return 1
     try:
-        ref = make_reference(args.plan, settle=args.settle, period=args.period)
+        ref = make_reference(plan, settle=args.settle, period=args.period)
     except InputError as exc:  # name the plan file in every message
         if exc.source is None:
             raise InputError(str(exc), source=args.plan) from None

@@ -20,8 +20,10 @@ def cli_view(args: argparse.Namespace) -> int:
     With ``--html``, ``--gif`` or ``--mp4`` writes those files and returns without
     serving; otherwise serves on 127.0.0.1 (``--no-block``: leaves the server running in
     the background and returns).  A bad plan file or output path raises
-    :class:`~ffplanner.errors.InputError` before anything is written.  Returns 0.
+    :class:`~ffplanner.errors.InputError` before anything is written.  Returns 0, or 1 for
+    a plan that says solved and fails its verification (shown titled ``INVALID: ...``).
     """
+    from ffplanner.cli.verdicts import report_display
     from ffplanner.errors import output_file
     from ffplanner.plans.plan import as_rollout
 
@@ -33,6 +35,8 @@ def cli_view(args: argparse.Namespace) -> int:
         gif = gif and output_path(gif, ".gif", "--gif")
         mp4 = mp4 and output_path(mp4, ".mp4", "--mp4")
     view = as_rollout(args.plan)
+    if view.invalid:  # said before the server blocks
+        report_display(view)
     fps = getattr(args, "fps", None)
     if html or gif or mp4:
         if html:
@@ -46,14 +50,14 @@ def cli_view(args: argparse.Namespace) -> int:
                 write_gif(view, gif, fps=fps or 15.0)
             if mp4:
                 write_mp4(view, mp4, fps=fps or 30.0)
-        return 0
+        return report_display(view)
     from ffplanner.viz.viewer.server import serve
 
     no_block = bool(getattr(args, "no_block", False))
     url = serve(view, open_browser=bool(getattr(args, "open", False)), block=not no_block,
                 port=getattr(args, "port", None), fps=fps or 30.0, detach=no_block)
     log.debug("viewer served at %s", url)
-    return 0
+    return 1 if view.invalid else 0
 
 
 def add_view_command(subparsers) -> argparse.ArgumentParser:

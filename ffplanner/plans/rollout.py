@@ -68,6 +68,30 @@ class Rollout:
         return float(self.times[-1])
 
     @property
+    def verdict(self):
+        """The plan's :class:`~ffplanner.plans.verify.Verdict`
+        (:meth:`~ffplanner.plans.plan.Plan.verify`, run once, on first use)."""
+        cached = self.__dict__.get("_verdict")
+        if cached is None:
+            cached = self.plan.verify()
+            object.__setattr__(self, "_verdict", cached)
+        return cached
+
+    @property
+    def label(self) -> str:
+        """What a display calls the plan: ``failed`` (or what a failed plan says), ``solved``
+        only when the plan says so and passes every check again, else
+        ``INVALID: <what failed>`` — never more than the plan is."""
+        if self.plan.status != "solved":
+            return self.plan.status
+        return "solved" if self.verdict.ok else self.verdict.summary()
+
+    @property
+    def invalid(self) -> bool:
+        """The plan says ``solved`` and fails its verification."""
+        return self.plan.status == "solved" and not self.verdict.ok
+
+    @property
     def model(self):
         return self.plan.scenario.model
 

@@ -50,7 +50,7 @@ def _plan_dict(plan: PlanLike) -> tuple[dict[str, Any], str]:
     from ffplanner.plans.plan import read_json
 
     if isinstance(plan, Plan):
-        return plan.to_dict(), "<plan>"
+        return plan.to_dict(), plan.source
     if isinstance(plan, (str, os.PathLike)):
         return read_json(plan), str(plan)
     if isinstance(plan, Mapping):

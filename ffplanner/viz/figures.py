@@ -178,7 +178,7 @@ def plot_trees(plan: PlanLike, ax: Axes | None = None) -> Axes:
     ax.legend(loc="best", fontsize=7, markerscale=1.5, framealpha=0.85)
     nodes = view.stats.get("nodes")
     extra = f", {nodes} nodes grown" if nodes is not None else ""
-    _finish(ax, f"Trees, {_label(view)} ({view.status}{extra})")
+    _finish(ax, f"Trees, {_label(view)} ({view.label}{extra})")
     return ax
 
 
@@ -233,7 +233,7 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
         parts.append(f"goal error {1000 * float(checks['goal_error_m']):.1f} mm")
     if "min_clearance_m" in checks and math.isfinite(float(checks["min_clearance_m"])):
         parts.append(f"clearance {100 * float(checks['min_clearance_m']):.1f} cm")
-    _finish(ax, f"Path, {_label(view)} ({view.status})\n" + ", ".join(parts))
+    _finish(ax, f"Path, {_label(view)} ({view.label})\n" + ", ".join(parts))
     return ax
 
 
@@ -356,7 +356,7 @@ def plot_time_series(plan: PlanLike, fig: Figure | None = None) -> Figure:
     a_h.legend(loc="best", fontsize=7)
     for a in axes:
         a.grid(True, lw=0.3, alpha=0.5)
-    fig.suptitle(f"{_label(view)} ({view.status}): time series ({view.integrator}, "
+    fig.suptitle(f"{_label(view)} ({view.label}): time series ({view.integrator}, "
                  f"dt = {view.dt:g} s)", fontsize=10)
     fig.align_ylabels(axes)
     fig.tight_layout()
@@ -390,6 +390,6 @@ def plan_figure(plan: PlanLike, path: str | Path) -> Path:
     left, right = fig.subplots(1, 2)
     plot_trees(view, ax=left)
     plot_path(view, ax=right)
-    fig.suptitle(f"{_label(view)}: {view.status}", fontsize=11)
+    fig.suptitle(f"{_label(view)}: {view.label}", fontsize=11)
     fig.tight_layout()
     return save_png(fig, Path(path))

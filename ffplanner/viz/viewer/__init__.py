@@ -9,7 +9,7 @@ The parts:
   file (:func:`write_html`);
 * :mod:`.server` — the live meshcat server on 127.0.0.1 (:func:`serve`);
 * :mod:`.video` — GIF and MP4 export (:func:`write_gif`, :func:`write_mp4`);
-* :mod:`.cli` — ``ffplanner view``.
+* ``ffplanner view`` is :mod:`ffplanner.cli.view`.
 
 Plans are read and re-simulated by :meth:`ffplanner.plans.plan.Plan.rollout`.  The
 names below load their module on first use, so ``import ffplanner.viz.viewer`` is cheap.
@@ -38,8 +38,6 @@ _EXPORTS = {
     "render_frames": ".video",
     "write_gif": ".video",
     "write_mp4": ".video",
-    "cli_view": ".cli",
-    "add_view_command": ".cli",
 }
 
 __all__ = sorted(_EXPORTS)

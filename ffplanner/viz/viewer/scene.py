@@ -99,7 +99,7 @@ _MAX_TRACE_POINTS = 4000
 def plan_title(view: Rollout) -> str:
     """``<scenario> · seed <seed> · <status>``: what every view of a plan is titled."""
     seed = "?" if view.seed is None else str(view.seed)
-    return f"{view.scenario.name} · seed {seed} · {view.status}"
+    return f"{view.scenario.name} · seed {seed} · {view.label}"
 
 
 def goal_summary(view: Rollout) -> str:
