@@ -28,6 +28,7 @@ from ffplanner.collision.sat import (
     validate_convex_polygon,
 )
 from ffplanner.collision.world import SATWorld, body_polygons, min_clearance
+from ffplanner.core import jit as _jit  # noqa: F401  (numba's cache keyed by every kernel source)
 
 _LAZY = {
     # Coal is loaded only when used (importing it takes about 0.3-2 s)

@@ -1,0 +1,59 @@
+"""numba's cache cannot go stale: a kernel that inlines a helper of another file is
+recompiled when that helper changes (ffplanner.core.jit keys the cache by every kernel
+source of the package)."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import ffplanner
+from ffplanner.core import jit
+
+PROBE = """
+import numpy as np
+from ffplanner.core.momentum import _gradient_kernel
+out = np.empty((1, 2))
+_gradient_kernel(np.array([[0.3, 0.2]]), np.array([0.1, 0.2, 0.2]), np.array([0.0, 0.1, 0.1]),
+                 np.array([5.0, 1.0, 1.0]), np.array([0.1, 0.01, 0.01]), out)
+import ffplanner
+print(float(out[0, 0]), sum(_gradient_kernel.stats.cache_hits.values()), ffplanner.__file__)
+"""
+
+
+def _probe(root: Path) -> tuple[float, int]:
+    """The kernel's result in a fresh process importing the copy at ``root``, and whether
+    it came from numba's cache (1) or was compiled (0)."""
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["PYTHONPATH"] = str(root)
+    out = subprocess.run([sys.executable, "-c", PROBE], cwd=root, env=env, check=True,
+                         capture_output=True, text=True).stdout.split()
+    assert Path(out[2]).is_relative_to(root)  # the copy, not the installed package
+    return float(out[0]), int(out[1])
+
+
+def test_editing_an_inlined_helper_recompiles_its_callers(tmp_path):
+    root = tmp_path / "copy"
+    shutil.copytree(Path(ffplanner.__file__).parent, root / "ffplanner",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    before, hit = _probe(root)
+    assert hit == 0  # compiled
+    again, hit = _probe(root)
+    assert again == before and hit == 1  # from the cache
+    helper = root / "ffplanner" / "core" / "kincore.py"
+    text = helper.read_text()
+    assert "c[i] = math.cos(phi)\n" in text
+    helper.write_text(text.replace("c[i] = math.cos(phi)\n", "c[i] = 2.0 * math.cos(phi)\n",
+                                   1))  # momentum.py (the caller) is unchanged
+    after, hit = _probe(root)
+    assert hit == 0 and after != before  # recompiled: the new helper's result
+
+
+def test_the_stamp_covers_every_kernel_file():
+    files = {p.relative_to(jit.PACKAGE_ROOT).as_posix() for p in jit.kernel_files()}
+    assert {"core/kincore.py", "core/momentum.py", "core/dynamics.py",
+            "collision/world.py", "collision/sat.py"} <= files
+    assert len(jit.kernel_sources_hash()) == 64
