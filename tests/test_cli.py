@@ -7,7 +7,6 @@ a one-line message on stderr, no traceback and nothing written.
 from __future__ import annotations
 
 import json
-import multiprocessing as mp
 import re
 import subprocess
 import sys
@@ -214,22 +213,22 @@ def test_urdf_out_dir_is_a_file_exits_2(tmp_path):
 
 # ----------------------------------------------------------------------------- a solved plan
 
-QUICK_BUDGET = 6000
-
-
-def _run_seed(seed):
-    return plan(None, seed=seed, options={"max_nodes": QUICK_BUDGET})
+QUICK_BUDGET = 3000
+#: seeds that solve the paper task within QUICK_BUDGET nodes (3: 663 nodes on an AMD EPYC;
+#: the others in case another CPU's last-ulp differences change the search)
+QUICK_SEEDS = (3, 1, 0)
 
 
 @pytest.fixture(scope="module")
 def quick_seed():
-    """A seed that solves the paper task within a small budget, found with the API."""
+    """A seed that solves the paper task within a small budget, found with the API (the
+    first of QUICK_SEEDS that does: usually one plan)."""
     tried = []
-    with mp.get_context("fork").Pool(2) as pool:
-        for s, r in zip(range(16), pool.imap(_run_seed, range(16))):
-            tried.append((s, r.status, r.stats["nodes"]))
-            if r.solved:
-                return s, r
+    for s in QUICK_SEEDS:
+        r = plan(None, seed=s, options={"max_nodes": QUICK_BUDGET})
+        tried.append((s, r.status, r.stats["nodes"]))
+        if r.solved:
+            return s, r
     pytest.fail(f"no seed solved the paper task within {QUICK_BUDGET} nodes: {tried}")
 
 

@@ -198,7 +198,7 @@ def test_the_arrival_shape_predicts_the_base_attitude_by_zero_momentum():
 # ----------------------------------------------------------------------------- end to end
 def _plan(job):
     name, seed = job
-    return name, seed, plan(name, seed=seed, options={"time_limit": 120.0})
+    return name, seed, plan(name, seed=seed, options={"max_nodes": 25000})  # nodes, not time
 
 
 @pytest.fixture(scope="module")
@@ -240,7 +240,7 @@ def test_a_failed_search_says_which_condition_it_missed():
 def test_torque_headroom_keeps_the_plan_within_the_reduced_limits():
     """``torque_headroom`` reserves a share of every torque limit for feedback: every
     control of the plan, the arrival's included, stays within (1 - headroom) x the limit."""
-    r = plan("paper_task", seed=4, options={"torque_headroom": 0.3, "time_limit": 120.0})
+    r = plan("paper_task", seed=4, options={"torque_headroom": 0.3, "max_nodes": 25000})
     assert r.solved, r.message
     sc = load_scenario("paper_task")
     taus = np.abs(np.array([c.tau for c in r.controls]))

@@ -262,6 +262,7 @@ def controls_hash(controls) -> str:
     return hashlib.sha256(json.dumps(rows).encode()).hexdigest()[:16]
 
 
+@pytest.mark.record
 @pytest.mark.parametrize("name, seed", list(MAIN_PLANS))
 def test_two_joint_plans_are_those_of_main(name, seed):
     r = plan(name, seed=seed, options={"max_nodes": 3000})
@@ -297,6 +298,7 @@ BEFORE_PARTS = {
 }
 
 
+@pytest.mark.record
 @pytest.mark.parametrize("case", list(BEFORE_PARTS))
 def test_plans_are_those_before_the_parts(case):
     from ffplanner.planners.rrt.presets import preset_options

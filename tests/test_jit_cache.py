@@ -57,3 +57,14 @@ def test_the_stamp_covers_every_kernel_file():
     assert {"core/kincore.py", "core/momentum.py", "core/dynamics.py",
             "collision/world.py", "collision/sat.py"} <= files
     assert len(jit.kernel_sources_hash()) == 64
+
+
+def test_every_kernel_module_is_stamped_before_its_first_kernel():
+    """A kernel file lives in core/ or collision/ (their package imports the stamp) or
+    imports from them before its first kernel (the locators are in place by then)."""
+    for path in jit.kernel_files():
+        rel = path.relative_to(jit.PACKAGE_ROOT).as_posix()
+        if rel.startswith(("core/", "collision/")) or rel == "cli/jit_cache.py":
+            continue
+        head = path.read_text().split("njit", 1)[0]
+        assert "from ffplanner.core." in head or "from ffplanner.collision" in head, rel

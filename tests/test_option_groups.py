@@ -28,13 +28,34 @@ def test_every_option_is_in_exactly_one_group_in_field_order():
     assert {"search", "inputs", "reset", "connection", "metric"} <= set(GROUPS)
 
 
+def _documented_defaults() -> dict[str, object]:
+    """The defaults users read: docs/options.md's tables (a committed file, regenerated
+    only on purpose), parsed back to values."""
+    import ast
+    import math
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "options.md").read_text()
+    out: dict[str, object] = {}
+    for name, value in re.findall(r"^\| `(\w+)` \| [^|]+ \| `([^`]*)` \|", text, flags=re.M):
+        out[name] = {"inf": math.inf, "None": None, "True": True, "False": False}.get(
+            value, None) if value in ("inf", "None", "True", "False") else ast.literal_eval(value)
+    return out
+
+
 @pytest.mark.parametrize("group", list(GROUPS))
-def test_group_classes_take_their_one_default_from_the_options(group):
-    cls = group_class(group)
-    inst = cls()
+def test_group_classes_default_to_the_documented_defaults(group):
+    """Each group's defaults are the ones docs/options.md states (a default changed in
+    the code but not in the docs, or a group that keeps a stale copy, fails here)."""
+    documented = _documented_defaults()
+    inst = group_class(group)()
     for name in GROUPS[group][1]:
-        assert getattr(inst, name) == getattr(DEFAULTS, name)
+        assert name in documented, name
+        assert getattr(inst, name) == documented[name], name
     assert DEFAULTS.group(group) == inst
+    changed = dataclasses.replace(DEFAULTS, **{GROUPS[group][1][0]: None}).group(group)
+    assert changed != inst  # a group reads the options it is built from
     with pytest.raises(dataclasses.FrozenInstanceError):
         setattr(inst, GROUPS[group][1][0], None)
 

@@ -106,12 +106,27 @@ def with_parts(scenario, options, **parts):
 
 
 def test_defaults_satisfy_the_protocols(paper):
+    """The defaults have the protocols' members and behave as the protocols say."""
     parts = default_parts(paper, PlannerOptions())
     assert isinstance(parts.propagator, StatePropagator)
     assert isinstance(parts.validity, ValidityChecker)
     assert isinstance(parts.metric, DistanceMetric)
     assert isinstance(parts.sampler, TargetSampler)
     assert isinstance(parts.goal, GoalRegion)
+    x0, n1 = paper.start_state, paper.model.n_bodies
+    traj = parts.propagator.propagate(x0, np.zeros((3, 2)), 5)
+    assert traj.shape == (3, 5, 2 * n1) and parts.propagator.steps_propagated == 15
+    np.testing.assert_allclose(traj[:, -1], x0[None].repeat(3, 0), atol=1e-12)  # at rest
+    assert parts.validity.is_valid(paper.start_q)
+    assert not parts.validity.valid(np.array([[0.0, 9.0, 0.0]]))[0]  # beyond a joint limit
+    f = parts.metric.features(x0, np.zeros(2))
+    assert parts.metric.distance(f[None], f)[0] == 0.0
+    target = parts.sampler.sample(np.random.default_rng(0))
+    assert isinstance(target, PointTarget) and np.hypot(*target.point) <= paper.dem.reach
+    root = parts.goal.roots(np.random.default_rng(0), 2, parts.validity)
+    assert all(parts.goal.report(r).met for r in root)
+    assert not parts.goal.report(x0).met
+    assert parts.goal.configuration_residual(root[:, :n1]).shape == (2, 2)
     assert parts.true_validity is parts.validity  # clearance 0: one world
     grown = default_parts(paper, PlannerOptions(clearance=0.01))
     assert grown.true_validity is not grown.validity

@@ -182,7 +182,8 @@ def test_time_series_momentum_is_flat(plan):
     tau_artists = [a for ax in fig.axes for a in ax.patches
                    if (a.get_gid() or "").startswith("tau-")]
     assert len(tau_artists) == 2  # one step plot per actuated joint
-    assert fig._suptitle.get_text().startswith("paper_task, seed 7 (solved): time series")
+    # a hand-made plan that says solved and misses the goal is titled INVALID
+    assert fig._suptitle.get_text().startswith("paper_task, seed 7 (INVALID: goal: ")
     # the rates panel: every DEM rate of the re-simulation
     _, X = plan_trajectory(plan)
     for j in range(3):

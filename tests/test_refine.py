@@ -229,11 +229,19 @@ def test_effort_duration_and_jump_of_known_controls():
     assert max_torque_jump(controls[:1]) == 0.0
 
 
-def test_package_is_callable_and_loads_lazily():
-    import ffplanner
+def test_refine_is_public_and_loads_crocoddyl_lazily():
+    """``import ffplanner`` and ``ffplanner.trajopt`` load no Crocoddyl; the first use of
+    the refinement does."""
+    import subprocess
+    import sys
 
-    assert callable(ffplanner.trajopt)
-    assert issubclass(ffplanner.trajopt.RefinementFailed, RuntimeError)
+    code = ("import sys, ffplanner, ffplanner.trajopt; "
+            "print('crocoddyl' in sys.modules, 'ffplanner.trajopt.solver' in sys.modules); "
+            "ffplanner.trajopt.RefinementFailed; print('crocoddyl' in sys.modules, "
+            "callable(ffplanner.refine))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["False", "False", "True", "True"]
 
 
 # ----------------------------------------------------------------------------- plans

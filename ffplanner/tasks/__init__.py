@@ -11,8 +11,6 @@ The heavy modules load lazily (PEP 562), so the command line starts fast.
 
 from typing import Any
 
-from ffplanner.core import jit as _jit  # noqa: F401  (numba's cache keyed by every kernel source)
-
 __all__ = ["generate_tasks", "generate_task", "Task", "TaskOptions"]
 
 

@@ -18,8 +18,6 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from ffplanner.core import jit as _jit  # noqa: F401  (numba's cache keyed by every kernel source)
-
 __all__ = ["refine", "RefinementFailed", "RefineOptions", "original_plan"]
 
 _LAZY = {"refine": "api", "RefinementFailed": "api", "original_plan": "plans",
