@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ffplanner.core.angles import wrap_angle
 from ffplanner.core.kincore import (
     dem_com_positions_batch,
     dem_end_effector_jacobians_batch,
@@ -175,10 +176,6 @@ def workspace_radii(dem: DEMParameters) -> tuple[float, float]:
     return r_min, r_max
 
 
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
 def ik_last_two(dem: DEMParameters, q_free: np.ndarray, goal: np.ndarray, elbow: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
     """Closed-form IK of the last two DEM links: the last two relative angles that put
@@ -199,7 +196,7 @@ def ik_last_two(dem: DEMParameters, q_free: np.ndarray, goal: np.ndarray, elbow:
     t_last = np.asarray(elbow, dtype=float) * np.arccos(np.clip(c, -1.0, 1.0))
     phi_a = np.arctan2(dy, dx) - np.arctan2(b * np.sin(t_last), a + b * np.cos(t_last))
     prev = phi_free[:, -1] if nf else np.zeros(k)
-    return np.column_stack([q_free, _wrap(phi_a - prev), t_last]), np.abs(c) <= 1.0
+    return np.column_stack([q_free, wrap_angle(phi_a - prev), t_last]), np.abs(c) <= 1.0
 
 
 def _reachable_free_angles(dem: DEMParameters, goal: np.ndarray, rng: np.random.Generator,
@@ -229,7 +226,7 @@ def _reachable_free_angles(dem: DEMParameters, goal: np.ndarray, rng: np.random.
             phi[:, i] = np.where(empty, np.nan, np.arctan2(v[:, 1], v[:, 0]) + beta)
         p = p + W[i] * np.column_stack([np.cos(phi[:, i]), np.sin(phi[:, i])])
     q = np.diff(phi, axis=1, prepend=0.0)
-    q[:, 1:] = _wrap(q[:, 1:])
+    q[:, 1:] = wrap_angle(q[:, 1:])
     return q
 
 
@@ -293,7 +290,7 @@ def solve_ik(
             qs, ok = ik_last_two(dem, free, goal, elbow_sign * sign_flip)
             within = ok & np.all((qs >= lo) & (qs <= hi), axis=1)
             if base_attitude is not None:  # (an arm of one link has no free attitude)
-                within &= np.abs(_wrap(qs[:, 0] - base_attitude[0])) <= base_attitude[1]
+                within &= np.abs(wrap_angle(qs[:, 0] - base_attitude[0])) <= base_attitude[1]
             for qi in qs[within]:
                 if accept is None or accept(qi):
                     found.append(qi)

@@ -47,7 +47,7 @@ from typing import Any
 import numpy as np
 
 from ffplanner.collision.world import SATWorld, min_clearance
-from ffplanner.core.kinematics import end_effector, workspace_radii
+from ffplanner.core.kinematics import end_effector, ik_last_two, workspace_radii
 from ffplanner.core.momentum import attitude_along
 from ffplanner.errors import InputError
 from ffplanner.planners.ompl.control import ompl_session, planner_vertex_count, weak_callback
@@ -75,10 +75,6 @@ def _import_ompl():
     return ob, og, ou
 
 
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
 def fixed_base_ik(scenario: Scenario, theta1: float, rng: np.random.Generator,
                   count: int = 8, max_tries: int = 20000, batch: int = 256) -> np.ndarray:
     """Actuated-joint solutions (k, n), k <= ``count``, of the end-effector goal.
@@ -94,7 +90,6 @@ def fixed_base_ik(scenario: Scenario, theta1: float, rng: np.random.Generator,
     goal = np.asarray(scenario.goal.end_effector, dtype=float)
     n1 = model.n_bodies
     lo, hi = model.joint_lower, model.joint_upper
-    a, b = dem.W[-2], dem.W[-1]
     n_free = n1 - 3  # relative angles between the base and the last two links
     found: list[np.ndarray] = []
     tries = 0
@@ -102,23 +97,16 @@ def fixed_base_ik(scenario: Scenario, theta1: float, rng: np.random.Generator,
         k = 1 if n_free == 0 else min(batch, max_tries - tries)
         tries += k
         free = rng.uniform(lo[:n_free], hi[:n_free], size=(k, n_free))
-        phi = theta1 + np.cumsum(np.column_stack([np.zeros(k), free]), axis=1)  # (k, n1-2)
-        px = (dem.W[: n1 - 2] * np.cos(phi)).sum(axis=1)
-        py = (dem.W[: n1 - 2] * np.sin(phi)).sum(axis=1)
-        dx, dy = goal[0] - px, goal[1] - py
-        c = (dx * dx + dy * dy - a * a - b * b) / (2 * a * b)
-        reach = np.abs(c) <= 1.0
-        for sign in (1.0, -1.0):
-            t_last = sign * np.arccos(np.clip(c, -1.0, 1.0))
-            phi_a = np.arctan2(dy, dx) - np.arctan2(b * np.sin(t_last), a + b * np.cos(t_last))
-            t_a = _wrap(phi_a - phi[:, -1])
-            qa = np.column_stack([free, t_a, t_last])
+        q_free = np.column_stack([np.full(k, theta1), free])
+        for sign in (1.0, -1.0):  # both elbows, closed form (core.kinematics.ik_last_two)
+            q, reach = ik_last_two(dem, q_free, goal, np.full(k, sign))
+            qa = q[:, 1:]
             ok = reach & np.all((qa >= lo) & (qa <= hi), axis=1)
             for sol in qa[ok]:
-                q = np.concatenate(([theta1], sol))
+                full = np.concatenate(([theta1], sol))
                 if any(np.allclose(sol, f, atol=1e-9) for f in found):
                     continue
-                if world.is_valid(q) and np.hypot(*(end_effector(dem, q) - goal)) < 1e-9:
+                if world.is_valid(full) and np.hypot(*(end_effector(dem, full) - goal)) < 1e-9:
                     found.append(sol)
                 if len(found) >= count:
                     break

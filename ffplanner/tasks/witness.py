@@ -41,7 +41,7 @@ from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import bend_profile  # b(s) = 64 s^3 (1 - s)^3, b', b''
 from ffplanner.planners.rrt.lsq import least_squares_batched
 from ffplanner.problem.options import DEFAULTS
-from ffplanner.plans.plan import Control
+from ffplanner.plans.controls import Control, as_arrays, propagate_controls
 
 __all__ = ["JointPath", "Witness", "WitnessOptions", "sample_path", "duration_for",
            "smooth_motion", "smooth_configurations", "discretise", "replay", "settle",
@@ -135,14 +135,9 @@ def replay(prop: BatchPropagator, x0: np.ndarray, controls: list[Control]
            ) -> tuple[np.ndarray, np.ndarray]:
     """Every integration step from ``x0`` (the start included) and the state after each
     control: shapes (steps + 1, 2(n+1)) and (len(controls), 2(n+1))."""
-    x = np.asarray(x0, dtype=float)
-    pieces, states = [x[None]], []
-    for c in controls:
-        traj = prop.propagate(x, np.asarray(c.tau)[None], int(c.steps))[0]
-        pieces.append(traj)
-        x = traj[-1]
-        states.append(x)
-    return np.concatenate(pieces), np.array(states)
+    taus, steps = as_arrays(controls, prop.dem.n_joints - 1)
+    trajectory = propagate_controls(prop, x0, taus, steps)
+    return trajectory, trajectory[np.cumsum(steps)]
 
 
 def settle(prop: BatchPropagator, x0: np.ndarray, controls: list[Control], end_q: np.ndarray,

@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ffplanner.core.angles import wrap_angle
 from ffplanner.planners.parts import GoalRegion, StatePropagator
 from ffplanner.planners.rrt.lsq import least_squares_batched as _least_squares
-from ffplanner.plans.checks import wrap_angle
-from ffplanner.plans.plan import Control
+from ffplanner.plans.controls import Control, as_arrays, propagate_controls
 from ffplanner.problem.options import PlannerOptions
 
 __all__ = ["Steering"]
@@ -108,9 +108,8 @@ class Steering:
         first = max(first, len(controls) - self.opts.repair_controls)
         if first >= len(controls):
             return None
-        x0 = self.start
-        for c in controls[:first]:
-            x0 = self.prop.propagate(x0, c.tau[None], c.steps)[0, -1]
+        head = controls[:first]
+        x0 = propagate_controls(self.prop, self.start, *as_arrays(head, len(self.limits)))[-1]
         tail = controls[first:]
         steered = self.steer_to_goal(x0, np.array([c.tau for c in tail]),
                                      [c.steps for c in tail])

@@ -33,7 +33,12 @@ from typing import Any
 
 import numpy as np
 
-from ffplanner.core.kinematics import dem_joint_positions, end_effector, sm_body_frames
+from ffplanner.core.kinematics import (
+    dem_joint_positions,
+    end_effector,
+    sm_body_frames,
+    sm_body_polygons,
+)
 from ffplanner.errors import InputError
 from ffplanner.plans.plan import PlanLike, Rollout, as_rollout
 from ffplanner.viz.figures import OKABE_ITO, goal_region
@@ -247,14 +252,8 @@ def scene_bounds(view: Rollout) -> tuple[np.ndarray, np.ndarray]:
     n1 = view.model.n_bodies
     step = max(1, len(view.times) // 200)
     Q = np.vstack([view.states[::step, :n1], view.states[-1:, :n1]])
-    origins, phi = sm_body_frames(view.model, view.dem, Q)
-    pts = [np.zeros((1, 2))]
-    for i, body in enumerate(view.model.bodies):
-        c, s = np.cos(phi[:, i, None]), np.sin(phi[:, i, None])
-        x, y = body.shape[:, 0], body.shape[:, 1]
-        wx = origins[:, i, 0, None] + c * x - s * y
-        wy = origins[:, i, 1, None] + s * x + c * y
-        pts.append(np.stack([wx, wy], axis=-1).reshape(-1, 2))
+    pts = [np.zeros((1, 2))]  # the bodies placed as the SAT world places them
+    pts += [p.reshape(-1, 2) for p in sm_body_polygons(view.model, view.dem, Q)]
     pts += [np.asarray(o.polygon, dtype=float) for o in view.scenario.obstacles]
     centre, radius = goal_region(view.scenario)
     pts.append(np.array([centre - radius, centre + radius]))
