@@ -58,7 +58,9 @@ def test_csv_replays_itself(table, view):
 
 def test_cli_export_writes_the_csv(plan_file, tmp_path, capsys):
     out = tmp_path / "series.csv"
-    assert main(["export", str(plan_file), "--csv", str(out)]) == 0
+    # the hand plan says solved and misses the goal: refused unless --force
+    assert main(["export", str(plan_file), "--csv", str(out)]) == 1 and not out.exists()
+    assert main(["export", str(plan_file), "--csv", str(out), "--force"]) == 0
     assert capsys.readouterr().out.strip() == str(out)
     assert out.read_text().splitlines()[0] == HEADER
 

@@ -125,7 +125,7 @@ def _count_rollouts(monkeypatch) -> list:
 
 def test_ffplanner_plot_resimulates_once(plan_file, tmp_path, monkeypatch, capsys):
     calls = _count_rollouts(monkeypatch)
-    assert main(["plot", str(plan_file), "--out", str(tmp_path / "figs")]) == 0
+    assert main(["plot", str(plan_file), "--out", str(tmp_path / "figs")]) == 1  # INVALID
     assert len(calls) == 1
     assert len(capsys.readouterr().out.splitlines()) == 3  # three figures
     calls.clear()

@@ -327,7 +327,7 @@ def test_camera_looks_straight_down_with_x_to_the_right(view):
 def test_cli_view_html(tmp_path, plan_file):
     out = tmp_path / "play.html"
     args = argparse.Namespace(plan=str(plan_file), html=str(out), no_block=False, port=None)
-    assert cli_view(args) == 0
+    assert cli_view(args) == 1  # the hand plan misses its goal: INVALID
     assert out.stat().st_size > 100_000
 
 
@@ -370,7 +370,7 @@ def test_cli_view_no_block_serves_on_the_port(plan_file):
     port = _free_port()
     args = argparse.Namespace(plan=str(plan_file), html=None, no_block=True, port=port)
     try:
-        assert cli_view(args) == 0
+        assert cli_view(args) == 1  # the hand plan misses its goal: INVALID
         url = f"http://127.0.0.1:{port}/static/"
         assert url in vserver._SERVERS
         with urllib.request.urlopen(url, timeout=10) as r:
@@ -421,7 +421,7 @@ def test_cli_view_blocks_until_ctrl_c_then_stops_the_server(plan_file, signame):
         time.sleep(0.5)
         assert proc.poll() is None  # still serving: it blocks
         proc.send_signal(getattr(signal, signame))
-        assert proc.wait(30) == 0, proc.stderr.read()
+        assert proc.wait(30) == 1, proc.stderr.read()  # served; INVALID: exit 1
     finally:
         if proc.poll() is None:  # SIGTERM first: the viewer then stops its server too
             proc.terminate()
@@ -440,6 +440,6 @@ def test_add_view_command_parses_the_documented_options(tmp_path, plan_file):
     args = parser.parse_args(["view", str(plan_file), "--html", str(tmp_path / "p.html")])
     assert args.func is cli_view
     assert (args.plan, args.no_block, args.port) == (str(plan_file), False, None)
-    assert args.func(args) == 0 and (tmp_path / "p.html").is_file()
+    assert args.func(args) == 1 and (tmp_path / "p.html").is_file()  # drawn, INVALID
     args = parser.parse_args(["view", "p.json", "--no-block", "--port", "7100"])
     assert (args.no_block, args.port, args.html) == (True, 7100, None)

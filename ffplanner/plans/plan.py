@@ -136,17 +136,17 @@ class Plan:
         ``goal``, ``torque``, ``continuous``, and ``status``: the plan says ``solved``),
         against ``scenario`` (a Scenario, a file or a built-in name; default the plan's
         own).  The step, integrator, rate bound and margin are the plan's (its
-        ``options``: ``clearance`` grows the obstacles of the step check, ``max_speed``
-        bounds the rates), the torque limits the model's.  Returns a :class:`Verdict`."""
+        ``options``, when a planner made it: ``clearance`` grows the obstacles of the step
+        check, ``max_speed`` bounds the rates; none without), the torque limits the
+        model's.  Returns a :class:`Verdict`."""
         from ffplanner.collision.world import SATWorld, inflate_polygon
-        from ffplanner.problem.options import PlannerOptions
         from ffplanner.problem.scenario import load_scenario
 
         sc = (self.scenario if scenario is None else
               scenario if isinstance(scenario, Scenario) else load_scenario(scenario))
-        opts = self.options or {}
-        clearance = float(opts.get("clearance", PlannerOptions.clearance) or 0.0)
-        max_speed = float(opts.get("max_speed", PlannerOptions.max_speed) or math.inf)
+        opts = self.options or {}  # the planner's margins, when a planner made it
+        clearance = float(opts.get("clearance") or 0.0)
+        max_speed = float(opts.get("max_speed") or math.inf)
         polys = list(sc.obstacle_polygons)
         true_world = SATWorld(sc.model, sc.dem, polys)
         world = (true_world if clearance == 0 else
