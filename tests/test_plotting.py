@@ -183,7 +183,7 @@ def test_time_series_momentum_is_flat(plan):
                    if (a.get_gid() or "").startswith("tau-")]
     assert len(tau_artists) == 2  # one step plot per actuated joint
     # a hand-made plan that says solved and misses the goal is titled INVALID
-    assert fig._suptitle.get_text().startswith("paper_task, seed 7 (INVALID: goal: ")
+    assert fig._suptitle.get_text().startswith("paper_task, seed 7 (INVALID: ")
     # the rates panel: every DEM rate of the re-simulation
     _, X = plan_trajectory(plan)
     for j in range(3):

@@ -311,8 +311,8 @@ def test_original_plan_replays_the_input(rest_files):
 
 
 def test_refinement_figure_and_plot(rest_files, tmp_path):
-    from ffplanner.trajopt import refinement_figure
     from ffplanner.viz.files import save_figures
+    from ffplanner.viz.refine_figure import refinement_figure
 
     data = json.loads(rest_files[1].read_text())
     fig = refinement_figure(data)

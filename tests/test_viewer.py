@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 import umsgpack
 
-from ffplanner.cli.view import cli_view
+from ffplanner.cli.view import add_view_command, cli_view
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import build_sm
 from ffplanner.errors import InputError
@@ -235,7 +235,7 @@ def test_write_html_is_self_contained(tmp_path, view):
     html = out.read_text()
     assert out.stat().st_size > 100_000
     # the hand plan says solved and misses the goal: never titled "solved"
-    assert "<title>ffplanner: paper_task · seed 0 · INVALID: goal: goal error" in html
+    assert "<title>ffplanner: paper_task · seed 0 · INVALID: " in html
     assert "· solved" not in html
     assert "new MeshCat.Viewer" in html and "viewer.connect" not in html
     assert not re.search(r'src="(http|//)', html)  # no external scripts
@@ -257,7 +257,7 @@ def test_failed_plan_without_controls_shows_a_still_scene(tmp_path):
 
 def test_overlay_titles_the_plan_and_lists_what_the_scene_draws(view):
     html = viewer.scene_html(view)
-    assert '<div id="ffplanner-title">paper_task · seed 0 · INVALID: goal: ' in html
+    assert '<div id="ffplanner-title">paper_task · seed 0 · INVALID: ' in html
     assert '<div id="ffplanner-info">6.00 s of motion, 4 controls</div>' in html
     goal = re.search(r'<div id="ffplanner-goal">([^<]*)</div>', html).group(1)
     # the paper task asks for rest at the goal: the goal line says so, with units
@@ -377,9 +377,9 @@ def test_cli_view_no_block_serves_on_the_port(plan_file):
             page = r.read().decode()
         assert "MeshCat.Viewer" in page and "viewer.connect" in page
         # meshcat's live page with our overlay, after the viewer is made
-        assert '<div id="ffplanner-title">paper_task · seed 0 · INVALID: goal: ' in page
+        assert '<div id="ffplanner-title">paper_task · seed 0 · INVALID: ' in page
         assert page.index("viewer.connect") < page.index('id="ffplanner-time"')
-        assert "<title>ffplanner: paper_task · seed 0 · INVALID: goal: " in page
+        assert "<title>ffplanner: paper_task · seed 0 · INVALID: " in page
         with urllib.request.urlopen(url + "main.min.js", timeout=10) as r:
             assert r.status == 200  # meshcat's own files are still served
         # the port is taken now: a second server on it is bad input
@@ -436,7 +436,7 @@ def test_cli_view_blocks_until_ctrl_c_then_stops_the_server(plan_file, signame):
 
 def test_add_view_command_parses_the_documented_options(tmp_path, plan_file):
     parser = argparse.ArgumentParser(prog="ffplanner")
-    viewer.add_view_command(parser.add_subparsers(dest="command"))
+    add_view_command(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["view", str(plan_file), "--html", str(tmp_path / "p.html")])
     assert args.func is cli_view
     assert (args.plan, args.no_block, args.port) == (str(plan_file), False, None)

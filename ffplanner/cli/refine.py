@@ -46,9 +46,11 @@ def _cmd_refine(args: argparse.Namespace) -> int:
     from ffplanner.errors import InputError, output_file
     from ffplanner.plans.plan import Plan
     from ffplanner.trajopt import RefinementFailed, refine
+    from ffplanner.trajopt.inputs import read_plan
 
     out = output_file(args.out, "--out")
     plan = Plan.load(args.plan)
+    read_plan(plan, args.scenario)  # bad input (exit 2) before the verdict (exit 1)
     if refuse_invalid(plan, args.force, "refine"):
         return 1
     try:

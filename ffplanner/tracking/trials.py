@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from ffplanner.plans.plan import finite_json
 from ffplanner.tracking.make import make_controller
 from ffplanner.tracking.perturbation import check_levels, sample_perturbation
 from ffplanner.tracking.reference import Reference
@@ -99,7 +100,7 @@ def run_trials(reference: Reference, controllers: Sequence[str], trials: int,
                 doc = trial.to_plan(source)
                 doc["tracking"].update(trial=i, seed=seed, model_error=model_error,
                                        state_error=state_error)
-                path.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n")
+                path.write_text(json.dumps(finite_json(doc), indent=1, allow_nan=False) + "\n")
             if progress is not None:
                 progress(name, i, trial)
         results[name] = rows
