@@ -310,8 +310,10 @@ def _css_rgb(color: int) -> str:
 def _check_overlay(info: dict, view) -> None:
     """Title (scenario, seed, status), legend (what the scene draws, in its colours), time
     readout: all inside the window, apart from each other."""
-    assert info["title"] == "paper_task · seed 0 · solved"
-    assert info["page_title"] == "ffplanner: paper_task · seed 0 · solved (6.00 s)"
+    # the hand plan says solved and misses its goal: the page says INVALID, not solved
+    assert info["title"] == f"paper_task · seed 0 · {view.label}"
+    assert info["title"].startswith("paper_task · seed 0 · INVALID: ")
+    assert info["page_title"] == f"ffplanner: paper_task · seed 0 · {view.label} (6.00 s)"
     items = {i["key"]: i for i in info["items"]}
     assert list(items) == ["sm", "dem", "tree-forward", "tree-backward", "trace", "ee", "goal",
                            "obstacle"]

@@ -15,12 +15,15 @@ from ffplanner.core import jit
 
 PROBE = """
 import numpy as np
+from ffplanner.cli.jit_cache import cold_kernels
 from ffplanner.core.momentum import _gradient_kernel
+cold = int(bool(cold_kernels({"gradient": _gradient_kernel})))  # the plan command's notice
 out = np.empty((1, 2))
 _gradient_kernel(np.array([[0.3, 0.2]]), np.array([0.1, 0.2, 0.2]), np.array([0.0, 0.1, 0.1]),
                  np.array([5.0, 1.0, 1.0]), np.array([0.1, 0.01, 0.01]), out)
 import ffplanner
-print(float(out[0, 0]), sum(_gradient_kernel.stats.cache_hits.values()), ffplanner.__file__)
+print(float(out[0, 0]), sum(_gradient_kernel.stats.cache_hits.values()), ffplanner.__file__,
+      cold)
 """
 
 
@@ -32,6 +35,7 @@ def _probe(root: Path) -> tuple[float, int]:
     out = subprocess.run([sys.executable, "-c", PROBE], cwd=root, env=env, check=True,
                          capture_output=True, text=True).stdout.split()
     assert Path(out[2]).is_relative_to(root)  # the copy, not the installed package
+    assert int(out[3]) == 1 - int(out[1])  # the cold-cache notice says what will happen
     return float(out[0]), int(out[1])
 
 

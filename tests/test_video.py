@@ -85,7 +85,7 @@ def test_failed_plan_without_motion_is_one_frame(tmp_path):
 def test_cli_view_gif_and_mp4(plan_file, tmp_path):
     gif, mp4 = tmp_path / "a.gif", tmp_path / "a.mp4"
     assert main(["view", str(plan_file), "--gif", str(gif), "--mp4", str(mp4),
-                 "--fps", "4"]) == 0
+                 "--fps", "4"]) == 1  # drawn; the hand plan is INVALID
     assert Image.open(gif).n_frames == 25
     assert mp4.read_bytes()[4:8] == b"ftyp"  # an MP4 container
 
