@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -229,19 +231,14 @@ def test_effort_duration_and_jump_of_known_controls():
     assert max_torque_jump(controls[:1]) == 0.0
 
 
-def test_refine_is_public_and_loads_crocoddyl_lazily():
-    """``import ffplanner`` and ``ffplanner.trajopt`` load no Crocoddyl; the first use of
-    the refinement does."""
-    import subprocess
-    import sys
-
-    code = ("import sys, ffplanner, ffplanner.trajopt; "
-            "print('crocoddyl' in sys.modules, 'ffplanner.trajopt.solver' in sys.modules); "
-            "ffplanner.trajopt.RefinementFailed; print('crocoddyl' in sys.modules, "
-            "callable(ffplanner.refine))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout.split()
-    assert out == ["False", "False", "True", "True"]
+def test_refine_is_a_function_of_the_api_and_crocoddyl_loads_lazily():
+    code = ("import sys, ffplanner, ffplanner.trajopt as t; "
+            "assert 'crocoddyl' not in sys.modules, 'crocoddyl loaded by import ffplanner'; "
+            "assert callable(ffplanner.refine) and not isinstance(ffplanner.refine, type(t)); "
+            "assert issubclass(t.RefinementFailed, RuntimeError); "
+            "assert 'crocoddyl' in sys.modules, 'RefinementFailed did not load the solver'")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
 
 
 # ----------------------------------------------------------------------------- plans

@@ -46,7 +46,7 @@ from ffplanner.plans.controls import Control
 from ffplanner.problem.goal import ScenarioGoal
 from ffplanner.problem.scenario import Scenario
 
-__all__ = ["ArrivalSteer", "Arrival", "bend_profile"]
+__all__ = ["ArrivalSteer", "Arrival", "bend_profile", "track_reference"]
 
 _S = np.linspace(0.0, 1.0, 97)  # path samples (quadrature of the attitude integral)
 
@@ -54,19 +54,59 @@ _S = np.linspace(0.0, 1.0, 97)  # path samples (quadrature of the attitude integ
 def bend_profile(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """b(s) = 64 s^3 (1-s)^3 and its first two derivatives (b(1/2) = 1)."""
     u = 1.0 - s
-    b = 64.0 * s**3 * u**3
-    db = 192.0 * s**2 * u**2 * (u - s)
+    s2, u2 = s * s, u * u  # (products, not np.power: its loop depends on the CPU)
+    b = 64.0 * (s2 * s) * (u2 * u)
+    db = 192.0 * s2 * u2 * (u - s)
     ddb = 384.0 * s * u * (u * u - 3.0 * s * u + s * s)
     return b, db, ddb
 
 
 _B = bend_profile(_S)
-#: Gauss-Legendre nodes and weights on [0, 1] for the attitude integral of the shape solve
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+#: Gauss-Legendre nodes and weights on [-1, 1] (16 points; the positive half, as
+#: ``numpy.polynomial.legendre.leggauss(16)`` gives them), written out: leggauss solves an
+#: eigenproblem through LAPACK, whose last bits depend on the CPU
+_GL_X_POS = (0.09501250983763744, 0.2816035507792589, 0.45801677765722737, 0.6178762444026438,
+             0.755404408355003, 0.8656312023878318, 0.9445750230732326, 0.9894009349916499)
+_GL_W_POS = (0.18945061045506864, 0.18260341504492364, 0.16915651939500265,
+             0.1495959888165767, 0.12462897125553407, 0.0951585116824926,
+             0.062253523938647456, 0.027152459411754176)
+_GL_X = np.concatenate([-np.array(_GL_X_POS[::-1]), _GL_X_POS])
+_GL_W = np.concatenate([_GL_W_POS[::-1], _GL_W_POS])
+#: ... on [0, 1] for the attitude integral of the shape solve
 _GS, _GW = 0.5 * (_GL_X + 1.0), 0.5 * _GL_W
 _GB = bend_profile(_GS)
-#: inverse of the quintic's end conditions a(1), a'(1), a''(1) in c3, c4, c5
-_QUINTIC_INV = np.linalg.inv(np.array([[1.0, 1.0, 1.0], [3.0, 4.0, 5.0], [6.0, 12.0, 20.0]]))
+#: inverse of the quintic's end conditions a(1), a'(1), a''(1) in c3, c4, c5 (exact)
+_QUINTIC_INV = np.array([[10.0, -4.0, 0.5], [-15.0, 7.0, -1.0], [6.0, -3.0, 0.5]])
+
+
+def track_reference(dem, prop, x0: np.ndarray, reference, n_track: int, n_hold: int,
+                    steps: int, h: float, limits: np.ndarray, gain: float, settled
+                    ) -> tuple[list[Control], np.ndarray, np.ndarray]:
+    """Computed-torque tracking of a joint reference through the DEM dynamics.
+
+    ``reference(t)`` gives the actuated joints' angles [rad], rates [rad/s] and
+    accelerations [rad/s^2] at time t [s]; every ``h = steps * dt`` s the torque of the
+    DEM's inverse dynamics (passive base) for the reference acceleration plus PD feedback
+    (natural frequency ``gain`` [rad/s], critically damped), clipped to ``limits`` [N m],
+    is held through ``prop``; ``n_track`` controls follow the reference, then up to
+    ``n_hold`` more hold its end until ``settled(x)``.  Returns the controls, the
+    trajectory (every step, ``x0`` first) and the final state."""
+    n1 = len(limits) + 1
+    kp, kd = gain * gain, 2.0 * gain
+    x = np.asarray(x0, dtype=float)
+    controls, pieces = [], [x[None]]
+    for k in range(n_track + n_hold):
+        a_d, da_d, dda_d = reference(k * h)
+        acc = dda_d + kd * (da_d - x[n1 + 1:]) + kp * (a_d - x[1:n1])
+        tau, _ = passive_inverse_dynamics(dem, x[:n1], x[n1:], acc)
+        tau = np.clip(tau, -limits, limits)
+        traj = prop.propagate(x, tau[None], steps)[0]
+        controls.append(Control(tau=tau, steps=steps))
+        pieces.append(traj)
+        x = traj[-1]
+        if k >= n_track and settled(x):
+            break
+    return controls, np.concatenate(pieces), x
 
 
 @dataclass(frozen=True)
@@ -122,9 +162,12 @@ class ArrivalSteer:
         w = np.asarray(w)[..., None, :]
         b, db, ddb = (x[:, None] for x in (bend_profile(s) if bump is None else bump))
         S = s[:, None]
-        a = a0 + v0 * S + c3 * S**3 + c4 * S**4 + c5 * S**5 + w * b
-        da = v0 + 3 * c3 * S**2 + 4 * c4 * S**3 + 5 * c5 * S**4 + w * db
-        dda = 6 * c3 * S + 12 * c4 * S**2 + 20 * c5 * S**3 + w * ddb
+        S2 = S * S  # powers as products (np.power's loop depends on the CPU)
+        S3 = S2 * S
+        S4 = S3 * S
+        a = a0 + v0 * S + c3 * S3 + c4 * S4 + c5 * (S4 * S) + w * b
+        da = v0 + 3 * c3 * S2 + 4 * c4 * S3 + 5 * c5 * S4 + w * db
+        dda = 6 * c3 * S + 12 * c4 * S2 + 20 * c5 * S3 + w * ddb
         return a, da, dda
 
     def _residual(self, Z: np.ndarray, th0: float, a0: np.ndarray, v0: np.ndarray,
@@ -190,31 +233,21 @@ class ArrivalSteer:
         """Computed-torque tracking of the timed path, then the hold; controls, the
         trajectory (every step, start included) and the final state."""
         n1, opts = self.n1, self.opts
-        wn = opts.arrive_gain
-        kp, kd = wn * wn, 2.0 * wn
         a0, v0 = x0[1:n1], x0[n1 + 1:] * T
-        c3, c4, c5 = self._coeffs(a0, v0, a1)
         g = self.goal.spec
         rate_goal = 0.3 * g.max_rate if g.max_rate is not None else math.inf
-        x = np.asarray(x0, dtype=float)
-        controls, pieces = [], [x[None]]
-        n_track = int(math.ceil(T / self.h))
-        n_hold = int(math.ceil(opts.arrive_settle / self.h))
-        for k in range(n_track + n_hold):
-            s = min(k * self.h / T, 1.0)
+
+        def reference(t: float):
+            s = min(t / T, 1.0)
             a_d, da_d, dda_d = self.path(a0, v0, a1, w, s=np.array([s]))
-            acc = dda_d[0] / T**2 + kd * (da_d[0] / T - x[n1 + 1:]) + kp * (a_d[0] - x[1:n1])
-            tau, _ = passive_inverse_dynamics(self.dem, x[:n1], x[n1:], acc)
-            tau = np.clip(tau, -self.limits, self.limits)
-            traj = self.prop.propagate(x, tau[None], self.steps)[0]
-            controls.append(Control(tau=tau, steps=self.steps))
-            pieces.append(traj)
-            x = traj[-1]
-            if k >= n_track and np.abs(x[n1:]).max() <= rate_goal and self.goal.report(
-                    x).met:
-                break
-        trajectory = np.concatenate(pieces)
-        return controls, trajectory, x
+            return a_d[0], da_d[0] / T, dda_d[0] / T**2
+
+        def settled(x: np.ndarray) -> bool:
+            return bool(np.abs(x[n1:]).max() <= rate_goal and self.goal.report(x).met)
+
+        return track_reference(self.dem, self.prop, x0, reference, int(math.ceil(T / self.h)),
+                               int(math.ceil(opts.arrive_settle / self.h)), self.steps,
+                               self.h, self.limits, opts.arrive_gain, settled)
 
     def steer(self, x0: np.ndarray, rng: np.random.Generator | None = None,
               tries: int = 1) -> Arrival | None:
