@@ -71,4 +71,4 @@ def test_every_kernel_module_is_stamped_before_its_first_kernel():
         if rel.startswith(("core/", "collision/")) or rel == "cli/jit_cache.py":
             continue
         head = path.read_text().split("njit", 1)[0]
-        assert "from ffplanner.core." in head or "from ffplanner.collision" in head, rel
+        assert "from ffplanner.core" in head or "from ffplanner.collision" in head, rel

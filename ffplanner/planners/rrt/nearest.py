@@ -21,6 +21,8 @@ import math
 import numba
 import numpy as np
 
+from ffplanner.core import jit as _jit  # noqa: F401  (numba's cache keyed by every kernel source)
+
 __all__ = ["KEEP", "nearest_euclidean"]
 
 #: nearest alive nodes kept by the pass (the candidates of the lazy rejections)
