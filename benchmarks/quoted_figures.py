@@ -42,7 +42,7 @@ QUOTES: dict[str, dict] = {
 
 
 def figures(result, torque_limits) -> dict:
-    """The quotable figures of a solved :class:`~ffplanner.plans.result.PlanResult`
+    """The quotable figures of a solved :class:`~ffplanner.plans.plan.Plan`
     (``torque_limits`` [N m]: its model's)."""
     import numpy as np
 

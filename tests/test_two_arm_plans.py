@@ -187,7 +187,8 @@ def test_a_locked_arm_is_the_two_arm_robot_with_those_joints_held():
 
 def test_random_two_arm_tasks_come_with_a_witness_that_meets_both_goals(tmp_path, capsys):
     from ffplanner.plans.checks import resimulate
-    from ffplanner.plans.result import Control, load_plan_json
+    from ffplanner.plans.plan import Control
+    from ffplanner.plans.plan import read_json as load_plan_json
     from ffplanner.problem.scenario import load_scenario
 
     assert cli.main(["tasks", "--n", "1", "--seed", "5", "--model", "uarm_e_2arm",

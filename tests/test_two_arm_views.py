@@ -8,7 +8,7 @@ import pytest
 
 from ffplanner.core.treekin import tree_end_effectors
 from ffplanner.planners.rrt import plan
-from ffplanner.plans.rollout import plan_view
+from ffplanner.plans.plan import as_rollout
 from ffplanner.problem.scenario import scenario_from_dict
 from ffplanner.viz import viewer
 from ffplanner.viz.figures import plot_path, plot_time_series
@@ -35,7 +35,7 @@ def test_the_path_figure_draws_both_arms_goals_and_traces(result):
     assert not any(g.startswith("dem-pose-") for g in gids)  # no DEM chain for a tree
     arms = [a for a in ax.get_lines() if (a.get_gid() or "").startswith("arm-pose-")]
     assert {a.get_gid().rsplit("-", 1)[1] for a in arms} == {"a3", "b3"}
-    view = plan_view(result.to_dict())
+    view = as_rollout(result.to_dict())
     q_end = view.states[-1, :5]
     last = max(int(a.get_gid().split("-")[2]) for a in arms)
     for leaf, e in (("a3", 0), ("b3", 1)):  # each arm's polyline ends at its end-effector
@@ -63,7 +63,7 @@ def test_the_scene_has_both_goals_and_end_effectors_and_no_dem(result):
     assert not any("/dem/" in p for p in paths)
     anim = viewer.plan_animation(vis, result.to_dict(), fps=10)
     clips = {p.lower().rsplit("/", 1)[1]: c for p, c in anim.clips.items()}
-    view = plan_view(result.to_dict())
+    view = as_rollout(result.to_dict())
     end = tree_end_effectors(view.dem, view.states[-1, :5])
     np.testing.assert_allclose(clips["ee"].tracks["position"].values[-1][:2], end[0], atol=1e-12)
     np.testing.assert_allclose(clips["ee_b3"].tracks["position"].values[-1][:2], end[1],

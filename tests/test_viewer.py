@@ -22,7 +22,7 @@ from ffplanner.cli.view import add_view_command, cli_view
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import build_sm
 from ffplanner.errors import InputError
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.problem.scenario import load_scenario
 from ffplanner.viz import viewer
 from ffplanner.viz.viewer import server as vserver
@@ -47,8 +47,8 @@ ANIMATED = {"/meshcat/ffplanner/sm/base", "/meshcat/ffplanner/sm/link2",
 
 
 def hand_plan(controls=HAND_CONTROLS, integrator: str = "rk4", dt: float = 0.001,
-              status: str = "solved", seed: int = 0) -> PlanResult:
-    """A PlanResult of the paper task with constant-torque controls and fake trees."""
+              status: str = "solved", seed: int = 0) -> Plan:
+    """A Plan of the paper task with constant-torque controls and fake trees."""
     sc = load_scenario("paper_task")
     prop = BatchPropagator(sc.dem, dt=dt, method=integrator)
     x = sc.start_state
@@ -64,7 +64,7 @@ def hand_plan(controls=HAND_CONTROLS, integrator: str = "rk4", dt: float = 0.001
     fwd = np.vstack([build_sm(sc.model, sc.dem, sc.start_q).end_effector[None], *ee])
     fwd = np.vstack([fwd, fwd[rng.integers(0, len(fwd), 25)] + rng.normal(0, 0.03, (25, 2))])
     bwd = goal + rng.normal(0, 0.03, (20, 2))
-    return PlanResult(status=status, scenario=sc.to_dict(), integrator=integrator, dt=dt,
+    return Plan(status=status, scenario=sc.to_dict(), integrator=integrator, dt=dt,
                       start_state=sc.start_state, controls=ctrls,
                       states=np.array(states) if states else None, seed=seed,
                       trees={"forward": fwd, "backward": bwd})
@@ -112,8 +112,8 @@ def test_plan_view_resimulates_every_step(view, plan_file):
 
 def test_plan_view_accepts_result_dict_and_euler():
     plan = hand_plan(controls=[((0.01, 0.0), 300)], integrator="euler")
-    a = viewer.plan_view(plan)
-    b = viewer.plan_view(plan.to_dict())
+    a = viewer.as_rollout(plan)
+    b = viewer.as_rollout(plan.to_dict())
     np.testing.assert_array_equal(a.states, b.states)
     assert a.integrator == "euler"
     np.testing.assert_allclose(a.states[-1], plan.states[-1], atol=1e-12)
@@ -234,7 +234,9 @@ def test_write_html_is_self_contained(tmp_path, view):
     out = viewer.write_html(view, tmp_path / "play.html")
     html = out.read_text()
     assert out.stat().st_size > 100_000
-    assert "<title>ffplanner: paper_task · seed 0 · solved (6.00 s)</title>" in html
+    # the hand plan says solved and misses the goal: never titled "solved"
+    assert "<title>ffplanner: paper_task · seed 0 · INVALID: " in html
+    assert "· solved" not in html
     assert "new MeshCat.Viewer" in html and "viewer.connect" not in html
     assert not re.search(r'src="(http|//)', html)  # no external scripts
     cmds = html_commands(html)
@@ -255,7 +257,7 @@ def test_failed_plan_without_controls_shows_a_still_scene(tmp_path):
 
 def test_overlay_titles_the_plan_and_lists_what_the_scene_draws(view):
     html = viewer.scene_html(view)
-    assert '<div id="ffplanner-title">paper_task · seed 0 · solved</div>' in html
+    assert '<div id="ffplanner-title">paper_task · seed 0 · INVALID: ' in html
     assert '<div id="ffplanner-info">6.00 s of motion, 4 controls</div>' in html
     goal = re.search(r'<div id="ffplanner-goal">([^<]*)</div>', html).group(1)
     # the paper task asks for rest at the goal: the goal line says so, with units
@@ -325,7 +327,7 @@ def test_camera_looks_straight_down_with_x_to_the_right(view):
 def test_cli_view_html(tmp_path, plan_file):
     out = tmp_path / "play.html"
     args = argparse.Namespace(plan=str(plan_file), html=str(out), no_block=False, port=None)
-    assert cli_view(args) == 0
+    assert cli_view(args) == 1  # the hand plan misses its goal: INVALID
     assert out.stat().st_size > 100_000
 
 
@@ -368,16 +370,16 @@ def test_cli_view_no_block_serves_on_the_port(plan_file):
     port = _free_port()
     args = argparse.Namespace(plan=str(plan_file), html=None, no_block=True, port=port)
     try:
-        assert cli_view(args) == 0
+        assert cli_view(args) == 1  # the hand plan misses its goal: INVALID
         url = f"http://127.0.0.1:{port}/static/"
         assert url in vserver._SERVERS
         with urllib.request.urlopen(url, timeout=10) as r:
             page = r.read().decode()
         assert "MeshCat.Viewer" in page and "viewer.connect" in page
         # meshcat's live page with our overlay, after the viewer is made
-        assert '<div id="ffplanner-title">paper_task · seed 0 · solved</div>' in page
+        assert '<div id="ffplanner-title">paper_task · seed 0 · INVALID: ' in page
         assert page.index("viewer.connect") < page.index('id="ffplanner-time"')
-        assert "<title>ffplanner: paper_task · seed 0 · solved (6.00 s)</title>" in page
+        assert "<title>ffplanner: paper_task · seed 0 · INVALID: " in page
         with urllib.request.urlopen(url + "main.min.js", timeout=10) as r:
             assert r.status == 200  # meshcat's own files are still served
         # the port is taken now: a second server on it is bad input
@@ -419,7 +421,7 @@ def test_cli_view_blocks_until_ctrl_c_then_stops_the_server(plan_file, signame):
         time.sleep(0.5)
         assert proc.poll() is None  # still serving: it blocks
         proc.send_signal(getattr(signal, signame))
-        assert proc.wait(30) == 0, proc.stderr.read()
+        assert proc.wait(30) == 1, proc.stderr.read()  # served; INVALID: exit 1
     finally:
         if proc.poll() is None:  # SIGTERM first: the viewer then stops its server too
             proc.terminate()
@@ -438,6 +440,6 @@ def test_add_view_command_parses_the_documented_options(tmp_path, plan_file):
     args = parser.parse_args(["view", str(plan_file), "--html", str(tmp_path / "p.html")])
     assert args.func is cli_view
     assert (args.plan, args.no_block, args.port) == (str(plan_file), False, None)
-    assert args.func(args) == 0 and (tmp_path / "p.html").is_file()
+    assert args.func(args) == 1 and (tmp_path / "p.html").is_file()  # drawn, INVALID
     args = parser.parse_args(["view", "p.json", "--no-block", "--port", "7100"])
     assert (args.no_block, args.port, args.html) == (True, 7100, None)

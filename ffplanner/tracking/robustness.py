@@ -24,7 +24,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from ffplanner.plans.result import PlanResult
+from ffplanner.plans.plan import Plan
 from ffplanner.plans.rollout import PlanLike
 from ffplanner.tracking.controllers import Controller
 from ffplanner.tracking.make import make_controller
@@ -48,7 +48,7 @@ def check_robustness(plan: PlanLike, model_error: float, trials: int = DEFAULT_T
                      state_error: float = DEFAULT_STATE_ERROR,
                      controller: str | Controller = DEFAULT_CONTROLLER, seed: int = 0
                      ) -> dict[str, Any]:
-    """Fly ``plan`` (solved; a file, a :class:`PlanResult` or a plan dict) ``trials`` times
+    """Fly ``plan`` (solved; a file, a :class:`Plan` or a plan dict) ``trials`` times
     at mass-and-inertia error ``model_error`` and start error ``state_error`` [rad] with
     ``controller`` (a name, or a :class:`Controller` built for this plan); the
     ``checks.robustness`` record (see the module)."""
@@ -77,8 +77,8 @@ def check_robustness(plan: PlanLike, model_error: float, trials: int = DEFAULT_T
             "max_final_error_m": float(worst), "cpu_s": time.process_time() - c0}
 
 
-def with_robustness(result: PlanResult, model_error: float, trials: int = DEFAULT_TRIALS,
-                    **options: Any) -> PlanResult:
+def with_robustness(result: Plan, model_error: float, trials: int = DEFAULT_TRIALS,
+                    **options: Any) -> Plan:
     """``result`` (solved) with ``checks["robustness"]`` set by :func:`check_robustness`
     (``options`` passed on); the same object, returned for chaining."""
     if not result.solved:

@@ -29,7 +29,7 @@ import numpy as np
 
 from ffplanner.collision.world import SATWorld
 from ffplanner.planners.parts import planning_worlds
-from ffplanner.plans.result import Control
+from ffplanner.plans.plan import Control
 from ffplanner.plans.verify import verify_plan
 from ffplanner.problem.scenario import Scenario
 

@@ -39,14 +39,14 @@ import numpy as np
 from ffplanner.collision.world import SATWorld
 from ffplanner.core.dynamics import passive_inverse_dynamics
 from ffplanner.core.integrators import BatchPropagator
-from ffplanner.core.kinematics import end_effector, ik_last_two
+from ffplanner.core.kinematics import ik_last_two
 from ffplanner.core.momentum import attitude_along, attitude_gradient
 from ffplanner.core.tree_ik import tree_ik_from
 from ffplanner.planners.rrt.lsq import levenberg_marquardt_batched
-from ffplanner.plans.checks import goal_report, wrap_angle
-from ffplanner.plans.result import Control
+from ffplanner.plans.controls import Control
+from ffplanner.problem.goal import ScenarioGoal
 from ffplanner.problem.scenario import Scenario
-from ffplanner.problem.tree_goal import leaf_errors, leaf_goal_map
+from ffplanner.problem.tree_goal import leaf_goal_map
 
 __all__ = ["ArrivalSteer", "Arrival", "bend_profile", "track_reference"]
 
@@ -128,8 +128,10 @@ class ArrivalSteer:
     """The steering function for one scenario (goal, world, limits) and planner options."""
 
     def __init__(self, scenario: Scenario, world: SATWorld, opts, max_speed: float,
-                 propagator=None):
+                 propagator=None, goal=None):
         self.sc = scenario
+        #: the goal part (a :class:`~.parts.GoalRegion`; default the scenario's)
+        self.goal = ScenarioGoal(scenario) if goal is None else goal
         self.dem = scenario.dem
         self.world = world
         self.opts = opts
@@ -182,18 +184,8 @@ class ArrivalSteer:
         a, da, _ = self.path(a0, v0, a1, w, s=_GS, bump=_GB)
         # the zero-momentum attitude change, integral of (d theta_1 / d q_a) . a'(s) ds
         th1 = th0 + np.einsum("k,bkj,bkj->b", _GW, attitude_gradient(self.dem, a), da)
-        g = self.sc.goal
-        q1 = np.column_stack([th1, a1])
-        if g.points is not None:  # a tree: every named leaf
-            parts = [leaf_errors(self.sc, q1).reshape(len(q1), -1) / g.tolerance]
-        elif g.end_effector is not None:
-            parts = [(end_effector(self.dem, q1) - g.end_effector) / g.tolerance]
-        else:
-            e = q1 - g.q
-            e[:, 0] = wrap_angle(e[:, 0])
-            parts = [e / g.q_tolerance]
-        if g.base_attitude is not None:
-            parts.append(wrap_angle(th1 - g.base_attitude)[:, None] / g.attitude_tolerance)
+        # the injected goal's residual: end-effector(s) or q, and the attitude when asked
+        parts = [self.goal.configuration_residual(np.column_stack([th1, a1]))]
         if self.sc.path_attitude is not None:  # path: {base_attitude: [lo, hi]}
             parts.append(self._band_residual(th0, a0, v0, a1, w))
         parts.append(self.opts.arrive_bump_weight * (w - w0))
@@ -216,7 +208,7 @@ class ArrivalSteer:
     def _initial_ends(self, q0: np.ndarray) -> list[np.ndarray]:
         """Candidate final angles: the goal angles, or both elbows of the closed-form IK
         with the present first joints and base attitude (the asked one, if any)."""
-        g = self.sc.goal
+        g = self.goal.spec
         if g.q is not None:
             return [g.q[1:].copy()]
         if g.points is not None:  # a tree: Newton from here, the base as it is (or asked)
@@ -270,7 +262,7 @@ class ArrivalSteer:
         trajectory (every step, start included) and the final state."""
         n1, opts = self.n1, self.opts
         a0, v0 = x0[1:n1], x0[n1 + 1:] * T
-        g = self.sc.goal
+        g = self.goal.spec
         rate_goal = 0.3 * g.max_rate if g.max_rate is not None else math.inf
 
         def reference(t: float):
@@ -279,7 +271,7 @@ class ArrivalSteer:
             return a_d[0], da_d[0] / T, dda_d[0] / T**2
 
         def settled(x: np.ndarray) -> bool:
-            return bool(np.abs(x[n1:]).max() <= rate_goal and goal_report(self.sc, x).met)
+            return bool(np.abs(x[n1:]).max() <= rate_goal and self.goal.report(x).met)
 
         return track_reference(self.dem, self.prop, x0, reference, int(math.ceil(T / self.h)),
                                int(math.ceil(opts.arrive_settle / self.h)), self.steps,
@@ -327,7 +319,7 @@ class ArrivalSteer:
         if not self._poses_valid(x0, T, a1, w):
             return self._fail("collision")
         controls, traj, x = self._track(x0, T, a1, w)
-        if not goal_report(self.sc, x).met:
+        if not self.goal.report(x).met:
             return self._fail("tracking")
         if not np.all(self.world.valid(traj[:, :n1])) or np.abs(traj[:, n1:]).max() > \
                 self.max_speed:

@@ -46,7 +46,7 @@ from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
 from ffplanner.plans.checks import wrap_angle
-from ffplanner.plans.result import Control
+from ffplanner.plans.controls import Control
 
 log = logging.getLogger(__name__)
 
