@@ -24,8 +24,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from ffplanner.plans.plan import Plan
-from ffplanner.plans.rollout import PlanLike
+from ffplanner.plans.plan import Plan, PlanLike
 from ffplanner.tracking.controllers import Controller
 from ffplanner.tracking.make import make_controller
 from ffplanner.tracking.perturbation import check_levels
