@@ -17,7 +17,7 @@ PKG = ROOT / "ffplanner"
 
 #: The layers, lowest first.  A package may import its own layer and the layers below it.
 LAYERS = [
-    {"errors", "_version"},
+    {"errors", "_version", "output"},
     {"model"},
     {"core"},
     {"collision"},

@@ -28,6 +28,7 @@ from typing import Any, TextIO
 
 from ffplanner.bench.tables import PAPER, format_table
 from ffplanner.errors import InputError
+from ffplanner.output import dumps
 from ffplanner.planners.registry import (
     Budget,
     PlannerEntry,
@@ -155,7 +156,7 @@ def _run_trial(scenario: Scenario, planner: str | PlannerEntry, options: dict[st
         "goal_error_m": (float(result.checks["goal_error_m"])
                          if with_error and result.checks.get("goal_error_m") is not None
                          else None),
-        "options": json.dumps(options, sort_keys=True),
+        "options": dumps(options, sort_keys=True),
         "cpu_s": float(cpu),
         "final_max_rate": _maybe_float(checks.get("final_max_rate")),
         "attitude_error_rad": _maybe_float(checks.get("base_attitude_error_rad")),

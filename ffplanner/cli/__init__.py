@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from ffplanner.errors import InputError, output_dir, output_file
+from ffplanner.output import write_text
 
 log = logging.getLogger("ffplanner")
 
@@ -172,15 +173,14 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                  f"{c['final_max_rate']:.4f} rad/s")
         if "base_attitude_error_rad" in c:
             line += f", attitude error {c['base_attitude_error_rad']:.4f} rad"
-        line += (f", clearance {c['min_clearance_m'] * 1000:.1f} mm (certified "
-                 f"{c['certified_clearance_m'] * 1000:.2f} mm over the continuous motion)")
+        line += _clearance_text(c)
         if "continuous" in c:
             line += f", DOP853 check {'passed' if c['continuous']['ok'] else 'FAILED'}"
     else:
         line += f": {result.message}"
     print(line)
     if out is not None:
-        out.write_text(result.to_json() + "\n")
+        write_text(out, result.to_json() + "\n")  # whole or not at all
         log.info("wrote %s", out)
     if plot is not None:
         from ffplanner.viz.figures import plan_figure
@@ -196,9 +196,19 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     return status
 
 
+def _clearance_text(checks: dict) -> str:
+    """The clearance part of ``plan``'s summary line (None: no obstacles / no pair)."""
+    sampled, cert = checks.get("min_clearance_m"), checks.get("certified_clearance_m")
+    text = (", no obstacles" if sampled is None
+            else f", clearance {sampled * 1000:.1f} mm")
+    if cert is not None:
+        what = "self-clearance " if sampled is None else ""  # only body pairs to certify
+        text += f" (certified {what}{cert * 1000:.2f} mm over the continuous motion)"
+    return text
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     import datetime
-    import json
 
     from ffplanner.bench.campaign import (
         campaign_stats,
@@ -255,7 +265,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             if len(scenarios) > 1:
                 print()
     if args.json:
-        print(json.dumps(documents[0] if len(documents) == 1 else documents, indent=2))
+        from ffplanner.output import dumps
+
+        print(dumps(documents[0] if len(documents) == 1 else documents, indent=2))
     return 0
 
 

@@ -43,6 +43,7 @@ def _options(args: argparse.Namespace) -> dict[str, Any]:
 
 def _cmd_refine(args: argparse.Namespace) -> int:
     from ffplanner.errors import InputError, output_file
+    from ffplanner.output import write_bytes, write_text
     from ffplanner.trajopt import RefinementFailed, refine
 
     out = output_file(args.out, "--out")
@@ -54,10 +55,10 @@ def _cmd_refine(args: argparse.Namespace) -> int:
         result = refine(args.plan, scenario=args.scenario, objective=args.objective,
                         duration=args.duration, **_options(args))
     except RefinementFailed as exc:
-        out.write_bytes(raw)
+        write_bytes(out, raw)
         print(f"not refined: {exc.reason}; wrote the input plan unchanged to {out}")
         return 1
-    out.write_text(result.to_json() + "\n")
+    write_text(out, result.to_json() + "\n")  # whole or not at all
     print(summary(result))
     log.info("wrote %s", out)
     return 0

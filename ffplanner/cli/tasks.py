@@ -8,6 +8,10 @@ import time
 __all__ = ["add_tasks_command"]
 
 
+def _cm(value: float | None) -> str:
+    return "- (no obstacles)" if value is None else f"{100 * value:.1f} cm"
+
+
 def _cmd_tasks(args: argparse.Namespace) -> int:
     from ffplanner.tasks.generate import Task, TaskOptions, generate_tasks, parse_obstacle_range
 
@@ -16,7 +20,7 @@ def _cmd_tasks(args: argparse.Namespace) -> int:
         k = len(t.blocking)
         print(f"{t.name}.yaml: {k} obstacle{'' if k == 1 else 's'}, straight path "
               f"{'blocked' if t.blocked else 'free'}, witness {t.witness.duration:g} s, "
-              f"clearance {100 * c['dense_clearance_m']:.1f} cm ({t.time_s:.1f} s)",
+              f"clearance {_cm(c['dense_clearance_m'])} ({t.time_s:.1f} s)",
               flush=True)
 
     obstacles = parse_obstacle_range(args.obstacles)

@@ -7,7 +7,6 @@ imports nothing heavy (the command's work is imported when it runs).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -91,7 +90,9 @@ def _cmd_track(args: argparse.Namespace) -> int:
     summaries = {name: summarize(rows) for name, rows in results.items()}
     unit = "m" if ref.scenario.goal.end_effector is not None else "rad"
     if args.json:
-        print(json.dumps({
+        from ffplanner.output import dumps
+
+        print(dumps({
             "plan": args.plan, "trials": args.trials, "model_error": args.model_error,
             "state_error_rad": args.state_error, "torque_noise_nm": args.torque_noise,
             "seed": args.seed, "settle_s": ref.settle, "period_s": ref.period,

@@ -33,6 +33,7 @@ import numpy as np
 
 from ffplanner.model.dem import DEMParameters, compute_dem
 from ffplanner.model.loading import ArmModel
+from ffplanner.output import write_text
 
 __all__ = [
     "THICKNESS",
@@ -315,6 +316,6 @@ def write_urdfs(model: ArmModel, out_dir: str | Path) -> tuple[Path, Path]:
     stem = urdf_stem(model)
     sm_path = out / f"{stem}_sm.urdf"
     dem_path = out / f"{stem}_dem.urdf"
-    sm_path.write_text(sm_urdf(model), encoding="utf-8")
-    dem_path.write_text(dem_urdf(model), encoding="utf-8")
+    write_text(sm_path, sm_urdf(model))  # each whole or not at all
+    write_text(dem_path, dem_urdf(model))
     return sm_path, dem_path

@@ -19,6 +19,7 @@ import numpy as np
 from ffplanner.collision.world import SATWorld, collision_report, min_clearance
 from ffplanner.core.angles import wrap_angle
 from ffplanner.core.integrators import BatchPropagator
+from ffplanner.output import finite_or_none
 from ffplanner.plans.result import Control
 from ffplanner.problem.conditions import (
     GoalReport,
@@ -57,7 +58,8 @@ class Resimulation:
         Q = self.trajectory[::clearance_stride, :n1]
         out = {
             "goal_error_m": self.goal_error,
-            "min_clearance_m": min_clearance(world, Q) if self.valid else 0.0,
+            # None: no obstacles, nothing to be clear of (JSON has no inf)
+            "min_clearance_m": finite_or_none(min_clearance(world, Q)) if self.valid else 0.0,
             "collision_free": self.valid,
             "reached_goal": self.reached,
             "resimulated": True,
@@ -148,7 +150,7 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         "final_max_rate": report.final_max_rate,
         "reached_goal": report.met,
         "collision_free": valid,
-        "min_clearance_m": min_clearance(world, traj[:, :n1]) if valid else 0.0,
+        "min_clearance_m": finite_or_none(min_clearance(world, traj[:, :n1])) if valid else 0.0,
         "ok": bool(valid and report.met),
     }
     if report.attitude_error is not None:
@@ -163,12 +165,19 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         geometry = (world if isinstance(world, SATWorld)
                     else SATWorld(world.model, world.dem, list(world.obstacles)))
         cert = certify_clearance(geometry, traj, dt, taus)
-        out["certified_clearance_m"] = float(cert.clearance)
+        out["certified_clearance_m"] = finite_or_none(cert.clearance)  # None: no pair
         out["certified_weakest_pair"] = cert.weakest_pair
         out["certified_weakest_time_s"] = float(cert.weakest_interval * dt)
         out["ok"] = bool(out["ok"] and cert.clearance > 0)
     if not out["ok"]:
         out["missed"] = (([] if valid else ["collision"]) + report.missed()
                          + (["certified clearance <= 0"]
-                            if out.get("certified_clearance_m", 1.0) <= 0 else []))
+                            if cert_failed(out) else []))
     return out
+
+
+def cert_failed(checks: dict) -> bool:
+    """The clearance certificate of ``checks`` is there and not > 0 (None: nothing to
+    certify, no obstacle and no checked body pair)."""
+    value = checks.get("certified_clearance_m")
+    return value is not None and value <= 0

@@ -86,7 +86,9 @@ class PlanResult:
         return d
 
     def to_json(self, include_trees: bool = True, indent: int | None = 1) -> str:
-        return json.dumps(self.to_dict(include_trees), indent=indent, allow_nan=False)
+        from ffplanner.output import dumps  # valid JSON: a non-finite number is null
+
+        return dumps(self.to_dict(include_trees), indent=indent)
 
 
 def load_plan_json(path: str | Path) -> dict[str, Any]:

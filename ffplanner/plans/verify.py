@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ffplanner.plans.checks import Resimulation, continuous_check, resimulate
+from ffplanner.plans.checks import Resimulation, cert_failed, continuous_check, resimulate
 from ffplanner.plans.result import Control
 from ffplanner.problem.scenario import Scenario
 
@@ -69,7 +69,7 @@ def verify_plan(scenario: Scenario, controls: list[Control], world, true_world, 
         cont = v.continuous = continuous_check(scenario, true_world, controls, dt)
         if not cont["ok"]:
             v.kinds.add("continuous")
-            if not cont["collision_free"] or cont.get("certified_clearance_m", 1.0) <= 0:
+            if not cont["collision_free"] or cert_failed(cont):
                 v.kinds.add("collision")
             if not cont["reached_goal"]:
                 v.kinds.add("goal")

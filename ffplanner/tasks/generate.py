@@ -24,6 +24,7 @@ import numpy as np
 
 from ffplanner.model.dem import DEMParameters, compute_dem
 from ffplanner.errors import InputError
+from ffplanner.output import write_text
 from ffplanner.core.kinematics import end_effector
 from ffplanner.model.loading import ArmModel, builtin_model_path, load_model
 from ffplanner.plans.result import PlanResult
@@ -73,8 +74,8 @@ class Task:
         """Write ``NAME.yaml`` and ``NAME.witness.json`` into ``out_dir``."""
         out_dir = Path(out_dir)
         y, w = out_dir / f"{self.name}.yaml", out_dir / f"{self.name}.witness.json"
-        y.write_text(self.yaml_text)
-        w.write_text(self.witness.to_json() + "\n")
+        write_text(y, self.yaml_text)  # each whole or not at all
+        write_text(w, self.witness.to_json() + "\n")
         return y, w
 
 
@@ -99,6 +100,11 @@ def _draw(rng: np.random.Generator, model: ArmModel, dem: DEMParameters, count: 
     return fallback
 
 
+def _clear(value: float | None) -> str:
+    """A clearance [m] for the text; None: no obstacles."""
+    return "none to keep: no obstacles" if value is None else f"{value:.4f} m"
+
+
 def _plural(k: int, word: str) -> str:
     return f"{k} {word}" + ("" if k == 1 else "es" if word.endswith("x") else "s")
 
@@ -118,7 +124,7 @@ def _header(index: int, seed: int, model: ArmModel, w: Witness, name: str,
         f"{wo.control_s:g} s (RK4, dt = {wo.dt:g} s), the last {wo.settle_controls} "
         f"corrected to end at rest. The goal: where that replay ends, reached {goal}. "
         f"Obstacles: {_plural(len(blocking), 'box')}, each at least {po.margin:g} m from "
-        f"every body along the witness (clearance {checks['dense_clearance_m']:.4f} m, "
+        f"every body along the witness (clearance {_clear(checks['dense_clearance_m'])}, "
         f"checked every {checks['dense_dt']:g} s; DOP853 re-simulation passed); "
         f"{k} of them {'blocks' if k == 1 else 'block'} the straight joint-space path (the "
         "joints linearly from their start to their end angles, the base reacting).")

@@ -15,6 +15,7 @@ import yaml
 
 from ffplanner.collision.world import SATWorld, min_clearance
 from ffplanner.core.integrators import BatchPropagator
+from ffplanner.output import finite_or_none
 from ffplanner.problem.options import DEFAULTS
 from ffplanner.plans.verify import verify_plan
 from ffplanner.problem.options import PlannerOptions
@@ -67,7 +68,8 @@ def verify_task(scenario: Scenario, controls: list[Control], dt: float, margin: 
     cont = v.continuous
     if problems:
         raise TaskCheckError(f"{scenario.source}: " + "; ".join(problems))
-    return {**sim.checks(world), **report.checks(), "dense_clearance_m": dense_clear,
+    # None: no obstacles, nothing to be clear of (JSON has no inf)
+    return {**sim.checks(world), **report.checks(), "dense_clearance_m": finite_or_none(dense_clear),
             "dense_dt": dt / sub, "margin_m": margin, "continuous": cont}
 
 

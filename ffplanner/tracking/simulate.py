@@ -25,6 +25,7 @@ import numpy as np
 from ffplanner.collision.world import SATWorld, min_clearance
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import end_effector
+from ffplanner.output import finite_or_none
 from ffplanner.plans.checks import GoalReport, goal_report
 from ffplanner.plans.result import Control, PlanResult
 from ffplanner.plans.rollout import PlanLike
@@ -82,7 +83,7 @@ class Trial:
         ends = np.cumsum([c.steps for c in self.controls])
         checks = {**self.report.checks(), "reached_goal": self.report.met,
                   "collision_free": self.collision_free,
-                  "min_clearance_m": self.min_clearance, "resimulated": True,
+                  "min_clearance_m": finite_or_none(self.min_clearance), "resimulated": True,
                   "judged_at_s": self.judged_step * self.dt}
         result = PlanResult(
             status="solved" if self.success else "failed", scenario=self.scenario.to_dict(),

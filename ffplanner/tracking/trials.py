@@ -8,7 +8,6 @@ trials that succeed, the median and largest final error, the smallest clearance.
 
 from __future__ import annotations
 
-import json
 import logging
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -17,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from ffplanner.output import dumps, finite_or_none, write_text
 from ffplanner.tracking.make import make_controller
 from ffplanner.tracking.perturbation import check_levels, sample_perturbation
 from ffplanner.tracking.reference import Reference
@@ -99,7 +99,7 @@ def run_trials(reference: Reference, controllers: Sequence[str], trials: int,
                 doc = trial.to_plan(source)
                 doc["tracking"].update(trial=i, seed=seed, model_error=model_error,
                                        state_error=state_error)
-                path.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n")
+                write_text(path, dumps(doc, indent=1) + "\n")
             if progress is not None:
                 progress(name, i, trial)
         results[name] = rows
@@ -119,12 +119,18 @@ def summarize(outcomes: Sequence[Outcome]) -> dict[str, Any]:
         "collisions": int(sum(not o.collision_free for o in outcomes)),
         "median_final_error": float(np.median(err)),
         "max_final_error": float(err.max()),
-        "min_clearance_m": float(min(o.min_clearance for o in outcomes)),
+        # None: no obstacles (nothing to be clear of)
+        "min_clearance_m": finite_or_none(min(o.min_clearance for o in outcomes)),
         "median_final_rate": float(np.median(rate)),
         "max_final_rate": float(rate.max()),
         "peak_torque_share": float(max(o.peak_torque_share for o in outcomes)),
         "saturated_share": float(np.mean([o.saturated_share for o in outcomes])),
     }
+
+
+def _mm(value: float | None) -> str:
+    """A clearance [m] in mm for the table; "-" with no obstacles (None)."""
+    return "-" if value is None else f"{value * 1000:.2f}"
 
 
 def format_table(summaries: dict[str, dict[str, Any]], unit: str = "m") -> str:
@@ -139,6 +145,6 @@ def format_table(summaries: dict[str, dict[str, Any]], unit: str = "m") -> str:
         rows.append(f"{name:<11}{s['succeeded']:>4d}/{s['trials']:<4d}{s['collisions']:>11d}"
                     f"{s['median_final_error'] * scale:>12.2f}"
                     f"{s['max_final_error'] * scale:>10.2f}"
-                    f"{s['min_clearance_m'] * 1000:>11.2f}{s['max_final_rate']:>10.4f}"
+                    f"{_mm(s['min_clearance_m']):>11}{s['max_final_rate']:>10.4f}"
                     f"{s['peak_torque_share']:>10.2f}")
     return "\n".join(rows)

@@ -6,7 +6,8 @@ the start included: time ``t`` [s], the DEM state (relative joint angles ``theta
 base attitude) .. ``theta_{n+1}`` [rad] and their rates [rad/s]) and the actuated torques
 ``tau_2`` .. ``tau_{n+1}`` [N m] held from ``t`` to ``t + dt``.  On the last row (the end of
 the motion) the controls are over: its torques are 0.  The header row names each column
-with its unit; numbers are written with 17 significant digits (they read back exactly).
+with its unit; numbers are written as the shortest decimal that reads back exactly
+(Python's ``repr``: ``0.6``, not ``0.59999999999999998``).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from ffplanner.errors import InputError
+from ffplanner.output import write_text
 
 if TYPE_CHECKING:  # keep the import light (the command line loads this module)
     import numpy as np
@@ -48,17 +50,16 @@ def time_series(view: PlanView) -> np.ndarray:
 
 def write_csv(plan: PlanLike, path: str | os.PathLike) -> Path:
     """Write the plan's time series (:func:`time_series`) as CSV; returns the path."""
-    import numpy as np
-
     from ffplanner.plans.rollout import plan_view
 
     view = plan_view(plan)
     out = Path(path)
     buf = io.StringIO()
-    np.savetxt(buf, time_series(view), delimiter=",", fmt="%.17g",
-               header=",".join(csv_columns(view.model.n_bodies)), comments="")
+    buf.write(",".join(csv_columns(view.model.n_bodies)) + "\n")
+    for row in time_series(view).tolist():  # Python floats: repr is the shortest exact
+        buf.write(",".join(map(repr, row)) + "\n")
     try:
-        out.write_text(buf.getvalue(), encoding="utf-8")
+        write_text(out, buf.getvalue())  # whole or not at all
     except OSError as exc:
         raise InputError(f"cannot write file ({exc.strerror})", source=str(out)) from None
     log.info("wrote %s (%d rows)", out, len(view.times))

@@ -37,6 +37,7 @@ from matplotlib.patches import Circle, Polygon
 from ffplanner.collision.world import body_polygons
 from ffplanner.core.kinematics import dem_joint_positions, end_effector
 from ffplanner.model.dem import DEMParameters
+from ffplanner.output import atomic_path
 from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
 from ffplanner.problem.scenario import Scenario
 
@@ -231,8 +232,9 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
     parts = [f"{view.duration:.1f} s", f"{len(view.plan.steps)} controls"]
     if "goal_error_m" in checks:
         parts.append(f"goal error {1000 * float(checks['goal_error_m']):.1f} mm")
-    if "min_clearance_m" in checks and math.isfinite(float(checks["min_clearance_m"])):
-        parts.append(f"clearance {100 * float(checks['min_clearance_m']):.1f} cm")
+    clear = checks.get("min_clearance_m")  # None: no obstacles
+    if clear is not None and math.isfinite(float(clear)):
+        parts.append(f"clearance {100 * float(clear):.1f} cm")
     _finish(ax, f"Path, {_label(view)} ({view.status})\n" + ", ".join(parts))
     return ax
 
@@ -377,7 +379,8 @@ def _momentum_scale(dem: DEMParameters, X: np.ndarray) -> float:
 def save_png(fig: Figure, path: Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
+    with atomic_path(path) as tmp:  # whole or not at all
+        fig.savefig(tmp, dpi=DPI)
     log.info("wrote %s", path)
     return path
 

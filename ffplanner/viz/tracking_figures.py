@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from ffplanner.core.kinematics import end_effector
+from ffplanner.output import atomic_path
 from ffplanner.tracking.reference import Reference
 from ffplanner.tracking.trials import Outcome
 from ffplanner.viz.figures import GOAL_COLOR, _draw_scene, _finish, goal_region
@@ -70,6 +71,7 @@ def funnel_figure(reference: Reference, outcomes: Mapping[str, Sequence[Outcome]
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     if path is not None:
-        fig.savefig(path)
+        with atomic_path(path) as tmp:  # whole or not at all
+            fig.savefig(tmp)
     return fig
 

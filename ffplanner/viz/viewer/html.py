@@ -19,6 +19,7 @@ from pathlib import Path
 import umsgpack
 
 from ffplanner.errors import InputError
+from ffplanner.output import write_text
 from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
 from ffplanner.viz.viewer.scene import (
     build_scene,
@@ -187,7 +188,7 @@ def write_html(plan: PlanLike, path: str | os.PathLike, fps: float = 30.0) -> Pa
     html = scene_html(plan, fps=fps)
     out = Path(path)
     try:
-        out.write_text(html, encoding="utf-8")
+        write_text(out, html)  # whole or not at all
     except OSError as exc:
         raise InputError(f"cannot write file ({exc.strerror})", source=str(out)) from None
     log.info("wrote %s (%.1f MB)", out, len(html.encode("utf-8")) / 1e6)

@@ -28,6 +28,7 @@ from matplotlib.patches import Circle, Patch, Polygon
 
 from ffplanner.core.kinematics import dem_joint_positions, end_effector
 from ffplanner.errors import InputError
+from ffplanner.output import atomic_path
 from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
 from ffplanner.viz.figures import goal_region
 from ffplanner.viz.viewer.scene import (
@@ -223,8 +224,9 @@ def write_gif(plan: PlanLike, path: str | os.PathLike, fps: float = 15.0,
         ms = max(20, 10 * int(round(100 * elapsed)) - shown)
         durations.append(ms)
         shown += ms
-    frames[0].save(out, save_all=True, append_images=frames[1:], duration=durations, loop=0,
-                   optimize=False, disposal=1)
+    with atomic_path(out) as tmp:  # whole or not at all
+        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:],
+                       duration=durations, loop=0, optimize=False, disposal=1)
     log.info("wrote %s (%d frames, %.1f MB)", out, len(frames), out.stat().st_size / 1e6)
     return out
 
@@ -239,21 +241,22 @@ def write_mp4(plan: PlanLike, path: str | os.PathLike, fps: float = 30.0,
     view = plan_view(plan)
     writer = None
     count = 0
-    try:
-        for rgb, seconds in render_frames(view, fps=fps, size=size):
-            if writer is None:
-                h, w = rgb.shape[:2]
-                writer = imageio_ffmpeg.write_frames(
-                    str(out), (w, h), fps=fps, codec="libx264", pix_fmt_in="rgb24",
-                    pix_fmt_out="yuv420p", quality=7, macro_block_size=16,
-                    ffmpeg_log_level="error")
-                writer.send(None)  # start ffmpeg
-            for _ in range(max(1, int(round(seconds * fps)))):
-                writer.send(np.ascontiguousarray(rgb))
-                count += 1
-    finally:
-        if writer is not None:
-            writer.close()
+    with atomic_path(out) as tmp:  # whole or not at all
+        try:
+            for rgb, seconds in render_frames(view, fps=fps, size=size):
+                if writer is None:
+                    h, w = rgb.shape[:2]
+                    writer = imageio_ffmpeg.write_frames(
+                        str(tmp), (w, h), fps=fps, codec="libx264", pix_fmt_in="rgb24",
+                        pix_fmt_out="yuv420p", quality=7, macro_block_size=16,
+                        ffmpeg_log_level="error")
+                    writer.send(None)  # start ffmpeg
+                for _ in range(max(1, int(round(seconds * fps)))):
+                    writer.send(np.ascontiguousarray(rgb))
+                    count += 1
+        finally:
+            if writer is not None:
+                writer.close()
     log.info("wrote %s (%d frames at %g fps, %.1f MB)", out, count, fps,
              out.stat().st_size / 1e6)
     return out
