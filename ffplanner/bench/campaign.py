@@ -22,11 +22,12 @@ import statistics
 import sys
 import time
 from collections.abc import Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from pathlib import Path
 from typing import Any, TextIO
 
 from ffplanner.bench.tables import PAPER, format_table
+from ffplanner.bench.workers import start_pool, stop_pool
 from ffplanner.errors import InputError
 from ffplanner.output import dumps
 from ffplanner.planners.registry import (
@@ -392,17 +393,17 @@ def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[s
                 for name, seed in pending:
                     finish(_run_trial(scenario, get_planner(name), options[name], seed))
             else:
-                with ProcessPoolExecutor(max_workers=min(workers, len(pending))) as pool:
-                    futures = [pool.submit(_run_trial, scenario, get_planner(name), options[name],
-                                           seed)
+                pool = start_pool(min(workers, len(pending)))
+                try:
+                    futures = [pool.submit(_run_trial, scenario, get_planner(name),
+                                           options[name], seed)
                                for name, seed in pending]
-                    try:
-                        for fut in as_completed(futures):
-                            finish(fut.result())
-                    except BaseException:
-                        for fut in futures:
-                            fut.cancel()
-                        raise
+                    for fut in as_completed(futures):
+                        finish(fut.result())
+                except BaseException:  # Ctrl-C, SIGTERM, a failed trial: no worker left
+                    stop_pool(pool)
+                    raise
+                pool.shutdown()
         finally:
             bar.close()
         return [results[(name, seed)] for name in planners for seed in seeds]

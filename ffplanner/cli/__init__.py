@@ -1,7 +1,8 @@
 """The ``ffplanner`` command line.
 
 Exit status: 0 solved / done, 1 searched and found no path, 2 bad input (one line on
-stderr, no traceback, nothing written).
+stderr, no traceback, nothing written), 130 interrupted by Ctrl-C (143 by SIGTERM; one line,
+no partial file).
 """
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ from __future__ import annotations
 import argparse
 import logging
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -471,17 +473,35 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    argv = sys.argv[1:] if argv is None else list(argv)
-    if not [a for a in argv if a not in ("-v", "--verbose")]:
-        parser.print_help(sys.stderr)  # no command: the usage, as a bad-input exit
-        return 2
-    args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
-                        format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
-    try:
-        return int(args.func(args))
-    except InputError as exc:
-        sys.stderr.write(f"ffplanner: error: {exc}\n")
-        return 2
+    """Run the command line on ``argv`` (default ``sys.argv[1:]``); returns the exit status.
 
+    Ctrl-C or SIGTERM at any point: one line on stderr, status 130 (143), no partial file;
+    run as the ``ffplanner`` program (``argv`` None) the process then exits at once."""
+    from ffplanner.cli.signals import exit_status, interrupts, report
+
+    script = argv is None
+    with interrupts() as stop:  # Ctrl-C and SIGTERM: one line, 128 + signal, no partial file
+        try:
+            return _main(sys.argv[1:] if argv is None else list(argv))
+        except InputError as exc:
+            sys.stderr.write(f"ffplanner: error: {exc}\n")
+            return 2
+        except KeyboardInterrupt:
+            report(stop)
+            if script:  # every file is already whole or removed: skip the slow teardown
+                sys.stdout.flush()
+                os._exit(exit_status(stop))
+            return exit_status(stop)
+
+
+def _main(argv: list[str]) -> int:
+    parser = build_parser()
+    if not [a for a in argv if a not in ("-v", "--verbose")]:
+        parser.print_help()  # no command: what a user asked for, the commands
+        return 0
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
+    # our INFO lines (what was written), not other packages' (matplotlib's font cache)
+    logging.getLogger("ffplanner").setLevel(logging.DEBUG if args.verbose else logging.INFO)
+    return int(args.func(args))

@@ -30,6 +30,7 @@ import numpy as np
 from ffplanner.core.kinematics import end_effector
 from ffplanner.core.momentum import attitude_gradient
 from ffplanner.model.dem import DEMParameters
+from ffplanner.output.interrupts import native_section
 from ffplanner.tracking.controllers import Controller
 from ffplanner.tracking.jacobians import end_effector_jacobian
 from ffplanner.tracking.reference import Reference
@@ -129,9 +130,10 @@ def ddp_gains(reference: Reference, weights: DDPWeights = DDPWeights()) -> np.nd
         crocoddyl.DifferentialActionModelFreeFwdDynamics(state, actuation, costs), 0.0)
     problem = crocoddyl.ShootingProblem(xr[0].copy(), models, terminal)
     solver = crocoddyl.SolverDDP(problem)
-    solver.setCandidate([*xr, x_end], list(ur), False)
-    problem.calc(solver.xs, solver.us)  # the derivatives need the model data (else a crash)
-    solver.computeDirection(True)
+    with native_section():  # Ctrl-C: raised after, never inside C++
+        solver.setCandidate([*xr, x_end], list(ur), False)
+        problem.calc(solver.xs, solver.us)  # the derivatives need the model data
+        solver.computeDirection(True)
     return np.array(solver.K)
 
 

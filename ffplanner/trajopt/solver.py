@@ -29,6 +29,7 @@ import crocoddyl
 import numpy as np
 
 from ffplanner.errors import InputError
+from ffplanner.output.interrupts import native_section
 from ffplanner.plans.result import Control
 from ffplanner.trajopt.certify import Certificate, certify
 from ffplanner.trajopt.inputs import RefineInput
@@ -148,7 +149,8 @@ def _solve(spec: ProblemSpec, x0: np.ndarray, us0: np.ndarray, xs0: np.ndarray,
         n = min(opts.chunk, opts.max_iterations - done)
         # the regularisation carries over from chunk to chunk (a restart at reg_min would
         # cost several rejected iterations, ten rollouts each, to climb back)
-        converged = solver.solve(xs, us, n, feasible, reg)
+        with native_section():  # Ctrl-C: raised after this chunk, never inside C++
+            converged = solver.solve(xs, us, n, feasible, reg)
         reg = float(solver.preg)
         done += max(int(solver.iter), 1)
         xs, us = list(solver.xs), list(solver.us)
