@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import difflib
 from pathlib import Path
 
-__all__ = ["InputError", "output_dir", "output_file"]
+__all__ = ["InputError", "unknown_key", "output_dir", "output_file"]
 
 
 class InputError(ValueError):
@@ -21,6 +22,22 @@ class InputError(ValueError):
         parts = [p for p in (source, field) if p]
         text = ": ".join([*parts, message]) if parts else message
         super().__init__(" ".join(text.split()))
+
+
+def unknown_key(key: object, known, *, source: str | None = None, field: str | None = None,
+                what: str = "key", hint: str = "", note: str = "", list_known: bool = True
+                ) -> InputError:
+    """The error of an unknown ``key`` among ``known``: one line naming the file
+    (``source``) and the field (default: the key), with the closest known name
+    ("did you mean 'obstacles'?", :func:`difflib.get_close_matches`) when there is one,
+    else (``list_known``) every known name; ``hint`` goes before the suggestion, ``note``
+    after it."""
+    names = sorted(str(k) for k in known)
+    close = difflib.get_close_matches(str(key), names, n=1, cutoff=0.6)
+    mean = (f"; did you mean {close[0]!r}?" if close
+            else f" (known: {', '.join(names)})" if list_known else "")
+    return InputError(f"unknown {what}{hint}{mean}{note}", source=source,
+                      field=str(key) if field is None else field)
 
 
 def output_dir(path: str, flag: str) -> Path:

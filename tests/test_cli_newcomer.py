@@ -62,14 +62,17 @@ def main(capsys, *args) -> tuple[int, str, str]:
 # ----------------------------------------------------------------------------- usage, version
 
 
-def test_bare_ffplanner_prints_the_usage_and_exits_2(tmp_path):
+def test_bare_ffplanner_prints_the_help_and_exits_0(tmp_path):
+    """What a user typing ``ffplanner`` asked for: the commands, on stdout (pipe it to a
+    pager), status 0 -- as ``ffplanner -h``."""
     p = run_cli(cwd=tmp_path)
-    assert p.returncode == 2 and p.stdout == "" and "Traceback" not in p.stderr
-    assert p.stderr.startswith("usage: ffplanner")
+    assert p.returncode == 0 and p.stderr == "" and "Traceback" not in p.stdout
+    assert p.stdout.startswith("usage: ffplanner")
     for command in ("plan", "check", "new", "bench", "dem", "urdf", "plot", "view"):
-        assert re.search(rf"^\s+{command}\s+\S", p.stderr, re.M), command
+        assert re.search(rf"^\s+{command}\s+\S", p.stdout, re.M), command
     # the help names the built-ins
-    assert all(name in " ".join(p.stderr.split()) for name in (*MODEL_NAMES, *BUILTIN_SCENARIOS))
+    assert all(name in " ".join(p.stdout.split()) for name in (*MODEL_NAMES, *BUILTIN_SCENARIOS))
+    assert p.stdout == run_cli("-h", cwd=tmp_path).stdout
 
 
 def test_version_is_the_package_version(tmp_path):

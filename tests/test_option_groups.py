@@ -76,7 +76,7 @@ def test_a_scenario_block_may_use_groups():
     sc = scenario_from_dict(base, source="grouped.yaml")
     assert sc.planner == {"reset_patience": 0, "goal_dive": 3}
     bad = {**base, "planner": {"reset": {"k": 3}}}
-    with pytest.raises(InputError, match="not an option of the reset group"):
+    with pytest.raises(InputError, match="unknown option of the reset group"):
         scenario_from_dict(bad, source="grouped.yaml")
 
 

@@ -6,13 +6,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import difflib
 import math
 import shutil
 import sys
 from typing import Any, TextIO
 
-from ffplanner.errors import InputError
+from ffplanner.errors import InputError, unknown_key
 
 __all__ = ["nonneg_int", "planner_overrides", "compile_notice", "PlanProgress"]
 
@@ -29,10 +28,8 @@ def nonneg_int(text: str) -> int:
 
 
 def _unknown_option(key: str, names: list[str], source: str) -> InputError:
-    close = difflib.get_close_matches(key, names, n=1)
-    hint = f"; did you mean {close[0]!r}?" if close else ""
-    return InputError(f"unknown planner option{hint} (every option: docs/options.md)",
-                      source=source, field=key)
+    return unknown_key(key, names, source=source, what="planner option",
+                       note=" (every option: docs/options.md)", list_known=False)
 
 
 def _parse_value(text: str) -> Any:

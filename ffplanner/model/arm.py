@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ffplanner.errors import InputError
+from ffplanner.errors import InputError, unknown_key
 
 __all__ = [
     "Body",
@@ -265,8 +265,8 @@ def _shape(spec: Any, where: str, body_length: float, is_base: bool) -> np.ndarr
     if kind == "polygon":
         pts = _point_list(value, where, "shape.polygon")
         return check_convex_ccw(pts, where, "shape.polygon")
-    raise InputError(f"unknown shape kind {kind!r} (box, width or polygon)", source=where,
-                     field="shape")
+    raise unknown_key(kind, ("box", "width", "polygon"), source=where, field="shape",
+                      what=f"shape kind {kind!r}")
 
 
 def _body(spec: Any, index: int, source: str) -> Body:
@@ -279,10 +279,14 @@ def _body(spec: Any, index: int, source: str) -> Body:
                          field=f"bodies[{index}].name")
     where = f"{source}: body '{name}'"
     allowed = _BODY_KEYS_BASE if is_base else _BODY_KEYS_LINK
-    unknown = sorted(set(spec) - allowed)
+    unknown = sorted(set(spec) - allowed, key=str)
     if unknown:
-        hint = " (the base has no joint)" if is_base and set(unknown) & _BODY_KEYS_LINK else ""
-        raise InputError(f"unknown key{hint}", source=where, field=unknown[0])
+        meant = difflib.get_close_matches(str(unknown[0]), sorted(_BODY_KEYS_LINK), n=1)
+        jointed = set(unknown) & _BODY_KEYS_LINK or set(meant) - _BODY_KEYS_BASE
+        if is_base and jointed:  # a link's key (or nearly) on the base
+            raise InputError("not a key of the base: the base has no joint", source=where,
+                             field=unknown[0])
+        raise unknown_key(unknown[0], allowed, source=where)
     required = allowed if not is_base else _BODY_KEYS_BASE
     missing = sorted(required - set(spec) - {"name"})
     if missing:
@@ -330,9 +334,9 @@ def model_from_dict(data: Any, source: str = "<memory>") -> ArmModel:
     """
     if not isinstance(data, dict):
         raise InputError("model file must be a mapping with 'name' and 'bodies'", source=source)
-    unknown = sorted(set(data) - _MODEL_KEYS)
+    unknown = sorted(set(data) - _MODEL_KEYS, key=str)
     if unknown:
-        raise InputError("unknown key", source=source, field=unknown[0])
+        raise unknown_key(unknown[0], _MODEL_KEYS, source=source)
     bodies_spec = data.get("bodies")
     if not isinstance(bodies_spec, list) or len(bodies_spec) < 2:
         raise InputError("must list the base and at least one link", source=source,

@@ -7,7 +7,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from ffplanner.errors import InputError
+from ffplanner.errors import InputError, unknown_key
 
 __all__ = ["PlannerOptions", "ALGORITHMS", "METRICS", "GROUPS", "DEFAULTS", "group_class",
            "flatten_groups",
@@ -164,10 +164,9 @@ class PlannerOptions:
         error."""
         data = flatten_groups(dict(data or {}), source)
         names = {f.name: f for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - set(names))
+        unknown = sorted(set(data) - set(names), key=str)
         if unknown:
-            raise InputError(f"unknown planner option (known: {', '.join(sorted(names))})",
-                             source=source, field=unknown[0])
+            raise unknown_key(unknown[0], names, source=source, what="planner option")
         kwargs: dict[str, Any] = {}
         for key, value in data.items():
             default = names[key].default
@@ -286,9 +285,8 @@ def flatten_groups(data: dict[str, Any], source: str) -> dict[str, Any]:
         members = GROUPS[name][1]
         for key, value in block.items():
             if key not in members:
-                raise InputError(f"not an option of the {name} group (its options: "
-                                 f"{', '.join(members)})", source=source,
-                                 field=f"{name}.{key}")
+                raise unknown_key(key, members, source=source, field=f"{name}.{key}",
+                                  what=f"option of the {name} group")
             if key in flat:
                 raise InputError("is given twice (flat and in its group)", source=source,
                                  field=key)

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ffplanner.errors import InputError
+from ffplanner.errors import InputError, unknown_key
 from ffplanner.model.dem import DEMParameters, compute_dem
 from ffplanner.model.loading import (
     MODEL_NAMES,
@@ -173,7 +173,8 @@ def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
                              source=src, field=fld)
         extra = sorted(set(value) - {"center", "size", "angle"})
         if extra:
-            raise InputError("unknown key", source=src, field=f"{fld}: {extra[0]}")
+            raise unknown_key(extra[0], ("center", "size", "angle"), source=src,
+                              field=f"{fld}: {extra[0]}")
         for key in ("center", "size"):
             if key not in value:
                 raise InputError("missing", source=src, field=f"{fld}: {key}")
@@ -193,8 +194,8 @@ def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
         pts = np.array([[_num(v, src, fld) for v in p] for p in value], dtype=float)
         poly = check_convex_ccw(pts, src, fld)
         return Obstacle(polygon=poly, label=label or f"obstacle {i} (polygon)", spec=dict(spec))
-    raise InputError(f"unknown obstacle kind {kind!r} (box or polygon)", source=src,
-                     field=where)
+    raise unknown_key(kind, ("box", "polygon"), source=src, field=where,
+                      what=f"obstacle kind {kind!r}")
 
 
 _GOAL_EXTRAS = ("max_rate", "base_attitude", "attitude_tolerance")
@@ -218,11 +219,17 @@ def _goal(g: Any, n1: int, src: str) -> Goal:
     elif "q" in g:
         kind = ("q", "q_tolerance")
     else:
+        extra = sorted(set(g) - {"end_effector", "tolerance", "q", "q_tolerance",
+                                 *_GOAL_EXTRAS})
+        if extra:  # a misspelt end_effector, say
+            raise unknown_key(extra[0], ("end_effector", "tolerance", "q", "q_tolerance",
+                                         *_GOAL_EXTRAS), source=src, field=f"goal.{extra[0]}")
         raise InputError("needs end_effector (with tolerance) or q (with q_tolerance)",
                          source=src, field="goal")
     extra = sorted(set(g) - {*kind, *_GOAL_EXTRAS})
     if extra:
-        raise InputError("unknown key", source=src, field=f"goal.{extra[0]}")
+        raise unknown_key(extra[0], (*kind, *_GOAL_EXTRAS), source=src,
+                          field=f"goal.{extra[0]}")
     extras: dict[str, float | None] = {}
     for key in _GOAL_EXTRAS:
         value = g.get(key)
@@ -252,9 +259,9 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
     src = source
     if not isinstance(data, dict):
         raise InputError("scenario must be a mapping", source=src)
-    extra = sorted(set(data) - _KEYS)
+    extra = sorted(set(data) - _KEYS, key=str)
     if extra:
-        raise InputError("unknown key", source=src, field=extra[0])
+        raise unknown_key(extra[0], _KEYS, source=src)
     for key in ("model", "start", "goal"):
         if key not in data:
             raise InputError("missing", source=src, field=key)
@@ -277,7 +284,10 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
     n1 = model.n_bodies
 
     start = data["start"]
-    if not isinstance(start, dict) or "q" not in start or set(start) - {"q", "dq"}:
+    if isinstance(start, dict) and set(start) - {"q", "dq"}:
+        key = sorted(set(start) - {"q", "dq"}, key=str)[0]
+        raise unknown_key(key, ("q", "dq"), source=src, field=f"start.{key}")
+    if not isinstance(start, dict) or "q" not in start:
         raise InputError("must be {q: [...]} (optionally dq)", source=src, field="start")
     q0 = _vec(start["q"], n1, src, "start.q")
     dq0 = _vec(start["dq"], n1, src, "start.dq") if "dq" in start else None
