@@ -188,13 +188,14 @@ def test_continuous_joints_get_pi_limits_and_a_warning(pendulum_path, tmp_path, 
     assert "joint 'joint1'" in text and "joint 'joint2'" in text and "continuous" in text
 
 
-def test_mesh_pendulum_is_refused_with_reasons():
-    # the CAD-exported pendulum: CoMs 2e-6 m off the joint line, mesh geometry only
+def test_mesh_pendulum_loads_as_shipped_and_a_strict_tolerance_refuses_it():
+    # the CAD-exported pendulum: CoMs 2.2e-6 m off the 0.1 m joint line (2.2e-5 of it:
+    # within URDF_TOL = 1e-4, projected), the end-effector at its STL mesh's extent
     path = _erd_urdf("double_pendulum_continuous.urdf")
+    model = model_from_urdf(path, default_torque_limit=1.0)
+    assert model.R[2] > 0.1  # link2's mesh reaches beyond its CoM (0.10088 m)
     with pytest.raises(InputError, match=r"link 'link1': CoM is off the line"):
-        model_from_urdf(path, default_torque_limit=1.0)
-    with pytest.raises(InputError, match=r"link 'link2': cannot place the end-effector"):
-        model_from_urdf(path, default_torque_limit=1.0, tol=1e-4)
+        model_from_urdf(path, default_torque_limit=1.0, tol=1e-9)
 
 
 def test_base_argument_forms(pendulum_path):

@@ -29,10 +29,11 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_dem(args: argparse.Namespace) -> int:
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.model.dem import compute_dem, format_dem_table
     from ffplanner.model.loading import load_model
 
-    model = load_model(args.model)
+    model = load_model(args.model, urdf_options=urdf_options(args))
     print(f"DEM of {model.name} (eq. 1; m'_1 is arbitrary, shown as the base mass)")
     dem = compute_dem(model)
     print(format_dem_table(dem, decimals=args.decimals))
@@ -43,10 +44,11 @@ def _cmd_dem(args: argparse.Namespace) -> int:
 
 
 def _cmd_urdf(args: argparse.Namespace) -> int:
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.model.loading import load_model
     from ffplanner.model.urdf_write import write_urdfs
 
-    model = load_model(args.model)
+    model = load_model(args.model, urdf_options=urdf_options(args))
     for path in write_urdfs(model, output_dir(args.out_dir, "--out-dir")):
         print(path)
     return 0
@@ -93,11 +95,12 @@ def _cmd_check(args: argparse.Namespace) -> int:
     """Validate a scenario as ``plan`` does before searching; a summary, no search."""
     import numpy as np
 
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.cli.scenario_tools import check_scenario
     from ffplanner.cli.support import compile_notice
     from ffplanner.problem.scenario import load_scenario
 
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, urdf_options=urdf_options(args))
     _, opts = _run_options(args, scenario)
     compile_notice(sys.stderr.isatty())
     for line in check_scenario(scenario, opts, np.random.default_rng(args.seed)):
@@ -132,6 +135,7 @@ def _cmd_new(args: argparse.Namespace) -> int:
 def _cmd_plan(args: argparse.Namespace) -> int:
     import time
 
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.cli.support import PlanProgress, compile_notice
     from ffplanner.planners.rrt import plan
     from ffplanner.problem.scenario import load_scenario
@@ -139,7 +143,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     out = output_file(args.out, "--out")
     plot = output_file(args.plot, "--plot")
     html = output_file(args.html, "--html")
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, urdf_options=urdf_options(args))
     # validate before any search (bad options: exit 2, nothing written)
     entry = _registered(args)
     t0 = time.perf_counter()
@@ -320,6 +324,7 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 def _add_check_and_new(sub, scenarios: str) -> None:
     """The ``check`` and ``new`` subcommands."""
+    from ffplanner.cli.model_tools import add_urdf_options
     from ffplanner.cli.support import nonneg_int
 
     c = sub.add_parser("check", help="validate a scenario without planning (exit 0 or 2)")
@@ -330,6 +335,7 @@ def _add_check_and_new(sub, scenarios: str) -> None:
                    "`plan`")
     c.add_argument("--seed", type=nonneg_int, default=0,
                    help="seed of the inverse kinematics that roots the goal tree")
+    add_urdf_options(c)
     c.set_defaults(func=_cmd_check)
 
     n = sub.add_parser("new", help="write a commented scenario template to start from")
@@ -342,6 +348,7 @@ def _add_check_and_new(sub, scenarios: str) -> None:
 
 def _add_plan_command(sub, scenarios: str) -> None:
     """``ffplanner plan``: its arguments (docs/cli.md)."""
+    from ffplanner.cli.model_tools import add_urdf_options
     from ffplanner.cli.support import nonneg_int
 
     pl = sub.add_parser("plan", help="plan a torque sequence (default: the paper task)")
@@ -371,6 +378,7 @@ def _add_plan_command(sub, scenarios: str) -> None:
     from ffplanner.cli.refine import add_plan_refine_options
 
     add_plan_refine_options(pl)
+    add_urdf_options(pl)
     pl.set_defaults(func=_cmd_plan)
 
 
@@ -422,6 +430,7 @@ def _add_bench_command(sub) -> None:
 def build_parser() -> argparse.ArgumentParser:
     from ffplanner._version import __version__
     from ffplanner.cli.export import add_export_command
+    from ffplanner.cli.model_tools import add_model_command, add_urdf_options
     from ffplanner.cli.view import add_view_command
     from ffplanner.model.loading import MODEL_NAMES
     from ffplanner.problem.scenario import BUILTIN_SCENARIOS
@@ -441,13 +450,16 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("model", nargs="?", default="uarm-e",
                    help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
     d.add_argument("--decimals", type=int, default=4)
+    add_urdf_options(d)
     d.set_defaults(func=_cmd_dem)
 
     u = sub.add_parser("urdf", help="write the SM and DEM URDFs of a model")
     u.add_argument("model", nargs="?", default="uarm-e",
                    help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
     u.add_argument("--out-dir", default=".", help="folder for <name>_sm.urdf, <name>_dem.urdf")
+    add_urdf_options(u)
     u.set_defaults(func=_cmd_urdf)
+    add_model_command(sub)
 
     _add_plan_command(sub, scenarios)
     _add_bench_command(sub)

@@ -36,7 +36,7 @@ class OptionDoc:
 
 def _comments() -> dict[str, str]:
     """Field name -> its comment (continuation lines joined), from options.py."""
-    from ffplanner.planners.rrt import options
+    from ffplanner.problem import options
 
     comments: dict[str, list[str]] = {}
     last = None

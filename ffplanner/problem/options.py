@@ -26,7 +26,7 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
                 "sample_speed", "max_nodes", "time_limit", "cpu_limit", "progress_interval")),
     "inputs": ("Table 1 and the Model Integration",
                ("integrator", "dt", "steps", "k", "m", "max_input_sets", "delta_torque",
-                "cvf_exhausted_share")),
+                "scale_inputs", "cvf_exhausted_share")),
     "limits": ("state and torque constraints of every plan, and who checks them",
                ("max_speed", "clearance", "torque_headroom", "validity")),
     "reset": ("when an attempt restarts (the Reset block)",
@@ -79,6 +79,8 @@ class PlannerOptions:
     max_input_sets: int = 9  # input sets integrated per expansion: all m**n when at most
     #                          this many, else this many of them drawn at random
     delta_torque: float = 0.3  # Delta_i as a fraction of each joint's torque limit
+    scale_inputs: bool = True  # Table 1 scaled to the robot: torques x min(1, 7.77 rad/s^2 /
+    #   the arm's largest limit/inertia), 1 for the UARM-E (planners/rrt/inputs.py)
     cvf_exhausted_share: float = 0.5  # tried share after which an all-failed node is dead
 
     # --- limits (GROUPS)

@@ -253,9 +253,13 @@ _KEYS = {"name", "description", "model", "start", "goal", "obstacles", "planner"
          "task"}
 
 
-def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | None = None
-                       ) -> Scenario:
-    """Validate a parsed scenario and resolve its model; errors name ``source`` and field."""
+def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | None = None,
+                       urdf_options: dict[str, Any] | None = None) -> Scenario:
+    """Validate a parsed scenario and resolve its model; errors name ``source`` and field.
+
+    ``urdf_options``: import options of a URDF model (the command line's
+    ``--default-torque-limit`` ...), over those of its ``ARM.urdf.yaml`` and of a
+    ``model: {urdf: ARM.urdf, ...}`` mapping."""
     src = source
     if not isinstance(data, dict):
         raise InputError("scenario must be a mapping", source=src)
@@ -266,7 +270,10 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
         if key not in data:
             raise InputError("missing", source=src, field=key)
     mref = data["model"]
-    if isinstance(mref, dict):
+    if isinstance(mref, dict) and "urdf" in mref:  # model: {urdf: arm.urdf, <options>}
+        model = _urdf_model(mref, src, base_dir or Path("."), urdf_options)
+        model_ref = str(mref["urdf"])
+    elif isinstance(mref, dict):
         model = model_from_dict(mref, source=f"{src}: model")
         model_ref = model.name
     elif isinstance(mref, str):
@@ -276,7 +283,7 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
         if builtin is None and not path.exists():
             raise InputError(f"model file {str(path)!r} not found (built-in models: "
                              f"{', '.join(MODEL_NAMES)})", source=src, field="model")
-        model = load_model(path)
+        model = load_model(path, urdf_options=urdf_options)
     else:
         raise InputError("must be a model file path, a built-in name or a mapping",
                          source=src, field="model")
@@ -331,8 +338,25 @@ def fly_through(scenario: Scenario) -> Scenario:
                                goal=dataclasses.replace(scenario.goal, max_rate=None))
 
 
-def load_scenario(path: str | Path | None = None) -> Scenario:
-    """Load a scenario file, or a built-in scenario by name; ``None`` = the paper task."""
+def _urdf_model(mref: dict, src: str, base_dir: Path, urdf_options: dict[str, Any] | None):
+    """The model of ``model: {urdf: ARM.urdf, <import options>}``."""
+    from ffplanner.model.urdf_read.sidecar import check_urdf_options
+
+    path = mref["urdf"]
+    if not isinstance(path, str) or not path.lower().endswith(".urdf"):
+        raise InputError("must be the path of a .urdf file", source=src, field="model.urdf")
+    full = base_dir / path
+    if not full.is_file():
+        raise InputError(f"URDF file {str(full)!r} not found", source=src, field="model.urdf")
+    options = check_urdf_options({k: v for k, v in mref.items() if k != "urdf"},
+                                 f"{src}: model", base_dir)
+    return load_model(full, urdf_options={**options, **(urdf_options or {})})
+
+
+def load_scenario(path: str | Path | None = None,
+                  urdf_options: dict[str, Any] | None = None) -> Scenario:
+    """Load a scenario file, or a built-in scenario by name; ``None`` = the paper task.
+    ``urdf_options``: see :func:`scenario_from_dict`."""
     if path is None:
         path = builtin_scenario_path("paper_task")
     elif isinstance(path, str) and path in BUILTIN_SCENARIOS:
@@ -340,4 +364,5 @@ def load_scenario(path: str | Path | None = None) -> Scenario:
     elif not Path(path).exists():
         raise not_found_error(str(path), BUILTIN_SCENARIOS, "scenario")
     path = Path(path)
-    return scenario_from_dict(read_yaml(path), source=str(path), base_dir=path.parent)
+    return scenario_from_dict(read_yaml(path), source=str(path), base_dir=path.parent,
+                              urdf_options=urdf_options)

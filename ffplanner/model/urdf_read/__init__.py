@@ -64,8 +64,19 @@ from ffplanner.model.arm import ArmModel, Body, load_yaml_model, model_from_dict
 from ffplanner.model.urdf_read.bodies import chain_bodies
 from ffplanner.model.urdf_read.chain import build_tree, common_axis, serial_chain
 from ffplanner.model.urdf_read.parse import read_urdf
+from ffplanner.model.urdf_read.sidecar import sidecar_options
 
-__all__ = ["UrdfArm", "import_urdf", "model_from_urdf", "load_model"]
+__all__ = ["UrdfArm", "URDF_TOL", "import_urdf", "model_from_urdf", "load_model"]
+
+#: Relative tolerance of the planarity checks (axes parallel, CoM on the joint line,
+#: between the joints).  URDF numbers are written rounded: CAD exports and xacro files
+#: give CoMs and angles to 4-6 significant digits (``rpy="1.5708 0 0"`` is pi/2 within
+#: 3.7e-6 rad; example-robot-data's double_pendulum.urdf puts link1's CoM 2.2e-6 m off
+#: its 0.1 m joint line, 2.2e-5 of its length).  1e-4 accepts rounding at the 4th digit.
+#: What it costs: the CoM projected onto the line moves by at most 1e-4 of the link
+#: length, which changes the arm's inertia terms by ~1e-4 (and the link's own inertia by
+#: m (1e-4 l)^2) -- far below the 1-10 % model errors `ffplanner track` is tested with.
+URDF_TOL = 1e-4
 
 log = logging.getLogger(__name__)
 
@@ -104,12 +115,17 @@ class UrdfArm:
 # ----------------------------------------------------------------------------- import
 
 
-def load_model(path_or_name: str | Path = "uarm-e") -> ArmModel:
+def load_model(path_or_name: str | Path = "uarm-e",
+               urdf_options: dict[str, Any] | None = None) -> ArmModel:
     """Load a model file (``models/*.yaml``, or a planar arm's ``.urdf`` on the UARM-E
-    base) or a built-in model name (``uarm-e``)."""
+    base) or a built-in model name (``uarm-e``).
+
+    A URDF is imported with the options of the YAML file beside it (``ARM.urdf.yaml``,
+    :func:`~ffplanner.model.urdf_read.sidecar.sidecar_options`), then ``urdf_options``
+    (e.g. the command line's ``--default-torque-limit``) over them."""
     path = resolve_model_path(path_or_name)
     if path.suffix.lower() == ".urdf":
-        return model_from_urdf(path)
+        return model_from_urdf(path, **{**sidecar_options(path), **(urdf_options or {})})
     return load_yaml_model(path)
 
 
@@ -160,7 +176,7 @@ def import_urdf(
     default_torque_limit: float | None = None,
     default_joint_limits: tuple[float, float] | None = None,
     tip: str | None = None,
-    tol: float = 1e-9,
+    tol: float = URDF_TOL,
     allow_axial_offsets: bool = True,
 ) -> UrdfArm:
     """Import the planar serial arm of the URDF ``path`` mounted on ``base``.
@@ -171,7 +187,8 @@ def import_urdf(
     joints with ``effort <= 0`` or none.  ``default_joint_limits`` [rad, model angles]: for
     revolute joints with no usable ``<limit lower upper>``.  ``tip``: the link whose origin is
     the end-effector.  ``tol``: relative tolerance of the parallel-axis and on-the-line
-    checks (a looser ``tol`` projects a slightly-off CoM onto the joint line).
+    checks (:data:`URDF_TOL` by default; a CoM off the line within it is projected onto
+    the line, logged).
     ``allow_axial_offsets=False`` refuses joint-to-joint offsets along the axis.  Raises
     :class:`InputError` (one line: file, joint/link, reason).
     """

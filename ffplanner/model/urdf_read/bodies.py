@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import logging
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -48,6 +49,8 @@ def _extent(geoms: list, T_link: np.ndarray, P: np.ndarray, u: np.ndarray) -> fl
             ext = c + 0.5 * length * abs(w[2]) + r * math.sqrt(max(0.0, 1.0 - w[2] ** 2))
         elif kind == "sphere":
             ext = c + abs(dims[0])
+        elif kind == "mesh" and len(dims):  # its vertices, in the geometry frame
+            ext = float(((np.asarray(dims) @ Tw[:3, :3].T + Tw[:3, 3] - P) @ u).max())
         else:
             continue
         best = ext if best is None else max(best, ext)
@@ -125,6 +128,9 @@ def _along_line(tree: Tree, j: Joint, P: np.ndarray, N: np.ndarray, c_rel: np.nd
             f"{off:.6g} m (in the motion plane; link length {length:.6g} m)",
             where,
         )
+    if off > 1e-12 * length:  # accepted within tol: the CoM is projected onto the line
+        log.info("%s: %s: CoM %.3g m off the joint line (%.2g of the link length), "
+                 "projected onto it", tree.source, where, off, off / length)
     if L < -tol * length or L > length * (1 + tol):
         raise tree.err(
             f"CoM is on the line from joint '{j.name}' to {next_what} but not "
@@ -158,7 +164,8 @@ def _to_geometry(tree: Tree, j: Joint, group: list[str], P: np.ndarray, com: np.
     if ext is None:
         raise tree.err(
             "cannot place the end-effector: no link is fixed to the last link "
-            "and it has no box/cylinder/sphere geometry; add a tip link or pass tip=",
+            "and it has no box/cylinder/sphere/STL-mesh geometry; add a tip link or pass "
+            "tip=",
             where,
         )
     if ext <= L * (1 + tol):
@@ -183,8 +190,9 @@ def _joint_limits(tree: Tree, j: Joint, sign: float, phi: float,
     if j.lower is None or j.upper is None or not j.lower < j.upper:
         if default is None:
             raise tree.err(
-                f"no joint range (limit lower={j.lower} upper={j.upper}); pass "
-                f"default_joint_limits=(lower, upper)",
+                f"no joint range (limit lower={j.lower} upper={j.upper}); give "
+                f"default_joint_limits=(lower, upper) (command line: --default-joint-limits "
+                f"LO HI, or default_joint_limits in {Path(tree.source).name}.yaml beside it)",
                 jwhere,
             )
         limits = [float(default[0]), float(default[1])]
@@ -202,7 +210,9 @@ def _torque_limit(tree: Tree, j: Joint, default: float | None) -> float:
     jwhere = f"joint '{j.name}'"
     if default is None:
         raise tree.err(
-            f"no torque limit (limit effort={j.effort}); pass default_torque_limit=", jwhere
+            f"no torque limit (limit effort={j.effort}); give default_torque_limit= "
+            f"(command line: --default-torque-limit NM, or default_torque_limit in "
+            f"{Path(tree.source).name}.yaml beside it)", jwhere
         )
     log.warning("%s: %s: no effort limit in the URDF (effort=%s): using "
                 "default_torque_limit %s", tree.source, jwhere, j.effort, float(default))

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ffplanner.errors import InputError
+from ffplanner.model.urdf_read.mesh import mesh_vertices
 
 __all__ = ["Link", "Joint", "MOVING", "read_urdf"]
 
@@ -74,8 +75,9 @@ def _rpy(r: float, p: float, y: float) -> np.ndarray:
 class _Parser:
     """Reads ``<link>`` and ``<joint>`` elements; errors name the file and the element."""
 
-    def __init__(self, source: str):
+    def __init__(self, source: str, folder: Path | None = None):
         self.source = source
+        self.folder = Path(source).parent if folder is None else folder  # meshes' base
 
     def err(self, message: str, where: str | None = None) -> InputError:
         return InputError(message, source=self.source, field=where)
@@ -134,7 +136,12 @@ class _Parser:
                 )
             elif shape.tag == "sphere":
                 dims = self.floats(shape, "radius", 1, where)
-            else:  # mesh, capsule, ...: extent unknown without loading it
+            elif shape.tag == "mesh" and shape.get("filename"):  # STL: its vertices
+                scale = self.floats(shape, "scale", 3, where, [1.0, 1.0, 1.0])
+                dims = mesh_vertices(shape.get("filename"), scale, self.folder, self.source,
+                                     where)
+                dims = [] if dims is None else dims
+            else:  # capsule, a mesh that is not STL, ...: extent unknown
                 dims = []
             out.append((shape.tag, T, dims))
         return out
@@ -229,7 +236,7 @@ def read_urdf(path: Path, source: str) -> tuple[str, dict[str, Link], dict[str, 
         raise InputError(
             f"not a URDF: the root element is <{root.tag}>, not <robot>", source=source
         )
-    p = _Parser(source)
+    p = _Parser(source, path.parent)
     links: dict[str, Link] = _unique(p, "link", (p.link(el) for el in root.findall("link")))
     joints: dict[str, Joint] = _unique(p, "joint",
                                        (p.joint(el) for el in root.findall("joint")))

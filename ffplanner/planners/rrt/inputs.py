@@ -12,8 +12,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from ffplanner.core.dynamics import mass_matrix
+
 __all__ = ["input_table", "input_index", "input_indices", "sample_input_sets", "draw_untried",
-           "ENUMERATE_LIMIT"]
+           "ENUMERATE_LIMIT", "REFERENCE_AGILITY", "agility", "input_scale"]
+
+#: The UARM-E's agility [rad/s^2] (:func:`agility` of ``models/uarm_e.yaml``: 7.768,
+#: its elbow), rounded up so that its input scale is exactly 1: the paper's Table 1 is
+#: tuned on it (Delta = 0.3 x the limits, edges of 0.4 s).
+REFERENCE_AGILITY = 7.77
 
 #: Up to this many input sets (k**n) the untried ones are enumerated when a node's
 #: sampled sets were all tried before; above, they are drawn by rejection.
@@ -29,6 +36,26 @@ def input_table(tau: np.ndarray, delta: np.ndarray, limits: np.ndarray, k: int) 
     steps = np.linspace(-1.0, 1.0, k)
     table = np.asarray(tau)[:, None] + np.asarray(delta)[:, None] * steps[None, :]
     return np.clip(table, -np.asarray(limits)[:, None], np.asarray(limits)[:, None])
+
+
+def agility(dem, limits: np.ndarray) -> float:
+    """The arm's largest joint acceleration at its torque limit [rad/s^2]: ``max_i
+    limit_i / H_ii`` with ``H`` the joint-space inertia [kg m^2] the actuated joints see
+    in free floating (the DEM mass matrix at the straight configuration, the base's
+    attitude eliminated: zero angular momentum), ``limits`` [N m]."""
+    M = mass_matrix(dem, np.zeros(dem.n_joints))
+    H = M[1:, 1:] - np.outer(M[1:, 0], M[0, 1:]) / M[0, 0]
+    return float(np.max(np.asarray(limits, dtype=float) / np.diag(H)))
+
+
+def input_scale(dem, limits: np.ndarray) -> float:
+    """The factor of Table 1's torques for this robot: ``min(1, REFERENCE_AGILITY /
+    agility)``.  An arm that accelerates faster than the UARM-E at its limits (light links,
+    strong motors: example-robot-data's double pendulum at 0.05 N m is 2.4 times as agile)
+    gets smaller torques, so an edge of the search moves it about as far as it moves the
+    UARM-E and stays within the rate bound; a slower arm keeps its limits (1: nothing is
+    gained by less torque), as does the UARM-E."""
+    return min(1.0, REFERENCE_AGILITY / agility(dem, limits))
 
 
 def input_index(columns: np.ndarray, k: int) -> int:

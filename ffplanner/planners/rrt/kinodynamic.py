@@ -41,6 +41,7 @@ from ffplanner.planners.rrt.arrive import ArrivalSteer
 from ffplanner.planners.rrt.inputs import (
     draw_untried,
     input_indices,
+    input_scale,
     input_table,
     sample_input_sets,
 )
@@ -83,7 +84,11 @@ class KinodynamicRRT:
         #: the torque limits the planner uses: the model's, less the headroom kept for
         #: feedback (``torque_headroom``; a tracking controller may use the rest)
         self.limits = self.model.torque_limits * (1.0 - options.torque_headroom)
-        self.delta = options.delta_torque * self.limits
+        #: Table 1 scaled to the robot (1 for the UARM-E): the search's torques are within
+        #: these; steering and the arrival may use all of ``limits``
+        self.input_scale = input_scale(self.dem, self.limits) if options.scale_inputs else 1.0
+        self.search_limits = self.input_scale * self.limits
+        self.delta = options.delta_torque * self.search_limits
         self.n_inputs = options.k**self.n  # eq. 3 index space (a Python int)
         if self.n_inputs >= 2**63:
             raise InputError(f"k**n = {options.k}**{self.n} input sets overflow the int64 "
@@ -147,7 +152,7 @@ class KinodynamicRRT:
 
     def target_features(self, state: np.ndarray, tau: np.ndarray | None = None) -> np.ndarray:
         if tau is None:
-            tau = self.rng.uniform(-self.limits, self.limits)
+            tau = self.rng.uniform(-self.search_limits, self.search_limits)
         return self.metric.features(state, tau)
 
     def _rho(self, tree: Tree, target) -> np.ndarray:
@@ -193,7 +198,7 @@ class KinodynamicRRT:
             cols = np.stack(np.unravel_index(idx, (opts.k,) * self.n), axis=1)
         else:
             cols, idx = cols[fresh], idx[fresh]
-        table = input_table(tree.taus[i], self.delta, self.limits, opts.k)
+        table = input_table(tree.taus[i], self.delta, self.search_limits, opts.k)
         taus = table[np.arange(self.n)[None, :], cols]  # (B, n)
         traj = self.prop.propagate(tree.states[i], taus, opts.steps,
                                    dt=tree.direction * opts.dt)

@@ -45,6 +45,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "k": 5,
         "m": 3,
         "delta_torque": 0.3,
+        "scale_inputs": False,  # Table 1 in the limits as given (1 for the UARM-E anyway)
         "goal_bias": 0.15,
         "connect_delta": 0.007,  # rho < delta <=> about sum |p_a - p_b| < 1 cm
         "goal_roots": 1,  # the second tree is rooted at one IK solution, at rest
