@@ -358,12 +358,23 @@ def test_progress_line_off_a_terminal():
     p({"nodes": 6000, "iterations": 5000, "restarts": 1, "best_goal_m": 0.05,
        "elapsed_s": 3.0})
     first, second = s.getvalue().splitlines()
-    assert "1000 nodes (4 % of 25000)" in first and "<= ? left" in first
+    # the node rate is unknown at the first report: no bound, not "?"
+    assert "1000 nodes (4 % of 25000)" in first and "left" not in first and "?" not in first
+    assert "0 restarts" in first
     # 5000 nodes in 2 s since the first report: 19000 left take at most 7.6 s
-    assert "6000 nodes (24 % of 25000)" in second and "<= 8 s left" in second
-    assert "1 restarts" in second and "closest to goal 0.050 m" in second
+    assert "6000 nodes (24 % of 25000)" in second and "at most 8 s left" in second
+    assert "1 restart " in second and "closest to goal 0.050 m" in second
     p.close()
     assert s.getvalue().count("\n") == 2  # nothing to end off a terminal
+
+
+def test_long_times_left_read_in_minutes_and_hours():
+    s = io.StringIO()
+    p = PlanProgress(10_000_000, stream=s, tty=False)
+    p({"nodes": 100, "iterations": 90, "restarts": 2, "best_goal_m": 0.3, "elapsed_s": 1.0})
+    p({"nodes": 2100, "iterations": 1800, "restarts": 2, "best_goal_m": 0.3, "elapsed_s": 2.0})
+    # 9,997,900 nodes at 2000 nodes/s: 4999 s
+    assert s.getvalue().splitlines()[1].endswith("at most 1 h 23 min left")
 
 
 def test_progress_bar_on_a_terminal_and_the_time_limit():
@@ -375,6 +386,6 @@ def test_progress_bar_on_a_terminal_and_the_time_limit():
     assert "\n" not in text and text.count("\r") == 2
     last = text.split("\r")[-1]
     # 800 nodes at 100 nodes/s would take 8 s, but the time limit leaves 2 s
-    assert last.startswith("[###.............]  20 % of 1000 nodes, 2 s, <= 2 s left")
+    assert last.startswith("[###.............]  20 % of 1000 nodes, 2 s, at most 2 s left")
     p.close()
     assert s.getvalue().endswith("\r\x1b[K") and "\n" not in s.getvalue()

@@ -272,7 +272,9 @@ class _Store:
 class _Progress:
     """A one-line ``\\r`` counter on a TTY stderr; a log line every ``every`` trials otherwise."""
 
-    def __init__(self, total: int, enabled: bool = True, stream: TextIO | None = None):
+    def __init__(self, total: int, enabled: bool = True, stream: TextIO | None = None,
+                 name: str = ""):
+        self.name = name  # the scenario (several maps in one run: which one this is)
         self.total = total
         self.done = 0
         self.solved = 0
@@ -288,7 +290,7 @@ class _Progress:
         if not self.enabled:
             return
         elapsed = time.perf_counter() - self.t0
-        text = (f"bench: {self.done}/{self.total} trials, {self.solved} solved, "
+        text = (f"bench {self.name}: {self.done}/{self.total} trials, {self.solved} solved, "
                 f"{elapsed:.0f} s")
         if self.tty:
             self.stream.write("\r" + text)
@@ -377,7 +379,7 @@ def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[s
         if results:
             log.info("%d of %d trials already in %s; %d to run", len(results),
                      len(planners) * trials, db, len(pending))
-        bar = _Progress(len(pending), enabled=progress)
+        bar = _Progress(len(pending), enabled=progress, name=scenario.name)
 
         def finish(trial: dict[str, Any]) -> None:
             store.add(trial)

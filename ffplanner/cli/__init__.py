@@ -136,7 +136,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     import time
 
     from ffplanner.cli.model_tools import urdf_options
-    from ffplanner.cli.support import PlanProgress, compile_notice
+    from ffplanner.cli.support import PlanProgress, compile_notice, plural
     from ffplanner.planners.rrt import plan
     from ffplanner.problem.scenario import load_scenario
 
@@ -168,7 +168,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if "tree_nodes" in st:
         line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
                 f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
-                f"{st['restarts']} restarts, {st['time_s']:.2f} s")
+                f"{plural(st['restarts'], 'restart')}, {st['time_s']:.2f} s")
     else:  # a baseline's search
         line = (f"{result.status} ({entry.name}): {st.get('nodes', 0)} nodes, "
                 f"{st.get('time_s', 0.0):.2f} s")
@@ -267,7 +267,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                   f"{args.seed0 + args.trials - 1}, budget {args.max_nodes} nodes (ours), "
                   + (f"{args.time_budget:g} s (ompl-*, fixed-base)" if args.cpu_limit is None
                      else f"{args.cpu_limit:g} s of CPU time per trial (all)"))
-            print(format_table(stats))
+            # the paper's own row belongs to the paper's task only
+            paper = scenario.name in ("paper_task", "paper_task-fly")
+            print(format_table(stats, include_paper=paper))
             if len(scenarios) > 1:
                 print()
     if args.json:

@@ -13,7 +13,20 @@ from typing import Any, TextIO
 
 from ffplanner.errors import InputError, unknown_key
 
-__all__ = ["nonneg_int", "planner_overrides", "compile_notice", "PlanProgress"]
+__all__ = ["nonneg_int", "planner_overrides", "compile_notice", "PlanProgress", "plural"]
+
+
+def plural(count: int, word: str) -> str:
+    """``1 restart``, ``2 restarts``, ``0 restarts``."""
+    return f"{count} {word}{'' if count == 1 else 's'}"
+
+
+def _duration(seconds: float) -> str:
+    """A time left for people: ``45 s``, ``12 min``, ``1 h 44 min``."""
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    minutes = round(seconds / 60)
+    return f"{minutes} min" if minutes < 60 else f"{minutes // 60} h {minutes % 60:02d} min"
 
 
 def nonneg_int(text: str) -> int:
@@ -137,17 +150,20 @@ class PlanProgress:
     def line(self, st: dict) -> str:
         share = min(int(st["nodes"]) / self.max_nodes, 1.0) if self.max_nodes else 0.0
         left = self.time_left(st)
-        eta = "?" if left is None else f"{left:.0f} s"
+        # no bound while the node rate is unknown (the first report); then the time to
+        # spend the rest of the budget: the search ends sooner when it finds a plan
+        eta = "" if left is None else f"at most {_duration(left)} left"
         best = st.get("best_goal_m", math.inf)
         closest = f"{best:.3f} m" if math.isfinite(best) else "—"
+        restarts = plural(int(st["restarts"]), "restart")
         if self.tty:  # the restarts last: cut first on a narrow terminal
             filled = round(share * self.bar)
             return (f"[{'#' * filled}{'.' * (self.bar - filled)}] {100 * share:3.0f} % of "
-                    f"{self.max_nodes} nodes, {st['elapsed_s']:.0f} s, <= {eta} left, "
-                    f"closest {closest}, {st['restarts']} restarts")
+                    f"{self.max_nodes} nodes, {st['elapsed_s']:.0f} s, "
+                    + (f"{eta}, " if eta else "") + f"closest {closest}, {restarts}")
         return (f"ffplanner: {st['elapsed_s']:6.1f} s  {st['nodes']:6d} nodes "
                 f"({100 * share:.0f} % of {self.max_nodes})  {st['iterations']:6d} iterations  "
-                f"{st['restarts']} restarts  closest to goal {closest}  <= {eta} left")
+                f"{restarts}  closest to goal {closest}" + (f"  {eta}" if eta else ""))
 
     def __call__(self, st: dict) -> None:
         text = self.line(st)

@@ -532,7 +532,10 @@ class KinodynamicRRT:
                       start_state=self.scenario.start_state.copy(), stats=stats,
                       options=opts.to_dict(), trees=trees)
         if found is None:
-            budget = (f"{opts.max_nodes} nodes" if not out_of_time
+            budget = (f"the budget of {opts.max_nodes} nodes" + (
+                          f" (the last iteration ended at {self.stats['nodes']})"
+                          if self.stats["nodes"] > opts.max_nodes else "")
+                      if not out_of_time
                       else f"the time limit of {opts.time_limit:g} s"
                       if time.perf_counter() > self._deadline
                       else f"the CPU limit of {opts.cpu_limit:g} s")
