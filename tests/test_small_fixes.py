@@ -56,3 +56,23 @@ def test_the_readme_and_docs_index_name_the_notebooks():
     pages = sorted(p.name for p in (ROOT / "docs").glob("*.md") if p.name != "index.md")
     missing = [p for p in pages if f"]({p})" not in index]
     assert missing == []
+
+
+def test_a_first_run_logs_only_our_lines(tmp_path):
+    """matplotlib's "generated new fontManager" (its cache, built on a first run) is not
+    ours to print; the command's own INFO lines stay."""
+    import os
+    import subprocess
+    import sys
+
+    from test_viewer import write_hand_plan
+
+    plan_file = write_hand_plan(tmp_path / "plan.json")
+    env = {**os.environ, "MPLCONFIGDIR": str(tmp_path / "mpl")}  # an empty font cache
+    p = subprocess.run([sys.executable, "-m", "ffplanner.cli", "plot", str(plan_file),
+                        "--out", str(tmp_path / "figs")], capture_output=True, text=True,
+                       env=env, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "mpl").is_dir()  # matplotlib did build its cache here
+    assert "font_manager" not in p.stderr and "matplotlib" not in p.stderr
+    assert "INFO ffplanner" in p.stderr  # "wrote .../trees.png"
