@@ -45,6 +45,10 @@ from ffplanner.planners.rrt.inputs import (
     input_table,
     sample_input_sets,
 )
+from ffplanner.planners.rrt.metric import Metric
+from ffplanner.planners.rrt.nearest import nearest_euclidean
+from ffplanner.planners.rrt.reorient import ReorientSteer
+from ffplanner.planners.rrt.reorienting import ReorientingSearch
 from ffplanner.planners.rrt.samplers import StateSampler, configuration_bounds
 from ffplanner.planners.rrt.steering import Steering
 from ffplanner.planners.rrt.tree import Tree
@@ -59,7 +63,7 @@ log = logging.getLogger(__name__)
 __all__ = ["KinodynamicRRT", "PointTarget", "collision_report"]
 
 
-class KinodynamicRRT:
+class KinodynamicRRT(ReorientingSearch):
     """One planning problem: the scenario, the options and a seeded random generator."""
 
     def __init__(self, scenario: Scenario, options: PlannerOptions, rng: np.random.Generator,
@@ -80,6 +84,8 @@ class KinodynamicRRT:
         self.prop = parts.propagator
         self.metric = parts.metric
         self.sampler = parts.sampler
+        #: the built-in default metric: nearest neighbours by the compiled pass
+        self._compiled_nn = isinstance(self.metric, Metric) and self.metric.name == "default"
         self.goal = parts.goal
         #: the torque limits the planner uses: the model's, less the headroom kept for
         #: feedback (``torque_headroom``; a tracking controller may use the rest)
@@ -110,11 +116,16 @@ class KinodynamicRRT:
         self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed,
                                     propagator=copy.copy(self.prop))
         self._verify_prop = copy.copy(self.prop)
+        #: the reorientation (.reorienting) and its own spawned stream (the search's
+        #: stream is not advanced by it); needs_reorient is set by reorient_from_start
+        self.reorient, self.needs_reorient = ReorientSteer(self.arrival), False
+        self._reorient_rng = rng.spawn(1)[0]
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
                       "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0, "demoted": 0,
-                      "tree_nodes": [0, 0], "steps_propagated": 0}
+                      "tree_nodes": [0, 0], "steps_propagated": 0, "reorient_attempts": 0,
+                      "reorient_successes": 0, "reorient_turns": 0}
 
     # ------------------------------------------------------------------ set-up checks
     def _why(self, q: np.ndarray) -> str:
@@ -163,16 +174,26 @@ class KinodynamicRRT:
         return self.metric.distance(tree.feats[:N], target)
 
     def nearest(self, tree: Tree, target: np.ndarray | None, use_cvf: bool = True) -> int:
-        """Closest Neighbor: argmin rho over alive nodes, each rejected with prob. CVF.
+        """Closest Neighbor: the nearest alive node, each rejected with prob. CVF.
 
-        ``target`` None aims at the end-effector goal point (end-effector distance)."""
+        ``target`` None aims at the end-effector goal point (end-effector distance).  The
+        rejections are drawn lazily, in the order (rho, index), only for the nodes that
+        would otherwise be taken and have CVF > 0 (:mod:`.nearest`; the same law as one
+        draw per node).  The built-in default metric runs compiled, other metrics and
+        targets through their ``distance``."""
         N = tree.size
-        d = self._rho(tree, target)
-        if use_cvf:
-            reject = self.rng.random(N) < tree.cvf[:N]
-            d = np.where(reject | ~tree.alive[:N], np.inf, d)
-        i = int(np.argmin(d))
-        return -1 if not np.isfinite(d[i]) else i
+        if self._compiled_nn and not isinstance(target, PointTarget):
+            return int(nearest_euclidean(tree.feats, np.asarray(target, dtype=float),
+                                         tree.alive, tree.cvf, N, use_cvf, self.rng))
+        d = np.where(tree.alive[:N], self._rho(tree, target), np.inf)
+        cvf = tree.cvf[:N]
+        while True:
+            i = int(np.argmin(d))
+            if not np.isfinite(d[i]):
+                return -1
+            if not use_cvf or cvf[i] <= 0.0 or not self.rng.random() < cvf[i]:
+                return i
+            d[i] = np.inf
 
     def extend(self, tree: Tree, target: np.ndarray | None) -> int:
         """Create_State: expand the nearest node towards ``target``; new index or -1.
@@ -277,9 +298,12 @@ class KinodynamicRRT:
         self.arrive_best = min(self.arrive_best, err)
         self.arrive_last = self.stats["nodes"]
         self.stats["arrive_attempts"] += 1
+        shapes = self.arrival.failures["shape"]
         arrival = self.arrival.steer(fwd.states[k], self.rng, tries=opts.arrive_tries)
         if arrival is None:
-            return None
+            # no direct swing from this node meets the goal: turn the base first
+            unshaped = self.arrival.failures["shape"] > shapes
+            return self.try_reorient(fwd, k) if self.needs_reorient and unshaped else None
         controls = self.forward_controls(fwd, k) + arrival.controls
         sim = self.verify(controls)
         if sim is None:
@@ -422,7 +446,11 @@ class KinodynamicRRT:
         self._cpu_deadline = (time.process_time() + opts.cpu_limit if opts.cpu_limit > 0
                               else math.inf)
         self._last_report = t0
-        found, out_of_time = None, False
+        self.goal_roots = goals
+        self.reorient_last = -opts.reorient_every
+        found, out_of_time = self.reorient_from_start(), False
+        if found is not None:
+            fwd, bwd = self._new_trees(goals)
         while found is None and self.stats["nodes"] < opts.max_nodes and not out_of_time:
             fwd, bwd = self._new_trees(goals)
             found, out_of_time = self._attempt(fwd, bwd, goals, progress)
@@ -524,6 +552,8 @@ class KinodynamicRRT:
                                           + self.arrival.prop.steps_propagated)
         if self.rest:
             self.stats["arrive_failures"] = dict(sorted(self.arrival.failures.items()))
+            if self.needs_reorient:
+                self.stats["reorient_failures"] = dict(sorted(self.reorient.failures.items()))
         stats = {**self.stats, "time_s": time.perf_counter() - self._t0}
         trees = {"forward": fwd.ee[: fwd.size].copy()}
         if bwd is not None:
