@@ -24,7 +24,7 @@ import numpy as np
 
 from ffplanner.model.dem import DEMParameters, compute_dem
 from ffplanner.errors import InputError
-from ffplanner.output import write_text
+from ffplanner.output import atomic_path
 from ffplanner.core.kinematics import end_effector
 from ffplanner.model.loading import ArmModel, builtin_model_path, load_model
 from ffplanner.plans.result import PlanResult
@@ -74,8 +74,10 @@ class Task:
         """Write ``NAME.yaml`` and ``NAME.witness.json`` into ``out_dir``."""
         out_dir = Path(out_dir)
         y, w = out_dir / f"{self.name}.yaml", out_dir / f"{self.name}.witness.json"
-        write_text(y, self.yaml_text)  # each whole or not at all
-        write_text(w, self.witness.to_json() + "\n")
+        # both whole or neither: written to temporary files, renamed together at the end
+        with atomic_path(y) as ty, atomic_path(w) as tw:
+            ty.write_text(self.yaml_text, encoding="utf-8")
+            tw.write_text(self.witness.to_json() + "\n", encoding="utf-8")
         return y, w
 
 
