@@ -92,3 +92,38 @@ def test_cli_dask_with_workers(tmp_path):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "--dask" in lines[0] and "--workers" in lines[0], r.stderr
     assert not db.exists()
+
+
+def test_ctrl_c_cancels_the_dask_trials_and_keeps_the_finished(cluster, tmp_path):
+    """Ctrl-C on ``bench --dask``: one line, exit 130 within a second, every finished trial
+    in the database, no task of the campaign left on the scheduler."""
+    import os
+    import signal
+    import time
+
+    from test_interrupts import FREE
+
+    (tmp_path / "free.yaml").write_text(FREE)
+    db = tmp_path / "dask.sqlite"
+    p = subprocess.Popen([sys.executable, "-m", "ffplanner.cli", "bench", "free.yaml",
+                          "--trials", "40", "--max-nodes", "3000", "--dask", cluster,
+                          "--db", str(db)], cwd=tmp_path, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    t0 = time.monotonic()
+    while not (db.exists() and _count(db) >= 1):
+        assert p.poll() is None and time.monotonic() - t0 < 240
+        time.sleep(0.2)
+    t1 = time.monotonic()
+    os.killpg(p.pid, signal.SIGINT)
+    p.wait(10)
+    assert p.returncode == 130 and time.monotonic() - t1 < 2.0
+    err = p.stderr.read()
+    assert "Traceback" not in err and err.count("interrupted") == 1
+    assert 1 <= _count(db) < 40
+    with distributed.Client(cluster) as client:
+        for _ in range(40):
+            left = client.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.tasks))
+            if left == 0:
+                break
+            time.sleep(0.25)
+    assert left == 0
