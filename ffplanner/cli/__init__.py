@@ -32,8 +32,14 @@ def _cmd_dem(args: argparse.Namespace) -> int:
     from ffplanner.cli.model_tools import urdf_options
     from ffplanner.model.dem import compute_dem, format_dem_table
     from ffplanner.model.loading import load_model
+    from ffplanner.model.treedem import format_tree_dem_table
 
     model = load_model(args.model, urdf_options=urdf_options(args))
+    if model.is_tree:
+        print(f"DEM of the tree {model.name}: a virtual base link at the system CoM, one "
+              "DEM chain per arm, the arms coupled (docs/two-arms.md)")
+        print(format_tree_dem_table(compute_dem(model), decimals=args.decimals))
+        return 0
     print(f"DEM of {model.name} (eq. 1; m'_1 is arbitrary, shown as the base mass)")
     dem = compute_dem(model)
     print(format_dem_table(dem, decimals=args.decimals))
@@ -145,6 +151,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     html = output_file(args.html, "--html")
     scenario = load_scenario(args.scenario, urdf_options=urdf_options(args))
     # validate before any search (bad options: exit 2, nothing written)
+    from ffplanner.cli.robust import check_robust_options
+
+    check_robust_options(args)
     entry = _registered(args)
     t0 = time.perf_counter()
     if entry is not None and entry.family != "ffplanner":
@@ -180,11 +189,18 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         if "base_attitude_error_rad" in c:
             line += f", attitude error {c['base_attitude_error_rad']:.4f} rad"
         line += _clearance_text(c)
+        if "base_attitude_range" in c:
+            lo, hi = c["base_attitude_range"]
+            line += f", base attitude in [{lo:.4f}, {hi:.4f}] rad"
         if "continuous" in c:
             line += f", DOP853 check {'passed' if c['continuous']['ok'] else 'FAILED'}"
     else:
         line += f": {result.message}"
     print(line)
+    if args.robust is not None and result.solved:
+        from ffplanner.cli.robust import robust_planned
+
+        robust_planned(result, args)
     if out is not None:
         write_text(out, result.to_json() + "\n")  # whole or not at all
         log.info("wrote %s", out)
@@ -377,6 +393,9 @@ def _add_plan_command(sub, scenarios: str) -> None:
                     help="a registered planner, as for bench (default birrt with the "
                     "scenario's options; ompl-* take no planner options)")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    from ffplanner.cli.robust import add_plan_robust_options
+
+    add_plan_robust_options(pl)
     from ffplanner.cli.refine import add_plan_refine_options
 
     add_plan_refine_options(pl)

@@ -50,7 +50,8 @@ __all__ = ["StatePropagator", "ValidityChecker", "DistanceMetric", "TargetSample
 class PlannerParts:
     """The parts one planning problem is assembled from (see the module docstring).
 
-    ``validity`` checks plans (obstacles grown by the ``clearance`` option),
+    ``validity`` checks plans (obstacles grown by the ``clearance`` option, and
+    non-adjacent bodies kept that far apart),
     ``true_validity`` the reported checks and the DOP853 verification (the true
     obstacles; the same object when ``clearance`` is 0).
     """
@@ -63,15 +64,19 @@ class PlannerParts:
     goal: GoalRegion
 
 
-def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray]
-                  ) -> ValidityChecker:
+def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray],
+                  self_margin: float = 0.0, limit_margin: float = 0.0) -> ValidityChecker:
     """A validity checker by name: ``"sat"`` (the paper's SAT, compiled), ``"coal"``
     (Coal's GJK on the same prisms) or ``"pinocchio"`` (Coal through Pinocchio's
-    geometry model of the URDF)."""
+    geometry model of the URDF).  ``self_margin`` [m]: non-adjacent bodies must stay this
+    far apart, ``limit_margin`` [rad]: the joints this far inside their limits (``"sat"``
+    only; the other two check touching and the limits, and the verification's clearance
+    certificate still holds every plan to the clearance margin)."""
     if name == "sat":
-        from ffplanner.collision.world import SATWorld
+        from ffplanner.collision.tree_world import make_sat_world
 
-        return SATWorld(scenario.model, scenario.dem, obstacles)
+        return make_sat_world(scenario.model, scenario.dem, obstacles, self_margin=self_margin,
+                              limit_margin=limit_margin)
     if name == "coal":
         from ffplanner.collision.coal_world import CoalWorld
 
@@ -85,21 +90,41 @@ def make_validity(name: str, scenario: Scenario, obstacles: list[np.ndarray]
     raise ValueError(f"unknown validity checker {name!r} (known: {VALIDITY_CHECKERS})")
 
 
+def planning_worlds(scenario: Scenario, clearance: float, validity: str = "sat",
+                    limit_margin: float = 0.0) -> tuple[ValidityChecker, ValidityChecker]:
+    """The two validity checkers of a margin ``clearance`` [m]: the one plans are checked
+    in (the obstacles grown by it, :func:`~ffplanner.collision.world.inflate_polygon`, and
+    the arm's non-adjacent bodies kept that far apart; the joints ``limit_margin`` [rad]
+    inside their limits) and the true one (the scenario's obstacles, touching the only
+    collision; the same object when both margins are 0)."""
+    from ffplanner.collision.world import inflate_polygon
+
+    grown = [inflate_polygon(o, clearance) for o in scenario.obstacle_polygons]
+    world = make_validity(validity, scenario, grown, self_margin=clearance,
+                          limit_margin=limit_margin)
+    true_world = (world if clearance == 0 and limit_margin == 0 else
+                  make_validity(validity, scenario, list(scenario.obstacle_polygons)))
+    return world, true_world
+
+
 def default_parts(scenario: Scenario, options: PlannerOptions) -> PlannerParts:
     """The default parts of ``scenario`` under ``options``: the DEM integrator of
     ``options.integrator`` at ``options.dt``, the ``options.validity`` checker with the obstacles
-    grown by ``options.clearance`` (and one for the true obstacles), the metric of
+    grown by ``options.clearance`` and the arm's non-adjacent bodies kept that far apart
+    (and one for the true obstacles), the metric of
     ``options.metric``, the sampler of ``options.sampling`` and the scenario's goal."""
-    from ffplanner.collision.world import inflate_polygon
     from ffplanner.core.integrators import BatchPropagator
     from ffplanner.planners.rrt.metric import make_metric
     from ffplanner.planners.rrt.samplers import make_sampler
     from ffplanner.problem.goal import ScenarioGoal
 
-    grown = [inflate_polygon(o, options.clearance) for o in scenario.obstacle_polygons]
-    world = make_validity(options.validity, scenario, grown)
-    true_world = (world if options.clearance == 0 else
-                  make_validity(options.validity, scenario, list(scenario.obstacle_polygons)))
+    world, true_world = planning_worlds(scenario, options.clearance, options.validity,
+                                        options.limit_margin)
+    if scenario.path_attitude is not None:  # path: {base_attitude: [lo, hi]}
+        from ffplanner.plans.band import BandWorld
+
+        world = BandWorld(world, scenario.path_attitude)
+        true_world = BandWorld(true_world, scenario.path_attitude, margin=0.0)
     return PlannerParts(
         propagator=BatchPropagator(scenario.dem, dt=options.dt, method=options.integrator),
         validity=world, true_validity=true_world,

@@ -16,10 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ffplanner.collision.tree_world import TreeSATWorld, make_sat_world
 from ffplanner.collision.world import SATWorld, collision_report, min_clearance
 from ffplanner.core.angles import wrap_angle
 from ffplanner.core.integrators import BatchPropagator
-from ffplanner.output import finite_or_none
+from ffplanner.plans.band import band_report
 from ffplanner.plans.result import Control
 from ffplanner.problem.conditions import (
     GoalReport,
@@ -58,8 +59,7 @@ class Resimulation:
         Q = self.trajectory[::clearance_stride, :n1]
         out = {
             "goal_error_m": self.goal_error,
-            # None: no obstacles, nothing to be clear of (JSON has no inf)
-            "min_clearance_m": finite_or_none(min_clearance(world, Q)) if self.valid else 0.0,
+            "min_clearance_m": _finite(min_clearance(world, Q)) if self.valid else 0.0,
             "collision_free": self.valid,
             "reached_goal": self.reached,
             "resimulated": True,
@@ -68,7 +68,14 @@ class Resimulation:
             out.update(self.report.checks())
         if self.continuous is not None:
             out["continuous"] = self.continuous
+            if "base_attitude_range" in self.continuous:
+                out["base_attitude_range"] = self.continuous["base_attitude_range"]
         return out
+
+
+def _finite(x: float) -> float | None:
+    """``x``, or None where it is infinite (no obstacles: JSON has no inf)."""
+    return x if math.isfinite(x) else None
 
 
 def _step_ok(world: SATWorld, traj: np.ndarray, max_speed: float) -> np.ndarray:
@@ -108,7 +115,8 @@ def resimulate(scenario: Scenario, world, controls: list[Control], dt: float,
 
 
 def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
-                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True) -> dict:
+                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True,
+                     margin: float = 0.0) -> dict:
     """Re-simulate with DOP853 (adaptive, 8th order) under the same piecewise torques, in
     ``world`` (the true obstacles), sampled every ``dt``; with ``certify``, also the
     continuous-time clearance certificate of that motion
@@ -116,7 +124,8 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
     clearance to obstacles and between the checked body pairs, between samples too).
 
     ``ok`` holds when the motion is collision-free at every sample, meets every goal
-    condition at its end and, with ``certify``, its certified clearance is > 0."""
+    condition at its end and, with ``certify``, its certified clearance is > 0 and at
+    least ``margin`` [m] (the planner's ``clearance``: obstacles and self pairs alike)."""
     from scipy.integrate import solve_ivp
 
     from ffplanner.core.dynamics import DEMDynamics
@@ -150,30 +159,46 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         "final_max_rate": report.final_max_rate,
         "reached_goal": report.met,
         "collision_free": valid,
-        "min_clearance_m": finite_or_none(min_clearance(world, traj[:, :n1])) if valid else 0.0,
+        "min_clearance_m": _finite(min_clearance(world, traj[:, :n1])) if valid else 0.0,
         "ok": bool(valid and report.met),
     }
     if report.attitude_error is not None:
         out["base_attitude_error_rad"] = report.attitude_error
+    band_missed = None
     if certify and valid:
-        from ffplanner.collision.certificate import certify_clearance
+        from ffplanner.collision.certificate import ANGLE_ERROR, certify_clearance
 
         taus = np.repeat(np.array([c.tau for c in controls], dtype=float).reshape(
             len(controls), -1), [int(c.steps) for c in controls], axis=0)
         # the certificate bounds the true geometry: the SAT world of the checker's
         # obstacles (a user's checker may add constraints, checked at the samples above)
-        geometry = (world if isinstance(world, SATWorld)
-                    else SATWorld(world.model, world.dem, list(world.obstacles)))
+        geometry = (world if isinstance(world, (SATWorld, TreeSATWorld))
+                    else make_sat_world(world.model, world.dem, list(world.obstacles)))
         cert = certify_clearance(geometry, traj, dt, taus)
-        out["certified_clearance_m"] = finite_or_none(cert.clearance)  # None: no pair
+        out["certified_clearance_m"] = float(cert.clearance)
+        if scenario.path_attitude is not None:  # proven between the samples
+            out["base_attitude_range"], band_missed = band_report(
+                traj[:, 0], cert.alpha, dt, ANGLE_ERROR, scenario.path_attitude)
+            out["ok"] = bool(out["ok"] and band_missed is None)
         out["certified_weakest_pair"] = cert.weakest_pair
         out["certified_weakest_time_s"] = float(cert.weakest_interval * dt)
-        out["ok"] = bool(out["ok"] and cert.clearance > 0)
+        out["margin_m"] = float(margin)
+        out["ok"] = bool(out["ok"] and cert.clearance > 0 and cert.clearance >= margin)
     if not out["ok"]:
         out["missed"] = (([] if valid else ["collision"]) + report.missed()
-                         + (["certified clearance <= 0"]
-                            if cert_failed(out) else []))
+                         + _certificate_missed(out.get("certified_clearance_m"), margin)
+                         + ([band_missed] if band_missed else []))
     return out
+
+
+def _certificate_missed(cert: float | None, margin: float) -> list[str]:
+    """Why the certificate fails (none when it proves the margin, or was not run)."""
+    if cert is None or (cert > 0 and cert >= margin):
+        return []
+    if cert <= 0:
+        return ["certified clearance <= 0"]
+    return [f"certified clearance {1000 * cert:.3f} mm < margin {1000 * margin:.3f} mm "
+            f"(short by {1000 * (margin - cert):.3f} mm)"]
 
 
 def cert_failed(checks: dict) -> bool:

@@ -23,6 +23,10 @@ from ffplanner.problem.scenario import Scenario, load_scenario
 
 __all__ = ["RefineInput", "read_plan", "PlanLike"]
 
+#: the refinement's objectives (:class:`~.solver.RefineOptions`; here, away from Crocoddyl,
+#: for the command line)
+OBJECTIVES = ("effort", "time", "robust")
+
 PlanLike = PlanResult | Mapping[str, Any] | str | os.PathLike
 
 
@@ -40,6 +44,7 @@ class RefineInput:
     trajectory: np.ndarray  # (steps + 1, 2(n+1)): the re-simulated states at every dt
     clearance: float  # m: the planner's clearance option (kept by the refined plan)
     max_speed: float  # rad/s: the planner's joint-rate bound (kept)
+    limit_margin: float = 0.0  # rad: the planner's limit_margin (0 in plans made before it)
 
     @property
     def duration(self) -> float:
@@ -96,6 +101,9 @@ def read_plan(plan: PlanLike, scenario: Scenario | str | Path | None = None) -> 
     if status != "solved":
         raise InputError(f"is {status!r}: only a solved plan can be refined", source=src,
                          field="status")
+    if view.model.is_tree:
+        raise InputError("refinement supports serial chains only, not a tree (two arms)",
+                         source=src, field="scenario.model")
     if scenario is None:
         sc = view.scenario
     else:
@@ -123,4 +131,6 @@ def read_plan(plan: PlanLike, scenario: Scenario | str | Path | None = None) -> 
                        integrator=view.integrator, start_state=x0, controls=controls,
                        trajectory=view.states,
                        clearance=_option(options, "clearance", src, positive=False),
+                       limit_margin=_option({"limit_margin": 0.0, **options}, "limit_margin",
+                                            src, positive=False),
                        max_speed=_option(options, "max_speed", src, positive=True))

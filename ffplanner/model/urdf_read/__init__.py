@@ -65,6 +65,7 @@ from ffplanner.model.urdf_read.bodies import chain_bodies
 from ffplanner.model.urdf_read.chain import build_tree, common_axis, serial_chain
 from ffplanner.model.urdf_read.parse import read_urdf
 from ffplanner.model.urdf_read.sidecar import sidecar_options
+from ffplanner.model.urdf_read.tree import is_tree_urdf, tree_model_from_urdf
 
 __all__ = ["UrdfArm", "URDF_TOL", "import_urdf", "model_from_urdf", "load_model"]
 
@@ -125,6 +126,8 @@ def load_model(path_or_name: str | Path = "uarm-e",
     (e.g. the command line's ``--default-torque-limit``) over them."""
     path = resolve_model_path(path_or_name)
     if path.suffix.lower() == ".urdf":
+        if is_tree_urdf(path):  # a tree's SM, as ffplanner urdf writes it
+            return tree_model_from_urdf(path)
         return model_from_urdf(path, **{**sidecar_options(path), **(urdf_options or {})})
     return load_yaml_model(path)
 

@@ -36,6 +36,7 @@ import numpy as np
 
 from ffplanner.core.kinematics import end_effector
 from ffplanner.errors import InputError
+from ffplanner.planners.margin import closest_pair, largest_margin, margin_advice, search_note
 from ffplanner.planners.parts import PlannerParts, PointTarget, default_parts
 from ffplanner.planners.rrt.arrive import ArrivalSteer
 from ffplanner.planners.rrt.inputs import (
@@ -109,6 +110,11 @@ class KinodynamicRRT(ReorientingSearch):
         #: the goal asks to arrive at rest: plans end by a connection to the backward
         #: tree (rooted at rest) or by the rest-steering repair, never in passing
         self.rest = self.goal.at_rest
+        #: arrivals are tried from forward nodes this close to the goal; with a path
+        #: constraint from any node (the arrival's shape keeps the band, random edges
+        #: rarely get near the goal inside it)
+        self.arrive_radius = (options.arrive_radius if scenario.path_attitude is None
+                              else math.inf)
         self.steering = Steering(self.prop, self.goal, self.limits, options,
                                  scenario.start_state)
         # the arrival and the verification integrate with copies of the propagator (their
@@ -116,6 +122,8 @@ class KinodynamicRRT(ReorientingSearch):
         self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed,
                                     propagator=copy.copy(self.prop))
         self._verify_prop = copy.copy(self.prop)
+        #: the largest certificate of the candidates demoted for the margin [m]
+        self.best_short = -math.inf
         #: the reorientation (.reorienting) and its own spawned stream (the search's
         #: stream is not advanced by it); needs_reorient is set by reorient_from_start
         self.reorient, self.needs_reorient = ReorientSteer(self.arrival), False
@@ -124,15 +132,22 @@ class KinodynamicRRT(ReorientingSearch):
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
                       "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0, "demoted": 0,
+                      "margin_demoted": 0,
                       "tree_nodes": [0, 0], "steps_propagated": 0, "reorient_attempts": 0,
                       "reorient_successes": 0, "reorient_turns": 0}
 
     # ------------------------------------------------------------------ set-up checks
     def _why(self, q: np.ndarray) -> str:
-        why = collision_report(self.world, q)
-        if self.opts.clearance > 0 and "obstacle" in why:
-            why += f" grown by clearance = {self.opts.clearance:g} m"
-        return why
+        """Why ``q`` is invalid in the planning world: a limit or a collision, or (valid
+        in the true world) the margin it cannot keep, by how much, and the option."""
+        why = collision_report(self.true_world, q)
+        if why != "valid" or self.true_world is self.world:
+            return why
+        if not self.world.within_limits(np.asarray(q)[None])[0]:
+            return (f"a joint is within {self.opts.limit_margin:g} rad of its limit (planner "
+                    "option limit_margin)")
+        return margin_advice(*closest_pair(self.scenario, q), self.opts.clearance,
+                             largest_margin(self.scenario, q, self.opts.validity))
 
     def check_start(self) -> None:
         q0 = self.scenario.start_q
@@ -142,8 +157,25 @@ class KinodynamicRRT(ReorientingSearch):
 
     def goal_states(self) -> np.ndarray:
         """Goal roots at rest (:meth:`~.parts.GoalRegion.roots`): ``goal_roots`` of them,
-        valid in the planning world."""
-        return self.goal.roots(self.rng, self.opts.goal_roots, self.world, why=self._why)
+        valid in the planning world.  When none keeps the clearance margin but some are
+        collision-free, the error says by how much the best of them falls short."""
+        try:
+            return self.goal.roots(self.rng, self.opts.goal_roots, self.world, why=self._why)
+        except InputError as exc:
+            if self.opts.clearance == 0 or self.true_world is self.world:
+                raise
+            try:  # collision-free goal configurations, if any (a separate generator)
+                free = self.goal.roots(np.random.default_rng(0), self.opts.goal_roots,
+                                       self.true_world)
+            except InputError:
+                raise exc from None
+            keeps, q = max((largest_margin(self.scenario, g[: self.n1], self.opts.validity),
+                            tuple(g[: self.n1])) for g in free)
+            raise InputError(f"no goal configuration keeps the clearance margin: the best "
+                             f"of {len(free)} collision-free ones found: "
+                             + margin_advice(*closest_pair(self.scenario, np.array(q)),
+                                             self.opts.clearance, keeps),
+                             source=exc.source, field=exc.field) from None
 
     # ------------------------------------------------------------------ blocks
     def new_tree(self, direction: int) -> Tree:
@@ -362,11 +394,15 @@ class KinodynamicRRT(ReorientingSearch):
         opts = self.opts
         v = verify_plan(self.scenario, controls, self.world, self.true_world, opts.dt,
                         opts.integrator, opts.max_speed, propagator=self._verify_prop,
-                        goal=self.goal)
+                        goal=self.goal, margin=opts.clearance)
         if not v.ok:
             if "continuous" in v.kinds:
                 self.stats["demoted"] += 1
                 log.debug("candidate demoted by the DOP853 check: %s", v.reasons)
+            if "margin" in v.kinds:  # certified clear, but closer than the margin
+                self.stats["margin_demoted"] += 1
+                self.best_short = max(self.best_short,
+                                      float(v.continuous["certified_clearance_m"]))
             return None
         v.sim.continuous = v.continuous
         return v.sim
@@ -392,7 +428,7 @@ class KinodynamicRRT(ReorientingSearch):
                 self.best_goal = err
                 if err < self.closest.goal_error:
                     self.closest = report
-            if self.rest and opts.arrive and err <= opts.arrive_radius:
+            if self.rest and opts.arrive and err <= self.arrive_radius:
                 found = self.try_arrive(fwd, k, err)
                 if found is not None:
                     return found
@@ -574,9 +610,12 @@ class KinodynamicRRT(ReorientingSearch):
                               message=f"no path within {budget}; closest forward node: "
                                       f"{missed}; the goal is reachable ({len(goals)} "
                                       "collision-free goal configurations, at rest, root "
-                                      "the backward tree)", **common)
+                                      "the backward tree)" + search_note(
+                                          opts.clearance, self.stats["margin_demoted"],
+                                          self.best_short), **common)
         controls, sim = found
         checks = sim.checks(self.true_world)
         checks["certified_clearance_m"] = sim.continuous["certified_clearance_m"]
+        checks["clearance_margin_m"] = opts.clearance  # what the certificate proved it keeps
         return PlanResult(status="solved", controls=controls, states=sim.states, checks=checks,
                           message="solved", **common)
