@@ -1,7 +1,8 @@
 """The ``ffplanner`` command line.
 
 Exit status: 0 solved / done, 1 searched and found no path, 2 bad input (one line on
-stderr, no traceback, nothing written).
+stderr, no traceback, nothing written), 130 interrupted by Ctrl-C (143 by SIGTERM; one line,
+no partial file).
 """
 
 from __future__ import annotations
@@ -9,10 +10,12 @@ from __future__ import annotations
 import argparse
 import logging
 import math
+import os
 import sys
 from pathlib import Path
 
 from ffplanner.errors import InputError, output_dir, output_file
+from ffplanner.output import write_text
 
 log = logging.getLogger("ffplanner")
 
@@ -26,11 +29,12 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_dem(args: argparse.Namespace) -> int:
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.model.dem import compute_dem, format_dem_table
     from ffplanner.model.loading import load_model
     from ffplanner.model.treedem import format_tree_dem_table
 
-    model = load_model(args.model)
+    model = load_model(args.model, urdf_options=urdf_options(args))
     if model.is_tree:
         print(f"DEM of the tree {model.name}: a virtual base link at the system CoM, one "
               "DEM chain per arm, the arms coupled (docs/two-arms.md)")
@@ -46,10 +50,11 @@ def _cmd_dem(args: argparse.Namespace) -> int:
 
 
 def _cmd_urdf(args: argparse.Namespace) -> int:
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.model.loading import load_model
     from ffplanner.model.urdf_write import write_urdfs
 
-    model = load_model(args.model)
+    model = load_model(args.model, urdf_options=urdf_options(args))
     for path in write_urdfs(model, output_dir(args.out_dir, "--out-dir")):
         print(path)
     return 0
@@ -96,11 +101,12 @@ def _cmd_check(args: argparse.Namespace) -> int:
     """Validate a scenario as ``plan`` does before searching; a summary, no search."""
     import numpy as np
 
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.cli.scenario_tools import check_scenario
     from ffplanner.cli.support import compile_notice
     from ffplanner.problem.scenario import load_scenario
 
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, urdf_options=urdf_options(args))
     _, opts = _run_options(args, scenario)
     compile_notice(sys.stderr.isatty())
     for line in check_scenario(scenario, opts, np.random.default_rng(args.seed)):
@@ -135,14 +141,15 @@ def _cmd_new(args: argparse.Namespace) -> int:
 def _cmd_plan(args: argparse.Namespace) -> int:
     import time
 
-    from ffplanner.cli.support import PlanProgress, compile_notice
+    from ffplanner.cli.model_tools import urdf_options
+    from ffplanner.cli.support import PlanProgress, compile_notice, plural
     from ffplanner.planners.rrt import plan
     from ffplanner.problem.scenario import load_scenario
 
     out = output_file(args.out, "--out")
     plot = output_file(args.plot, "--plot")
     html = output_file(args.html, "--html")
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, urdf_options=urdf_options(args))
     # validate before any search (bad options: exit 2, nothing written)
     from ffplanner.cli.robust import check_robust_options
 
@@ -170,7 +177,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if "tree_nodes" in st:
         line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
                 f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
-                f"{st['restarts']} restarts, {st['time_s']:.2f} s")
+                f"{plural(st['restarts'], 'restart')}, {st['time_s']:.2f} s")
     else:  # a baseline's search
         line = (f"{result.status} ({entry.name}): {st.get('nodes', 0)} nodes, "
                 f"{st.get('time_s', 0.0):.2f} s")
@@ -195,7 +202,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
         robust_planned(result, args)
     if out is not None:
-        out.write_text(result.to_json() + "\n")
+        write_text(out, result.to_json() + "\n")  # whole or not at all
         log.info("wrote %s", out)
     if plot is not None:
         from ffplanner.viz.figures import plan_figure
@@ -230,7 +237,6 @@ def clearance_summary(checks: dict) -> str:
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     import datetime
-    import json
 
     from ffplanner.bench.campaign import (
         campaign_stats,
@@ -283,11 +289,15 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                   f"{args.seed0 + args.trials - 1}, budget {args.max_nodes} nodes (ours), "
                   + (f"{args.time_budget:g} s (ompl-*, fixed-base)" if args.cpu_limit is None
                      else f"{args.cpu_limit:g} s of CPU time per trial (all)"))
-            print(format_table(stats))
+            # the paper's own row belongs to the paper's task only
+            paper = scenario.name in ("paper_task", "paper_task-fly")
+            print(format_table(stats, include_paper=paper))
             if len(scenarios) > 1:
                 print()
     if args.json:
-        print(json.dumps(documents[0] if len(documents) == 1 else documents, indent=2))
+        from ffplanner.output import dumps
+
+        print(dumps(documents[0] if len(documents) == 1 else documents, indent=2))
     return 0
 
 
@@ -339,6 +349,7 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 def _add_check_and_new(sub, scenarios: str) -> None:
     """The ``check`` and ``new`` subcommands."""
+    from ffplanner.cli.model_tools import add_urdf_options
     from ffplanner.cli.support import nonneg_int
 
     c = sub.add_parser("check", help="validate a scenario without planning (exit 0 or 2)")
@@ -349,6 +360,7 @@ def _add_check_and_new(sub, scenarios: str) -> None:
                    "`plan`")
     c.add_argument("--seed", type=nonneg_int, default=0,
                    help="seed of the inverse kinematics that roots the goal tree")
+    add_urdf_options(c)
     c.set_defaults(func=_cmd_check)
 
     n = sub.add_parser("new", help="write a commented scenario template to start from")
@@ -361,6 +373,7 @@ def _add_check_and_new(sub, scenarios: str) -> None:
 
 def _add_plan_command(sub, scenarios: str) -> None:
     """``ffplanner plan``: its arguments (docs/cli.md)."""
+    from ffplanner.cli.model_tools import add_urdf_options
     from ffplanner.cli.support import nonneg_int
 
     pl = sub.add_parser("plan", help="plan a torque sequence (default: the paper task)")
@@ -393,6 +406,7 @@ def _add_plan_command(sub, scenarios: str) -> None:
     from ffplanner.cli.refine import add_plan_refine_options
 
     add_plan_refine_options(pl)
+    add_urdf_options(pl)
     pl.set_defaults(func=_cmd_plan)
 
 
@@ -444,6 +458,7 @@ def _add_bench_command(sub) -> None:
 def build_parser() -> argparse.ArgumentParser:
     from ffplanner._version import __version__
     from ffplanner.cli.export import add_export_command
+    from ffplanner.cli.model_tools import add_model_command, add_urdf_options
     from ffplanner.cli.view import add_view_command
     from ffplanner.model.loading import MODEL_NAMES
     from ffplanner.problem.scenario import BUILTIN_SCENARIOS
@@ -463,13 +478,16 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("model", nargs="?", default="uarm-e",
                    help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
     d.add_argument("--decimals", type=int, default=4)
+    add_urdf_options(d)
     d.set_defaults(func=_cmd_dem)
 
     u = sub.add_parser("urdf", help="write the SM and DEM URDFs of a model")
     u.add_argument("model", nargs="?", default="uarm-e",
                    help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
     u.add_argument("--out-dir", default=".", help="folder for <name>_sm.urdf, <name>_dem.urdf")
+    add_urdf_options(u)
     u.set_defaults(func=_cmd_urdf)
+    add_model_command(sub)
 
     _add_plan_command(sub, scenarios)
     _add_bench_command(sub)
@@ -498,17 +516,35 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    argv = sys.argv[1:] if argv is None else list(argv)
-    if not [a for a in argv if a not in ("-v", "--verbose")]:
-        parser.print_help(sys.stderr)  # no command: the usage, as a bad-input exit
-        return 2
-    args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
-                        format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
-    try:
-        return int(args.func(args))
-    except InputError as exc:
-        sys.stderr.write(f"ffplanner: error: {exc}\n")
-        return 2
+    """Run the command line on ``argv`` (default ``sys.argv[1:]``); returns the exit status.
 
+    Ctrl-C or SIGTERM at any point: one line on stderr, status 130 (143), no partial file;
+    run as the ``ffplanner`` program (``argv`` None) the process then exits at once."""
+    from ffplanner.cli.signals import exit_status, interrupts, report
+
+    script = argv is None
+    with interrupts() as stop:  # Ctrl-C and SIGTERM: one line, 128 + signal, no partial file
+        try:
+            return _main(sys.argv[1:] if argv is None else list(argv))
+        except InputError as exc:
+            sys.stderr.write(f"ffplanner: error: {exc}\n")
+            return 2
+        except KeyboardInterrupt:
+            report(stop)
+            if script:  # every file is already whole or removed: skip the slow teardown
+                sys.stdout.flush()
+                os._exit(exit_status(stop))
+            return exit_status(stop)
+
+
+def _main(argv: list[str]) -> int:
+    parser = build_parser()
+    if not [a for a in argv if a not in ("-v", "--verbose")]:
+        parser.print_help()  # no command: what a user asked for, the commands
+        return 0
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
+    # our INFO lines (what was written), not other packages' (matplotlib's font cache)
+    logging.getLogger("ffplanner").setLevel(logging.DEBUG if args.verbose else logging.INFO)
+    return int(args.func(args))

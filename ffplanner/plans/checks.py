@@ -198,3 +198,10 @@ def _certificate_missed(cert: float | None, margin: float) -> list[str]:
         return ["certified clearance <= 0"]
     return [f"certified clearance {1000 * cert:.3f} mm < margin {1000 * margin:.3f} mm "
             f"(short by {1000 * (margin - cert):.3f} mm)"]
+
+
+def cert_failed(checks: dict) -> bool:
+    """The clearance certificate of ``checks`` is there and not > 0 (None: nothing to
+    certify, no obstacle and no checked body pair)."""
+    value = checks.get("certified_clearance_m")
+    return value is not None and value <= 0

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ffplanner.plans.checks import Resimulation, continuous_check, resimulate
+from ffplanner.plans.checks import Resimulation, cert_failed, continuous_check, resimulate
 from ffplanner.plans.controls import Control
 from ffplanner.problem.scenario import Scenario
 
@@ -99,10 +99,11 @@ def verify_plan(scenario: Scenario, controls: list[Control], world, true_world, 
         v.checks["continuous"] = bool(cont["ok"])
         if not cont["ok"]:
             v.fail("continuous", "continuous",
-                    ["the DOP853 re-simulation: " + "; ".join(cont.get("missed", []))])
-            if not cont["collision_free"] or cont.get("certified_clearance_m", 1.0) <= 0:
+                   ["the DOP853 re-simulation: " + "; ".join(cont.get("missed", []))])
+            cert = cont.get("certified_clearance_m")
+            if not cont["collision_free"] or cert_failed(cont):
                 v.kinds.add("collision")
-            elif cont.get("certified_clearance_m", margin) < margin:
+            elif cert is not None and cert < margin:
                 v.kinds.add("margin")
             if not cont["reached_goal"]:
                 v.kinds.add("goal")

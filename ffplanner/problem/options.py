@@ -7,7 +7,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from ffplanner.errors import InputError
+from ffplanner.errors import InputError, unknown_key
 
 __all__ = ["PlannerOptions", "ALGORITHMS", "METRICS", "GROUPS", "DEFAULTS", "group_class",
            "flatten_groups",
@@ -26,7 +26,7 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
                 "sample_speed", "max_nodes", "time_limit", "cpu_limit", "progress_interval")),
     "inputs": ("Table 1 and the Model Integration",
                ("integrator", "dt", "steps", "k", "m", "max_input_sets", "delta_torque",
-                "cvf_exhausted_share")),
+                "scale_inputs", "cvf_exhausted_share")),
     "limits": ("state and torque constraints of every plan, and who checks them",
                ("max_speed", "clearance", "limit_margin", "torque_headroom", "validity")),
     "reset": ("when an attempt restarts (the Reset block)",
@@ -79,6 +79,8 @@ class PlannerOptions:
     max_input_sets: int = 9  # input sets integrated per expansion: all m**n when at most
     #                          this many, else this many of them drawn at random
     delta_torque: float = 0.3  # Delta_i as a fraction of each joint's torque limit
+    scale_inputs: bool = True  # Table 1 scaled to the robot: torques x min(1, 7.77 rad/s^2 /
+    #   the arm's largest limit/inertia), 1 for the UARM-E (planners/rrt/inputs.py)
     cvf_exhausted_share: float = 0.5  # tried share after which an all-failed node is dead
 
     # --- limits (GROUPS)
@@ -176,10 +178,9 @@ class PlannerOptions:
         error."""
         data = flatten_groups(dict(data or {}), source)
         names = {f.name: f for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - set(names))
+        unknown = sorted(set(data) - set(names), key=str)
         if unknown:
-            raise InputError(f"unknown planner option (known: {', '.join(sorted(names))})",
-                             source=source, field=unknown[0])
+            raise unknown_key(unknown[0], names, source=source, what="planner option")
         kwargs: dict[str, Any] = {}
         for key, value in data.items():
             default = names[key].default
@@ -300,9 +301,8 @@ def flatten_groups(data: dict[str, Any], source: str) -> dict[str, Any]:
         members = GROUPS[name][1]
         for key, value in block.items():
             if key not in members:
-                raise InputError(f"not an option of the {name} group (its options: "
-                                 f"{', '.join(members)})", source=source,
-                                 field=f"{name}.{key}")
+                raise unknown_key(key, members, source=source, field=f"{name}.{key}",
+                                  what=f"option of the {name} group")
             if key in flat:
                 raise InputError("is given twice (flat and in its group)", source=source,
                                  field=key)

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ffplanner.errors import InputError
+from ffplanner.errors import InputError, unknown_key
 from ffplanner.model.dem import DEMParameters, compute_dem
 from ffplanner.model.loading import (
     MODEL_NAMES,
@@ -189,7 +189,8 @@ def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
                              source=src, field=fld)
         extra = sorted(set(value) - {"center", "size", "angle"})
         if extra:
-            raise InputError("unknown key", source=src, field=f"{fld}: {extra[0]}")
+            raise unknown_key(extra[0], ("center", "size", "angle"), source=src,
+                              field=f"{fld}: {extra[0]}")
         for key in ("center", "size"):
             if key not in value:
                 raise InputError("missing", source=src, field=f"{fld}: {key}")
@@ -209,8 +210,8 @@ def _obstacle(spec: Any, i: int, src: str) -> Obstacle:
         pts = np.array([[_num(v, src, fld) for v in p] for p in value], dtype=float)
         poly = check_convex_ccw(pts, src, fld)
         return Obstacle(polygon=poly, label=label or f"obstacle {i} (polygon)", spec=dict(spec))
-    raise InputError(f"unknown obstacle kind {kind!r} (box or polygon)", source=src,
-                     field=where)
+    raise unknown_key(kind, ("box", "polygon"), source=src, field=where,
+                      what=f"obstacle kind {kind!r}")
 
 
 _GOAL_EXTRAS = ("max_rate", "base_attitude", "attitude_tolerance")
@@ -256,11 +257,17 @@ def _goal(g: Any, n1: int, src: str, model: ArmModel | None = None) -> Goal:
     elif "q" in g:
         kind = ("q", "q_tolerance")
     else:
+        extra = sorted(set(g) - {"end_effector", "tolerance", "q", "q_tolerance",
+                                 *_GOAL_EXTRAS})
+        if extra:  # a misspelt end_effector, say
+            raise unknown_key(extra[0], ("end_effector", "tolerance", "q", "q_tolerance",
+                                         *_GOAL_EXTRAS), source=src, field=f"goal.{extra[0]}")
         raise InputError("needs end_effector (with tolerance) or q (with q_tolerance)",
                          source=src, field="goal")
     extra = sorted(set(g) - {*kind, *_GOAL_EXTRAS})
     if extra:
-        raise InputError("unknown key", source=src, field=f"goal.{extra[0]}")
+        raise unknown_key(extra[0], (*kind, *_GOAL_EXTRAS), source=src,
+                          field=f"goal.{extra[0]}")
     extras: dict[str, float | None] = {}
     for key in _GOAL_EXTRAS:
         value = g.get(key)
@@ -310,20 +317,27 @@ def _path(spec: Any, q0: np.ndarray, src: str) -> tuple[float, float] | None:
     return float(lo), float(hi)
 
 
-def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | None = None
-                       ) -> Scenario:
-    """Validate a parsed scenario and resolve its model; errors name ``source`` and field."""
+def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | None = None,
+                       urdf_options: dict[str, Any] | None = None) -> Scenario:
+    """Validate a parsed scenario and resolve its model; errors name ``source`` and field.
+
+    ``urdf_options``: import options of a URDF model (the command line's
+    ``--default-torque-limit`` ...), over those of its ``ARM.urdf.yaml`` and of a
+    ``model: {urdf: ARM.urdf, ...}`` mapping."""
     src = source
     if not isinstance(data, dict):
         raise InputError("scenario must be a mapping", source=src)
-    extra = sorted(set(data) - _KEYS)
+    extra = sorted(set(data) - _KEYS, key=str)
     if extra:
-        raise InputError("unknown key", source=src, field=extra[0])
+        raise unknown_key(extra[0], _KEYS, source=src)
     for key in ("model", "start", "goal"):
         if key not in data:
             raise InputError("missing", source=src, field=key)
     mref = data["model"]
-    if isinstance(mref, dict):
+    if isinstance(mref, dict) and "urdf" in mref:  # model: {urdf: arm.urdf, <options>}
+        model = _urdf_model(mref, src, base_dir or Path("."), urdf_options)
+        model_ref = str(mref["urdf"])
+    elif isinstance(mref, dict):
         model = model_from_dict(mref, source=f"{src}: model")
         model_ref = model.name
     elif isinstance(mref, str):
@@ -333,7 +347,7 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
         if builtin is None and not path.exists():
             raise InputError(f"model file {str(path)!r} not found (built-in models: "
                              f"{', '.join(MODEL_NAMES)})", source=src, field="model")
-        model = load_model(path)
+        model = load_model(path, urdf_options=urdf_options)
     else:
         raise InputError("must be a model file path, a built-in name or a mapping",
                          source=src, field="model")
@@ -341,7 +355,10 @@ def scenario_from_dict(data: Any, source: str = "<memory>", base_dir: Path | Non
     n1 = model.n_bodies
 
     start = data["start"]
-    if not isinstance(start, dict) or "q" not in start or set(start) - {"q", "dq"}:
+    if isinstance(start, dict) and set(start) - {"q", "dq"}:
+        key = sorted(set(start) - {"q", "dq"}, key=str)[0]
+        raise unknown_key(key, ("q", "dq"), source=src, field=f"start.{key}")
+    if not isinstance(start, dict) or "q" not in start:
         raise InputError("must be {q: [...]} (optionally dq)", source=src, field="start")
     q0 = _vec(start["q"], n1, src, "start.q")
     dq0 = _vec(start["dq"], n1, src, "start.dq") if "dq" in start else None
@@ -388,8 +405,25 @@ def fly_through(scenario: Scenario) -> Scenario:
                                goal=dataclasses.replace(scenario.goal, max_rate=None))
 
 
-def load_scenario(path: str | Path | None = None) -> Scenario:
-    """Load a scenario file, or a built-in scenario by name; ``None`` = the paper task."""
+def _urdf_model(mref: dict, src: str, base_dir: Path, urdf_options: dict[str, Any] | None):
+    """The model of ``model: {urdf: ARM.urdf, <import options>}``."""
+    from ffplanner.model.urdf_read.sidecar import check_urdf_options
+
+    path = mref["urdf"]
+    if not isinstance(path, str) or not path.lower().endswith(".urdf"):
+        raise InputError("must be the path of a .urdf file", source=src, field="model.urdf")
+    full = base_dir / path
+    if not full.is_file():
+        raise InputError(f"URDF file {str(full)!r} not found", source=src, field="model.urdf")
+    options = check_urdf_options({k: v for k, v in mref.items() if k != "urdf"},
+                                 f"{src}: model", base_dir)
+    return load_model(full, urdf_options={**options, **(urdf_options or {})})
+
+
+def load_scenario(path: str | Path | None = None,
+                  urdf_options: dict[str, Any] | None = None) -> Scenario:
+    """Load a scenario file, or a built-in scenario by name; ``None`` = the paper task.
+    ``urdf_options``: see :func:`scenario_from_dict`."""
     if path is None:
         path = builtin_scenario_path("paper_task")
     elif isinstance(path, str) and path in BUILTIN_SCENARIOS:
@@ -397,4 +431,5 @@ def load_scenario(path: str | Path | None = None) -> Scenario:
     elif not Path(path).exists():
         raise not_found_error(str(path), BUILTIN_SCENARIOS, "scenario")
     path = Path(path)
-    return scenario_from_dict(read_yaml(path), source=str(path), base_dir=path.parent)
+    return scenario_from_dict(read_yaml(path), source=str(path), base_dir=path.parent,
+                              urdf_options=urdf_options)

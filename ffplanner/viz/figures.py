@@ -38,6 +38,7 @@ from ffplanner.collision.world import body_polygons
 from ffplanner.core.kinematics import dem_joint_positions, end_effector
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.treedem import TreeDEM
+from ffplanner.output import atomic_path
 from ffplanner.plans.plan import PlanLike, Rollout, as_rollout
 from ffplanner.problem.scenario import Scenario
 from ffplanner.viz.tree_drawing import (
@@ -431,7 +432,8 @@ def _momentum_scale(dem: DEMParameters, X: np.ndarray) -> float:
 def save_png(fig: Figure, path: Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
+    with atomic_path(path) as tmp:  # whole or not at all
+        fig.savefig(tmp, dpi=DPI)
     log.info("wrote %s", path)
     return path
 
