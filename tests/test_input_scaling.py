@@ -57,9 +57,19 @@ def test_large_grids_are_sampled_down_to_the_cap(n, k, m, cap):
     seen = set()
     for _ in range(200):
         s = sample_input_sets(rng, n, k, m, max_sets=cap)
-        # replay the per-joint picks: every set combines the m picked columns per joint
-        picks = [np.sort(replay.choice(k, size=m, replace=False)) for _ in range(n)]
-        replay.choice(m**n, size=cap, replace=False)
+        # replay the draws: one integer whose base-C(k, m) digits (joint 0 first) are
+        # the lexicographic ranks of the joints' m-subsets, then Floyd's cap draws
+        subsets = list(itertools.combinations(range(k), m))
+        r = int(replay.integers(0, len(subsets)**n))
+        picks = [np.array(subsets[(r // len(subsets)**(n - 1 - j)) % len(subsets)])
+                 for j in range(n)]
+        cells: list[int] = []
+        for j in range(m**n - cap, m**n):
+            v = int(replay.integers(0, j + 1))
+            cells.append(j if v in cells else v)
+        expect = np.array([[picks[j][(c // m**(n - 1 - j)) % m] for j in range(n)]
+                           for c in sorted(cells)])
+        np.testing.assert_array_equal(s, expect)
         assert s.shape == (cap, n)
         assert all(np.isin(s[:, j], picks[j]).all() for j in range(n))
         idx = input_indices(s, k)

@@ -27,7 +27,8 @@ from ffplanner.core.kinematics import sm_body_polygons
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.loading import ArmModel
 
-__all__ = ["SATWorld", "body_polygons", "collision_report", "inflate_polygon", "polygon_distance"]
+__all__ = ["SATWorld", "body_polygons", "collision_report", "config_valid", "inflate_polygon",
+           "polygon_distance"]
 
 
 def body_polygons(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> list[np.ndarray]:
@@ -79,6 +80,33 @@ def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
     return float(min(_vertex_edge_distance(b, a), _vertex_edge_distance(a, b)))
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def config_valid(q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
+                 self_pairs, world, bmin, bmax, ox, oy, c, s, scratch):  # pragma: no cover
+    """Validity of one configuration ``q`` (n+1,): the joint limits, then SAT against every
+    obstacle (AABB prefilter) and between non-adjacent bodies.  Scratch: that of
+    :func:`~ffplanner.core.kincore.placement_scratch` and ``scratch`` (2V + V_obst, 2)."""
+    n = W.shape[0]
+    for j in range(1, n):
+        if q[j] < lo[j - 1] or q[j] > hi[j - 1]:
+            return False
+    sm_frames(q, W, lengths, ox, oy, c, s)
+    place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
+    for i in range(n):
+        for o in range(obst.shape[0]):
+            if (bmax[i, 0] < omin[o, 0] or omax[o, 0] < bmin[i, 0]
+                    or bmax[i, 1] < omin[o, 1] or omax[o, 1] < bmin[i, 1]):
+                continue  # bounding boxes apart: no SAT needed
+            if _sat_pair_nb(world[i], shape_n[i], obst[o], obst_n[o], scratch, False):
+                return False
+    for p in range(self_pairs.shape[0]):
+        a = self_pairs[p, 0]
+        b = self_pairs[p, 1]
+        if _sat_pair_nb(world[a], shape_n[a], world[b], shape_n[b], scratch, True):
+            return False
+    return True
+
+
 @numba.njit(cache=True, nogil=True)
 def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
                   self_pairs, group, out):  # pragma: no cover - compiled
@@ -93,33 +121,10 @@ def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, om
     for g in range(G):
         ok = True
         for r in range(g * group, (g + 1) * group):
-            q = Q[r]
-            for j in range(1, n):
-                if q[j] < lo[j - 1] or q[j] > hi[j - 1]:
-                    ok = False
-            if not ok:
-                break
-            sm_frames(q, W, lengths, ox, oy, c, s)
-            place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
-            for i in range(n):
-                for o in range(obst.shape[0]):
-                    if (bmax[i, 0] < omin[o, 0] or omax[o, 0] < bmin[i, 0]
-                            or bmax[i, 1] < omin[o, 1] or omax[o, 1] < bmin[i, 1]):
-                        continue  # bounding boxes apart: no SAT needed
-                    if _sat_pair_nb(world[i], shape_n[i], obst[o], obst_n[o], scratch, False):
-                        ok = False
-                        break
-                if not ok:
-                    break
-            if not ok:
-                break
-            for p in range(self_pairs.shape[0]):
-                a = self_pairs[p, 0]
-                b = self_pairs[p, 1]
-                if _sat_pair_nb(world[a], shape_n[a], world[b], shape_n[b], scratch, True):
-                    ok = False
-                    break
-            if not ok:
+            if not config_valid(Q[r], W, lengths, lo, hi, shapes, shape_n, obst, obst_n,
+                                omin, omax, self_pairs, world, bmin, bmax, ox, oy, c, s,
+                                scratch):
+                ok = False
                 break
         out[g] = ok
 
@@ -175,10 +180,13 @@ class SATWorld:
         Q = np.asarray(Q)
         return np.all((Q[..., 1:] >= self._lo) & (Q[..., 1:] <= self._hi), axis=-1)
 
+    def kernel_args(self) -> tuple:
+        """The arrays of :func:`config_valid` after ``q`` (the compiled expansion's)."""
+        return (self._W, self._lengths, self._lo, self._hi, self._shapes, self._shape_n,
+                self._obst, self._obst_n, self._omin, self._omax, self.self_pairs)
+
     def _run(self, flat: np.ndarray, group: int, out: np.ndarray) -> None:
-        _world_kernel(flat, self._W, self._lengths, self._lo, self._hi, self._shapes,
-                      self._shape_n, self._obst, self._obst_n, self._omin, self._omax,
-                      self.self_pairs, group, out)
+        _world_kernel(flat, *self.kernel_args(), group, out)
 
     def body_polygons(self, q: np.ndarray) -> list[np.ndarray]:
         return body_polygons(self.model, self.dem, q)

@@ -10,10 +10,11 @@ same for any n.
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 __all__ = ["input_table", "input_index", "input_indices", "sample_input_sets", "draw_untried",
-           "ENUMERATE_LIMIT"]
+           "ENUMERATE_LIMIT", "sample_columns"]
 
 #: Up to this many input sets (k**n) the untried ones are enumerated when a node's
 #: sampled sets were all tried before; above, they are drawn by rejection.
@@ -45,20 +46,95 @@ def input_indices(columns: np.ndarray, k: int) -> np.ndarray:
     return np.ravel_multi_index(tuple(columns.T), (k,) * columns.shape[1]).astype(np.int64)
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _binom(a, b):  # pragma: no cover - compiled
+    """C(a, b) for small non-negative ints (0 when b > a)."""
+    if b < 0 or b > a:
+        return 0
+    r = 1
+    for t in range(b):
+        r = r * (a - t) // (t + 1)
+    return r
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _unrank_subset(r, k, m, out, o):  # pragma: no cover - compiled
+    """The ``r``-th m-subset of range(k) in lexicographic order, sorted, into out[o:o+m]."""
+    x = 0
+    for pos in range(m):
+        while True:
+            c = _binom(k - 1 - x, m - 1 - pos)  # subsets whose next element is x
+            if r < c:
+                break
+            r -= c
+            x += 1
+        out[o + pos] = x
+        x += 1
+
+
+@numba.njit(cache=True, nogil=True)
+def sample_columns(rng, n, k, m, max_sets, cols):  # pragma: no cover - compiled
+    """The Input Sampler, compiled, into ``cols`` (>= B rows, n); returns B.
+
+    One integer draw picks the m columns of every joint (the joints' subsets as the digits
+    of one number below ``C(k, m)**n``; one draw per joint when that overflows int64),
+    then all ``m**n`` combinations are taken, or ``max_sets`` of them (``max_sets`` > 0)
+    drawn without replacement (Floyd's algorithm, one draw each) and sorted: distinct
+    sets in eq. 3 order.  Called from Python and from the compiled expansion: one stream."""
+    C = _binom(k, m)
+    picks = np.empty(n * m, dtype=np.int64)
+    fits = True
+    total_c = 1
+    for _ in range(n):
+        if total_c > (1 << 62) // C:
+            fits = False
+            break
+        total_c *= C
+    if fits:
+        r = rng.integers(0, total_c)
+        for j in range(n - 1, -1, -1):
+            _unrank_subset(r % C, k, m, picks, j * m)
+            r //= C
+    else:
+        for j in range(n):
+            _unrank_subset(rng.integers(0, C), k, m, picks, j * m)
+    total = 1
+    for _ in range(n):
+        total *= m
+    B = total if max_sets <= 0 or total <= max_sets else max_sets
+    cells = np.empty(B, dtype=np.int64)
+    if B == total:
+        for c in range(total):
+            cells[c] = c
+    else:
+        for t in range(B):  # Floyd: a uniform B-subset of range(total)
+            j = total - B + t
+            v = rng.integers(0, j + 1)
+            for u in range(t):
+                if cells[u] == v:
+                    v = j
+                    break
+            cells[t] = v
+        cells.sort()
+    for b in range(B):
+        c = cells[b]
+        for j in range(n - 1, -1, -1):
+            cols[b, j] = picks[j * m + c % m]
+            c //= m
+    return B
+
+
 def sample_input_sets(rng: np.random.Generator, n: int, k: int, m: int,
                       max_sets: int | None = None) -> np.ndarray:
     """The Input Sampler: ``m`` of the ``k`` columns per joint, then all ``m**n`` of
     their combinations, or ``max_sets`` of them drawn without replacement when
     ``m**n > max_sets``.  Returns distinct column sets (B, n), B = min(m**n, max_sets),
-    in the order of the full grid (eq. 3 order)."""
-    picks = [np.sort(rng.choice(k, size=m, replace=False)) for _ in range(n)]
-    total = m**n
-    if max_sets is None or total <= max_sets:
-        grids = np.meshgrid(*picks, indexing="ij")
-        return np.stack([g.ravel() for g in grids], axis=1)
-    cells = np.sort(rng.choice(total, size=max_sets, replace=False))
-    pos = np.unravel_index(cells, (m,) * n)
-    return np.stack([picks[j][pos[j]] for j in range(n)], axis=1)
+    in the order of the full grid (eq. 3 order); the draws of :func:`sample_columns`."""
+    cap = 0 if max_sets is None else int(max_sets)
+    rows = m**n if cap <= 0 else min(m**n, cap)
+    cols = np.empty((rows, n), dtype=np.int64)
+    B = sample_columns(rng, n, k, m, cap, cols)
+    return cols[:B]
 
 
 def draw_untried(rng: np.random.Generator, tried: np.ndarray, n_inputs: int, size: int

@@ -7,10 +7,12 @@ Blocks of Fig. 5 and where they live:
 * IK Solver — :func:`ffplanner.core.kinematics.solve_ik` (goal roots, at rest, collision-free);
 * Random Sampler — :meth:`KinodynamicRRT.sample_state`;
 * Closest Neighbor — :meth:`KinodynamicRRT.nearest` (CVF rejection, dead nodes skipped);
-* Input Sampler — :func:`~ffplanner.planners.rrt.inputs.sample_input_sets` over Table 1
+* Input Sampler — :func:`~ffplanner.planners.rrt.inputs.sample_columns` over Table 1
   (all m**n sets, or ``max_input_sets`` of them drawn at random);
 * Model Integration — :class:`~ffplanner.core.integrators.BatchPropagator` (all sets at once);
-* Build SM / Collision Detection — :class:`~ffplanner.collision.world.SATWorld`;
+* Build SM / Collision Detection — :class:`~ffplanner.collision.world.SATWorld` (with the
+  integration and the rate check in one compiled call per expansion for the built-in parts:
+  :mod:`~ffplanner.planners.rrt.expansion`);
 * Update Info — :meth:`Tree.add_cvf` and the tried inputs (:meth:`Tree.mark_tried`);
 * Select Best Set / Add to Tree — :meth:`KinodynamicRRT.extend`;
 * Check Connection — :meth:`KinodynamicRRT.try_connect` (rho < delta, re-simulate, repair);
@@ -38,12 +40,7 @@ from ffplanner.core.kinematics import end_effector
 from ffplanner.errors import InputError
 from ffplanner.planners.parts import PlannerParts, PointTarget, default_parts
 from ffplanner.planners.rrt.arrive import ArrivalSteer
-from ffplanner.planners.rrt.inputs import (
-    draw_untried,
-    input_indices,
-    input_table,
-    sample_input_sets,
-)
+from ffplanner.planners.rrt.expansion import Expander
 from ffplanner.planners.rrt.metric import Metric
 from ffplanner.planners.rrt.nearest import nearest_euclidean
 from ffplanner.planners.rrt.reorient import ReorientSteer
@@ -94,6 +91,8 @@ class KinodynamicRRT(ReorientingSearch):
         if self.n_inputs >= 2**63:
             raise InputError(f"k**n = {options.k}**{self.n} input sets overflow the int64 "
                              "indices of eq. 3", source="planner options", field="k")
+        #: the candidates of an expansion (compiled for the built-in parts)
+        self.expander = Expander(options, self.n, self.delta, self.limits)
         self.lo, self.hi = configuration_bounds(scenario)
         self._state_sampler = StateSampler(self.world, self.lo, self.hi, options.sample_speed)
         #: the goal point as a target (end-effector goals aimed at with the default metric)
@@ -146,9 +145,12 @@ class KinodynamicRRT(ReorientingSearch):
         return Tree(2 * self.n1, self.n, self.n_inputs, feat_dim, direction)
 
     def add_node(self, tree: Tree, state: np.ndarray, tau: np.ndarray, parent: int,
-                 steps: int | None = None) -> int:
-        feat = self.metric.features(state, tau)
-        ee = end_effector(self.dem, state[: self.n1])
+                 steps: int | None = None, feat: np.ndarray | None = None,
+                 ee: np.ndarray | None = None) -> int:
+        """Add to Tree; ``feat`` and ``ee`` (the node's metric features and end-effector
+        [m]) when the caller computed them already."""
+        feat = self.metric.features(state, tau) if feat is None else feat
+        ee = end_effector(self.dem, state[: self.n1]) if ee is None else ee
         self.stats["nodes"] += 1
         return tree.add(state, tau, parent, feat, ee, self.opts.steps if steps is None else steps)
 
@@ -203,24 +205,12 @@ class KinodynamicRRT(ReorientingSearch):
         """Input Sampler, Model Integration, Collision Detection, Update Info, Select Best
         Set and Add to Tree for node ``i``; returns the new node or -1."""
         opts = self.opts
-        cols = sample_input_sets(self.rng, self.n, opts.k, opts.m, opts.max_input_sets)
-        idx = input_indices(cols, opts.k)
-        fresh = ~tree.is_tried(i, idx)
-        if not fresh.any():
-            idx = draw_untried(self.rng, tree.tried_indices(i), self.n_inputs, len(cols))
-            if idx.size == 0:
-                tree.alive[i] = False
-                return -1
-            cols = np.stack(np.unravel_index(idx, (opts.k,) * self.n), axis=1)
-        else:
-            cols, idx = cols[fresh], idx[fresh]
-        table = input_table(tree.taus[i], self.delta, self.limits, opts.k)
-        taus = table[np.arange(self.n)[None, :], cols]  # (B, n)
-        traj = self.prop.propagate(tree.states[i], taus, opts.steps,
-                                   dt=tree.direction * opts.dt)
+        cand = self.expander.candidates(tree, i, self.rng, self.prop, self.world)
+        if cand is None:
+            tree.alive[i] = False
+            return -1
+        idx, taus, traj, ok = cand.idx, cand.taus, cand.traj, cand.ok
         self.stats["expansions"] += 1
-        ok = self.world.valid_paths(traj[..., : self.n1])
-        ok &= np.all(np.abs(traj[..., self.n1:]) <= opts.max_speed, axis=(1, 2))
         # Update Info: tried inputs and the CVF
         tree.mark_tried(i, idx)
         c = int((~ok).sum())
@@ -246,10 +236,10 @@ class KinodynamicRRT(ReorientingSearch):
         if isinstance(target, PointTarget):
             ee = end_effector(self.dem, ends[:, : self.n1])
             b = int(np.argmin(np.hypot(*(ee - target.point).T)))
-        else:
-            feats = self.metric.features(ends, taus[ok])
-            b = int(np.argmin(self.metric.distance(feats, target)))
-        return self.add_node(tree, ends[b], taus[ok][b], i)
+            return self.add_node(tree, ends[b], taus[ok][b], i, ee=ee[b])
+        feats = self.metric.features(ends, taus[ok])
+        b = int(np.argmin(self.metric.distance(feats, target)))
+        return self.add_node(tree, ends[b], taus[ok][b], i, feat=feats[b])
 
     # ------------------------------------------------------------------ connection
     def try_goal(self, fwd: Tree, i: int):
