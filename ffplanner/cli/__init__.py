@@ -83,7 +83,8 @@ def _plan_baseline(args: argparse.Namespace, scenario, entry):
         raise InputError(f"{entry.name} is an {entry.family} planner: it takes no planner "
                          f"options (got --{given[0].replace('_', '-')})", field="--planner")
     budget = Budget(time_budget=args.time_limit or 10.0)
-    return solve(scenario, planner=entry.name, seed=args.seed, budget=budget)
+    return solve(scenario, planner=entry.name, seed=args.seed, budget=budget,
+                 jobs=getattr(args, "jobs", 1))
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
@@ -145,10 +146,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     else:
         overrides, opts = _run_options(args, scenario)
         compile_notice(not args.quiet)
-        progress = None if args.quiet else PlanProgress(
+        progress = None if args.quiet or args.jobs > 1 else PlanProgress(
             opts.max_nodes, time_limit=getattr(args, "time_limit", None))
         try:
-            result = plan(scenario, seed=args.seed, options=overrides, progress=progress)
+            result = plan(scenario, seed=args.seed, options=overrides, progress=progress,
+                          jobs=args.jobs)
         finally:
             if progress is not None:
                 progress.close()
@@ -328,13 +330,16 @@ def _add_check_and_new(sub, scenarios: str) -> None:
 
 def _add_plan_command(sub, scenarios: str) -> None:
     """``ffplanner plan``: its arguments (docs/cli.md)."""
-    from ffplanner.cli.support import nonneg_int
+    from ffplanner.cli.support import nonneg_int, pos_int
 
     pl = sub.add_parser("plan", help="plan a torque sequence (default: the paper task)")
     pl.add_argument("scenario", nargs="?", default=None,
                     help=f"scenario YAML or built-in name ({scenarios}; default paper_task)")
     pl.add_argument("--seed", type=nonneg_int, default=0,
                     help="seed of the planner's random generator (>= 0; default 0)")
+    pl.add_argument("--jobs", type=pos_int, default=1, metavar="N",
+                    help="N independent searches in processes from the seed's stream; the "
+                    "plan of the lowest-index one that solves (default 1)")
     pl.add_argument("--out", help="write the plan JSON here")
     pl.add_argument("--plot", help="write the trees + path figure (PNG) here")
     pl.add_argument("--html", help="write a self-contained meshcat playback HTML here")

@@ -14,7 +14,15 @@ from typing import Any, TextIO
 
 from ffplanner.errors import InputError
 
-__all__ = ["nonneg_int", "planner_overrides", "compile_notice", "PlanProgress"]
+__all__ = ["nonneg_int", "pos_int", "planner_overrides", "compile_notice", "PlanProgress"]
+
+
+def pos_int(text: str) -> int:
+    """An argparse type: an integer >= 1 (``--jobs``)."""
+    value = nonneg_int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {value})")
+    return value
 
 
 def nonneg_int(text: str) -> int:

@@ -97,13 +97,19 @@ class PlannerEntry:
 
             FixedBaseProblem(scenario, options["fixed_base"])
 
-    def run(self, scenario, seed: int, options: Mapping[str, Any], progress=None):
+    def run(self, scenario, seed: int, options: Mapping[str, Any], progress=None,
+            jobs: int = 1):
         """One run with ``options`` (from :meth:`options`): a
-        :class:`~ffplanner.planners.rrt.PlanResult`."""
+        :class:`~ffplanner.planners.rrt.PlanResult`; ``jobs`` parallel searches (ours
+        only: :mod:`ffplanner.planners.rrt.parallel`)."""
         if self.family == "ffplanner":
             from ffplanner.planners.rrt import plan
 
-            return plan(scenario, seed=seed, options=dict(options), progress=progress)
+            return plan(scenario, seed=seed, options=dict(options), progress=progress,
+                        jobs=jobs)
+        if jobs != 1:
+            raise InputError(f"runs one search (it is an {self.family} planner): no jobs",
+                             field="--jobs")
         if self.family == "ompl":
             return _run_ompl(scenario, options, seed)
         from ffplanner.planners.fixed_base import solve_fixed_base
@@ -170,11 +176,12 @@ class SettingsView(Mapping):
 
 
 def solve(scenario=None, planner: str = "birrt", seed: int = 0, budget: Budget = Budget(),
-          options: Mapping[str, Any] | None = None, progress=None):
+          options: Mapping[str, Any] | None = None, progress=None, jobs: int = 1):
     """Plan ``scenario`` (a Scenario, a file, a built-in name, None: the paper task) with
     the registered ``planner`` within ``budget``; ``options`` (ours only) override the
     entry's settings.  Every solved plan, whatever the planner, has passed the same
-    re-simulation, DOP853 check and clearance certificate."""
+    re-simulation, DOP853 check and clearance certificate.  ``jobs`` > 1 runs that many
+    independent searches of ours in processes (the lowest-index solver's plan)."""
     from ffplanner.problem.scenario import Scenario, load_scenario
 
     if not isinstance(scenario, Scenario):
@@ -187,7 +194,7 @@ def solve(scenario=None, planner: str = "birrt", seed: int = 0, budget: Budget =
                              field="options")
         opts = {**opts, **options}
     entry.check(scenario, opts)
-    result = entry.run(scenario, seed, opts, progress)
+    result = entry.run(scenario, seed, opts, progress, jobs=jobs)
     result.seed = seed
     return result
 

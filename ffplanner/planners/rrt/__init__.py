@@ -8,8 +8,10 @@ from typing import Any
 
 import numpy as np
 
+from ffplanner.errors import InputError
 from ffplanner.planners.parts import PlannerParts, default_parts
 from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT
+from ffplanner.planners.rrt.parallel import plan_jobs
 from ffplanner.plans.result import Control, PlanResult
 from ffplanner.problem.options import PlannerOptions
 from ffplanner.problem.scenario import Scenario, load_scenario
@@ -21,8 +23,8 @@ __all__ = ["plan", "PlannerOptions", "PlanResult", "Control", "KinodynamicRRT", 
 def plan(scenario: Scenario | str | Path | None = None, seed: int = 0,
          options: PlannerOptions | dict[str, Any] | None = None,
          progress: Callable[[dict], None] | None = None,
-         parts: PlannerParts | Callable[[Scenario, PlannerOptions], PlannerParts] | None = None
-         ) -> PlanResult:
+         parts: PlannerParts | Callable[[Scenario, PlannerOptions], PlannerParts] | None = None,
+         jobs: int = 1) -> PlanResult:
     """Plan a torque sequence for ``scenario`` (a Scenario, a file, a built-in name or None
     for the paper task).
 
@@ -37,6 +39,11 @@ def plan(scenario: Scenario | str | Path | None = None, seed: int = 0,
     :class:`PlannerParts` (e.g. ``dataclasses.replace(default_parts(sc, opts),
     validity=...)``) or a function ``(scenario, options) -> PlannerParts``; None builds
     the defaults of the options.
+
+    ``jobs`` > 1 runs that many independent searches in processes, from the streams of
+    ``np.random.SeedSequence(seed).spawn(jobs)``, and returns the plan of the lowest-index
+    one that solves (:mod:`ffplanner.planners.rrt.parallel`; ``progress`` is not called);
+    the same seed and ``jobs`` give the same plan under a node budget.
     """
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
@@ -47,6 +54,12 @@ def plan(scenario: Scenario | str | Path | None = None, seed: int = 0,
                                         source=scenario.source)
     if callable(parts):
         parts = parts(scenario, opts)
+    if not isinstance(jobs, int) or isinstance(jobs, bool) or jobs < 1:
+        raise InputError(f"must be an integer >= 1 (got {jobs!r})", field="jobs")
+    if jobs > 1:
+        result = plan_jobs(scenario, seed, opts, jobs, parts)
+        result.seed = seed
+        return result
     planner = KinodynamicRRT(scenario, opts, np.random.default_rng(seed), parts=parts)
     result = planner.solve(progress)
     result.seed = seed
