@@ -24,6 +24,9 @@ neighbour became one compiled pass with its CVF rejections drawn lazily (another
 stream, planners/rrt/nearest.py) and the DEM kernel was unrolled (last bits): paper_task-3
 no longer solves within the records' 3,000 nodes with the new draws (it is recorded as the
 failure it is; the campaigns in BENCHMARKS.md measure success rates, not these records).
+All eight were re-recorded again when the expansion was compiled (planners/rrt/expansion.py):
+the Input Sampler draws one integer for every joint's columns (inputs.sample_columns), another
+random stream; paper_task-3 solves again (488 nodes).
 """
 
 from __future__ import annotations
@@ -36,21 +39,21 @@ import sys
 #: iterations, expansions, [forward tree, backward tree]))
 RECORDS = {
     "paper_task-1": ("paper_task", False, 1, {}, "solved",
-        ("88e10185f33816fd", 385, 236, 508, [197, 188])),
-    "paper_task-3": ("paper_task", False, 3, {}, "failed",
-        ("4f53cda18c2baa0c", 3001, 1794, 3778, [1088, 915])),
+        ("e60dafc648b82105", 301, 191, 400, [153, 148])),
+    "paper_task-3": ("paper_task", False, 3, {}, "solved",
+        ("164bec2ac16cf052", 488, 320, 675, [252, 236])),
     "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
-        ("ca86bb22271e3834", 721, 493, 1047, [367, 354])),
+        ("e60741b080140544", 2968, 2479, 4079, [347, 330])),
     "fly-birrt": ("paper_task", True, 2, {}, "solved",
-        ("0e9c31bc197cf36b", 350, 222, 469, [192, 158])),
+        ("ae146356b8a6cae6", 2509, 1579, 3348, [596, 587])),
     "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
-        ("3d014c69680815a4", 1865, 2278, 2589, [301, 0])),
+        ("d47a41121123cc19", 185, 217, 250, [185, 0])),
     "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "solved",
-        ("9088dd99fbcde481", 2791, 1612, 3358, [495, 563])),
-    "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "failed",
-        ("4f53cda18c2baa0c", 1500, 1080, 2108, [743, 757])),
+        ("6e6460485963b1fa", 1452, 863, 1813, [693, 759])),
+    "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "solved",
+        ("161c6eb4a54a2139", 183, 139, 267, [99, 84])),
     "attitude": ("paper_task_attitude", False, 0, {}, "solved",
-        ("436c111250d2e21c", 1013, 631, 1342, [568, 445])),
+        ("a67ed909836e3d67", 262, 142, 323, [151, 111])),
 }
 
 #: every record is planned with at most this many nodes (unless its options say otherwise)

@@ -65,7 +65,7 @@ def test_compiled_candidates_are_the_generic_ones(paper, direction):
     sampler = StateSampler(world, lo, hi, 0.4)
     rng = np.random.default_rng(4)
     dropped = kept = 0
-    for trial in range(40):
+    for _ in range(40):
         tree = Tree(2 * (n + 1), n, opts.k**n, 4, direction)
         tree.add(sampler.sample(rng), rng.uniform(-limits, limits), -1, np.zeros(4),
                  np.zeros(2), opts.steps)
