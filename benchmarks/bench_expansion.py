@@ -42,7 +42,8 @@ def main() -> None:
     while tree.size < args.nodes:
         p.extend(tree, p.target_features(p.sample_state()))
     world = p.world
-    generic = GenericSAT(world.model, world.dem, world.obstacles)
+    generic = GenericSAT(world.model, world.dem, world.obstacles, self_margin=world.self_margin,
+                         limit_margin=world.limit_margin)
     rng = np.random.default_rng(1)
     nodes = rng.integers(0, tree.size, size=args.expansions)
     targets = [p.target_features(p.sample_state()) for _ in nodes]

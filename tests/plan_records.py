@@ -24,9 +24,14 @@ neighbour became one compiled pass with its CVF rejections drawn lazily (another
 stream, planners/rrt/nearest.py) and the DEM kernel was unrolled (last bits): paper_task-3
 no longer solves within the records' 3,000 nodes with the new draws (it is recorded as the
 failure it is; the campaigns in BENCHMARKS.md measure success rates, not these records).
-All eight were re-recorded again when the expansion was compiled (planners/rrt/expansion.py):
-the Input Sampler draws one integer for every joint's columns (inputs.sample_columns), another
-random stream; paper_task-3 solves again (488 nodes).
+All eight again when plans began to keep a clearance margin by default (1 cm from obstacles
+and the arm itself, 0.05 rad from joint limits: docs/options.md); fly-birrt and
+state-sampling now end failed within 3,000 nodes, paper_task-3 solves; the paper preset
+keeps no margin (the paper has none), so its record is the one before.  All eight again
+when the expansion was compiled (planners/rrt/expansion.py): the Input Sampler draws one
+integer for every joint's columns (inputs.sample_columns), another random stream:
+fly-birrt solves again, state-sampling still fails within 3,000 nodes, paper-preset (no
+margin) solves at 183 nodes.
 """
 
 from __future__ import annotations
@@ -39,21 +44,21 @@ import sys
 #: iterations, expansions, [forward tree, backward tree]))
 RECORDS = {
     "paper_task-1": ("paper_task", False, 1, {}, "solved",
-        ("e60dafc648b82105", 301, 191, 400, [153, 148])),
+        ("1930335ddffc7d49", 302, 191, 400, [153, 149])),
     "paper_task-3": ("paper_task", False, 3, {}, "solved",
-        ("164bec2ac16cf052", 488, 320, 675, [252, 236])),
+        ("4b7924d69ae77548", 659, 663, 845, [147, 104])),
     "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
-        ("e60741b080140544", 2968, 2479, 4079, [347, 330])),
+        ("a18e4bd42a1c0645", 873, 572, 1209, [433, 440])),
     "fly-birrt": ("paper_task", True, 2, {}, "solved",
-        ("ae146356b8a6cae6", 2509, 1579, 3348, [596, 587])),
+        ("18d99b121085cb53", 1513, 934, 2004, [170, 143])),
     "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
-        ("d47a41121123cc19", 185, 217, 250, [185, 0])),
-    "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "solved",
-        ("6e6460485963b1fa", 1452, 863, 1813, [693, 759])),
+        ("173673058fcbae59", 251, 368, 398, [251, 0])),
+    "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "failed",
+        ("4f53cda18c2baa0c", 3001, 1735, 3651, [614, 660])),
     "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "solved",
         ("161c6eb4a54a2139", 183, 139, 267, [99, 84])),
     "attitude": ("paper_task_attitude", False, 0, {}, "solved",
-        ("a67ed909836e3d67", 262, 142, 323, [151, 111])),
+        ("3b091e60fc367173", 365, 231, 509, [202, 163])),
 }
 
 #: every record is planned with at most this many nodes (unless its options say otherwise)

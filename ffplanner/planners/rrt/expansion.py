@@ -83,7 +83,7 @@ def _fresh_sets(rng, n, k, m, max_sets, given, cols, idx, vals, start, prev,
 @numba.njit(cache=True, nogil=True)
 def _integrate_checked(x0, table, cols, B, W, lc, mass, I, dt, method, steps, max_speed,
                        vW, vlen, vlo, vhi, vshapes, vshape_n, vobst, vobst_n, vomin, vomax,
-                       vpairs, traj, ok):  # pragma: no cover - compiled
+                       vpairs, vself, vgrow, traj, ok):  # pragma: no cover - compiled
     """Integrate the first B candidates (torque of joint j+1: ``table[j, cols[b, j]]``)
     from ``x0`` for ``steps`` steps of ``dt`` [s] in lockstep, checking every step (rates
     <= ``max_speed`` [rad/s], :func:`config_valid`); a candidate stops at its first invalid
@@ -101,6 +101,9 @@ def _integrate_checked(x0, table, cols, B, W, lc, mass, I, dt, method, steps, ma
         ok[b] = True
     K, XT, ACC, work = step_scratch(B, N)
     world, bmin, bmax, ox, oy, c, s = placement_scratch(N, vshapes.shape[1])
+    grown = np.empty_like(world) if vgrow else world
+    gmin = np.empty_like(bmin)
+    gmax = np.empty_like(bmax)
     scratch = np.empty((2 * vshapes.shape[1] + vobst.shape[1], 2))
     nr = B
     done = 0
@@ -121,8 +124,8 @@ def _integrate_checked(x0, table, cols, B, W, lc, mass, I, dt, method, steps, ma
                     break
             if good:
                 good = config_valid(X[b, :N], vW, vlen, vlo, vhi, vshapes, vshape_n, vobst,
-                                    vobst_n, vomin, vomax, vpairs, world, bmin, bmax, ox, oy,
-                                    c, s, scratch)
+                                    vobst_n, vomin, vomax, vpairs, vself, vgrow, world, bmin,
+                                    bmax, grown, gmin, gmax, ox, oy, c, s, scratch)
             if good:
                 rows[keep] = b
                 keep += 1
