@@ -27,7 +27,11 @@ failure it is; the campaigns in BENCHMARKS.md measure success rates, not these r
 All eight again when plans began to keep a clearance margin by default (1 cm from obstacles
 and the arm itself, 0.05 rad from joint limits: docs/options.md); fly-birrt and
 state-sampling now end failed within 3,000 nodes, paper_task-3 solves; the paper preset
-keeps no margin (the paper has none), so its record is the one before.
+keeps no margin (the paper has none), so its record is the one before.  All eight again
+when the expansion was compiled (planners/rrt/expansion.py): the Input Sampler draws one
+integer for every joint's columns (inputs.sample_columns), another random stream:
+fly-birrt solves again, state-sampling still fails within 3,000 nodes, paper-preset (no
+margin) solves at 183 nodes.
 """
 
 from __future__ import annotations
@@ -40,21 +44,21 @@ import sys
 #: iterations, expansions, [forward tree, backward tree]))
 RECORDS = {
     "paper_task-1": ("paper_task", False, 1, {}, "solved",
-        ("d8da669d23ec405d", 1164, 983, 1539, [387, 333])),
+        ("1930335ddffc7d49", 302, 191, 400, [153, 149])),
     "paper_task-3": ("paper_task", False, 3, {}, "solved",
-        ("94ebca48e72f5fdf", 276, 149, 352, [155, 121])),
+        ("4b7924d69ae77548", 659, 663, 845, [147, 104])),
     "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
-        ("35e9a1efeebc5f69", 2965, 2029, 4240, [722, 667])),
-    "fly-birrt": ("paper_task", True, 2, {}, "failed",
-        ("4f53cda18c2baa0c", 3000, 1892, 4030, [236, 214])),
+        ("a18e4bd42a1c0645", 873, 572, 1209, [433, 440])),
+    "fly-birrt": ("paper_task", True, 2, {}, "solved",
+        ("18d99b121085cb53", 1513, 934, 2004, [170, 143])),
     "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
-        ("fbc1582cb44a3131", 1847, 2188, 2474, [657, 0])),
+        ("173673058fcbae59", 251, 368, 398, [251, 0])),
     "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "failed",
-        ("4f53cda18c2baa0c", 3000, 1727, 3667, [627, 658])),
-    "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "failed",
-        ("4f53cda18c2baa0c", 1500, 1080, 2108, [743, 757])),
+        ("4f53cda18c2baa0c", 3001, 1735, 3651, [614, 660])),
+    "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "solved",
+        ("161c6eb4a54a2139", 183, 139, 267, [99, 84])),
     "attitude": ("paper_task_attitude", False, 0, {}, "solved",
-        ("0ed921197b01252b", 456, 292, 640, [253, 203])),
+        ("3b091e60fc367173", 365, 231, 509, [202, 163])),
 }
 
 #: every record is planned with at most this many nodes (unless its options say otherwise)

@@ -103,8 +103,7 @@ def test_bench_json_and_database(free, capsys):
 
 def test_task_witness_of_a_free_space_motion_is_valid_json(free):
     """The random tasks' writer (verification checks + witness file) with no obstacles."""
-    from ffplanner.plans.result import Control
-
+    from ffplanner.plans.plan import Control
     from ffplanner.problem.scenario import load_scenario
     from ffplanner.tasks.writer import verify_task, witness_result
 

@@ -13,7 +13,8 @@ from typing import Any, TextIO
 
 from ffplanner.errors import InputError, unknown_key
 
-__all__ = ["nonneg_int", "planner_overrides", "compile_notice", "PlanProgress", "plural"]
+__all__ = ["nonneg_int", "pos_int", "planner_overrides", "compile_notice", "PlanProgress",
+           "plural"]
 
 
 def plural(count: int, word: str) -> str:
@@ -27,6 +28,14 @@ def _duration(seconds: float) -> str:
         return f"{seconds:.0f} s"
     minutes = round(seconds / 60)
     return f"{minutes} min" if minutes < 60 else f"{minutes // 60} h {minutes % 60:02d} min"
+
+
+def pos_int(text: str) -> int:
+    """An argparse type: an integer >= 1 (``--jobs``)."""
+    value = nonneg_int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {value})")
+    return value
 
 
 def nonneg_int(text: str) -> int:
