@@ -234,13 +234,17 @@ def test_coal_validity_agrees_with_sat_on_the_planned_motion(paper):
 
 def test_the_validity_option_picks_the_checker_and_pinocchio_plans_as_sat(fly):
     """validity: pinocchio (Coal through Pinocchio's geometry of the URDF) answers every
-    query of the search as the SAT does: the very same plan, node for node."""
+    query of the search as the SAT does: the very same plan, node for node.  Without the
+    margins: Pinocchio's checker tests touching and the limits only (the SAT world also
+    keeps the self and joint-limit margins while planning; the certificate holds both to
+    the clearance margin)."""
     opts = PlannerOptions.from_dict({**fly.planner, "validity": "pinocchio"})
     from ffplanner.collision.coal_world import PinocchioCollisionWorld
 
     assert isinstance(default_parts(fly, opts).validity, PinocchioCollisionWorld)
-    sat = plan(fly, seed=2)
-    pin = plan(fly, seed=2, options={"validity": "pinocchio"})
+    bare = {"clearance": 0.0, "limit_margin": 0.0}
+    sat = plan(fly, seed=2, options=bare)
+    pin = plan(fly, seed=2, options={**bare, "validity": "pinocchio"})
     assert pin.solved and pin.stats["nodes"] == sat.stats["nodes"]
     np.testing.assert_array_equal([u.tau for u in pin.controls], [u.tau for u in sat.controls])
     with pytest.raises(Exception, match="validity"):

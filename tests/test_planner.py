@@ -327,7 +327,8 @@ def test_node_with_all_tried_inputs_failed_dies(paper, share):
 
 def test_node_heading_into_an_obstacle_dies(paper):
     """The real situation: the arm swings into a box 5 mm away faster than any input of
-    Table 1 can stop it, so every expansion collides and the node is given up."""
+    Table 1 can stop it, so every expansion collides and the node is given up (margins
+    off: the box is closer than the default 1 cm clearance, which is not what this tests)."""
     q = paper.start_q
     p0 = make_planner(paper)
     ee = end_effector(paper.dem, q)
@@ -336,7 +337,7 @@ def test_node_heading_into_an_obstacle_dies(paper):
          "obstacles": [{"box": {"center": [float(ee[0]) + 0.05, float(ee[1]) - 0.01],
                                 "size": [0.03, 0.06]}}]}
     sc = scenario_from_dict(d)
-    p = make_planner(sc, seed=3)
+    p = make_planner(sc, seed=3, clearance=0.0, limit_margin=0.0)
     assert p.world.is_valid(q) and p.world.clearance(q) > 0.003
     assert p0.world.is_valid(q)
     # every one of the k**n input sets collides within one edge

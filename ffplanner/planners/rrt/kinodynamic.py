@@ -16,7 +16,7 @@ Blocks of Fig. 5 and where they live:
 * Update Info — :meth:`Tree.add_cvf` and the tried inputs (:meth:`Tree.mark_tried`);
 * Select Best Set / Add to Tree — :meth:`KinodynamicRRT.extend`;
 * Check Connection — :meth:`KinodynamicRRT.try_connect` (rho < delta, re-simulate, repair);
-* Build Path — :meth:`KinodynamicRRT.build_controls`;
+* Build Path — :func:`~ffplanner.planners.rrt.tree.build_controls`;
 * Reset — the restart in :meth:`KinodynamicRRT.solve`.
 
 The backward tree is integrated with dt' = -dt: a child c of node p satisfies
@@ -49,7 +49,7 @@ from ffplanner.planners.rrt.reorient import ReorientSteer
 from ffplanner.planners.rrt.reorienting import ReorientingSearch
 from ffplanner.planners.rrt.samplers import configuration_bounds
 from ffplanner.planners.rrt.steering import Steering
-from ffplanner.planners.rrt.tree import Tree
+from ffplanner.planners.rrt.tree import Tree, backward_controls, build_controls, forward_controls
 from ffplanner.plans.checks import collision_report
 from ffplanner.plans.plan import Control, Plan
 from ffplanner.plans.verify import verify_plan
@@ -328,22 +328,9 @@ class KinodynamicRRT(ReorientingSearch):
         self.stats["arrive_successes"] += 1
         return controls, sim
 
-    def forward_controls(self, tree: Tree, i: int) -> list[Control]:
-        """Controls from the forward tree's root to node i."""
-        path = tree.path_to_root(i)[::-1]
-        return [Control(tau=tree.taus[j].copy(), steps=int(tree.steps[j])) for j in path[1:]]
-
-    def backward_controls(self, tree: Tree, j: int) -> list[Control]:
-        """Controls from the backward tree's node j forward in time to its root."""
-        path = tree.path_to_root(j)
-        return [Control(tau=tree.taus[k].copy(), steps=int(tree.steps[k])) for k in path[:-1]]
-
-    def build_controls(self, fwd: Tree, i: int, bwd: Tree | None, j: int) -> list[Control]:
-        """Build Path: the forward half then the backward half, in forward time."""
-        out = self.forward_controls(fwd, i)
-        if bwd is not None:
-            out += self.backward_controls(bwd, j)
-        return out
+    forward_controls = staticmethod(forward_controls)
+    backward_controls = staticmethod(backward_controls)
+    build_controls = staticmethod(build_controls)
 
     def try_connect(self, fwd: Tree, i: int, bwd: Tree, j: int):
         """Check Connection: bridge the actuated-joint gap (``bridge``), join the halves,

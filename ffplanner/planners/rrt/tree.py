@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Tree", "TriedLog"]
+from ffplanner.plans.plan import Control
+
+__all__ = ["Tree", "TriedLog", "forward_controls", "backward_controls", "build_controls"]
 
 
 class TriedLog:
@@ -171,3 +173,23 @@ class Tree:
             self.cvf[j] = min(1.0, self.cvf[j] + inc)
             inc /= N
             j = int(self.parent[j])
+
+
+def forward_controls(tree: Tree, i: int) -> list[Control]:
+    """Controls from the forward tree's root to node i."""
+    path = tree.path_to_root(i)[::-1]
+    return [Control(tau=tree.taus[j].copy(), steps=int(tree.steps[j])) for j in path[1:]]
+
+
+def backward_controls(tree: Tree, j: int) -> list[Control]:
+    """Controls from the backward tree's node j forward in time to its root."""
+    path = tree.path_to_root(j)
+    return [Control(tau=tree.taus[k].copy(), steps=int(tree.steps[k])) for k in path[:-1]]
+
+
+def build_controls(fwd: Tree, i: int, bwd: Tree | None, j: int) -> list[Control]:
+    """Build Path: the forward half then the backward half, in forward time."""
+    out = forward_controls(fwd, i)
+    if bwd is not None:
+        out += backward_controls(bwd, j)
+    return out
