@@ -74,4 +74,5 @@ def test_start_too_close_for_the_clearance_names_it():
     with pytest.raises(InputError) as err:
         plan(load_scenario(None), seed=0, options={"clearance": 0.3, "max_nodes": 10})
     msg = str(err.value)
-    assert "start.q" in msg and "grown by clearance = 0.3 m" in msg and "\n" not in msg
+    assert "start.q" in msg and "margin of 300 mm" in msg and "short by" in msg
+    assert "--set clearance=" in msg and "\n" not in msg

@@ -233,7 +233,7 @@ def test_every_builtin_scenario_is_solved_at_rest(rest_plans, name):
 def test_a_failed_search_says_which_condition_it_missed():
     r = plan("paper_task", seed=0, options={"max_nodes": 30})
     assert r.status == "failed"
-    assert "within 30 nodes" in r.message and "closest forward node" in r.message
+    assert "budget of 30 nodes" in r.message and "closest forward node" in r.message
     assert "final rate" in r.message or "goal error" in r.message
 
 

@@ -4,7 +4,6 @@ readers of plan files that never overstate (a hand-edited plan is INVALID everyw
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 import pytest
@@ -56,11 +55,11 @@ def test_a_free_space_plan_is_valid_json_and_reads_back(tmp_path):
     sc = tmp_path / "free.yaml"
     sc.write_text(FREE)
     p = ffplanner.plan(str(sc), seed=0, budget=ffplanner.Budget(max_nodes=3000))
-    assert p.solved and p.checks["min_clearance_m"] == math.inf
+    assert p.solved and p.checks["min_clearance_m"] is None  # no obstacles: nothing near
     path = p.save(tmp_path / "free.json")
     doc = json.loads(path.read_text())  # strict JSON: no Infinity
     assert doc["checks"]["min_clearance_m"] is None
-    assert Plan.load(path).checks["min_clearance_m"] == math.inf
+    assert Plan.load(path).checks["min_clearance_m"] is None
     assert "Infinity" not in path.read_text() and "NaN" not in path.read_text()
     assert main(["plan", str(sc), "--seed", "0", "--max-nodes", "3000",
                  "--out", str(tmp_path / "cli.json"), "-q"]) == 0

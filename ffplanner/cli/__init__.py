@@ -221,7 +221,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _mm(value: float | None) -> str:
-    return "none near (free space)" if value is None or value == float("inf") else \
+    return "none (no obstacles)" if value is None or value == float("inf") else \
         f"{value * 1000:.2f} mm"
 
 

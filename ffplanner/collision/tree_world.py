@@ -127,6 +127,11 @@ class TreeSATWorld:
     def is_valid(self, q: np.ndarray) -> bool:
         return bool(self.valid(np.asarray(q)[None])[0])
 
+    @property
+    def joint_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The actuated joints' lower and upper limits (n,) [rad, relative angles]."""
+        return self._lo, self._hi
+
     def within_limits(self, Q: np.ndarray) -> np.ndarray:
         Q = np.asarray(Q)
         return np.all((Q[..., 1:] >= self._lo) & (Q[..., 1:] <= self._hi), axis=-1)

@@ -256,14 +256,6 @@ def finite_json(value: Any) -> Any:
     return value
 
 
-def _restore_clearances(value: Any) -> Any:
-    """A clearance written as null (free space: nothing to be near) read back as inf."""
-    if isinstance(value, Mapping):
-        return {k: (math.inf if v is None and str(k).endswith("clearance_m")
-                    else _restore_clearances(v)) for k, v in value.items()}
-    return value
-
-
 def read_json(path: str | os.PathLike) -> dict[str, Any]:
     """The document of the plan file ``path`` (its format tag checked)."""
     from ffplanner.model.loading import read_text
@@ -414,11 +406,11 @@ def _from_dict(data: Mapping[str, Any], src: str) -> Plan:
                 integrator=str(integrator), dt=dt, start_state=x0, controls=controls,
                 states=_planned_states(data.get("states"), len(controls), 2 * n1),
                 stats=_mapping(data, "stats", src),
-                checks=_restore_clearances(_mapping(data, "checks", src)),
+                checks=_mapping(data, "checks", src),
                 options=_mapping(data, "options", src),
                 seed=seed if isinstance(seed, int) and not isinstance(seed, bool) else None,
                 message=str(data.get("message") or ""), trees=_trees(data.get("trees"), src),
-                refined_from=(_restore_clearances(dict(refined))
+                refined_from=(dict(refined)
                               if isinstance(refined, Mapping) else None),
                 source=src)
     plan._scenario_doc = dict(data["scenario"])

@@ -145,10 +145,11 @@ class Expander:
     def __init__(self, opts, n: int, delta: np.ndarray, limits: np.ndarray):
         self.opts, self.n = opts, n
         self.delta, self.limits = delta, limits
-        self.n_inputs = opts.k**n
+        self.n_inputs = pow(int(opts.k), int(n))  # Python ints: exact on any CPU
         self.n1 = n + 1
         cap = opts.max_input_sets or 0
-        self._rows = opts.m**n if cap <= 0 else min(opts.m**n, cap)
+        rows = pow(int(opts.m), int(n))
+        self._rows = rows if cap <= 0 else min(rows, cap)
         self._cap = cap
 
     def candidates(self, tree: Tree, i: int, rng: np.random.Generator, prop, world

@@ -39,6 +39,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "bridge": False,  # Build Path joins the two halves as they are
         "repair": False,
         "arrive": False,
+        "reorient": False,  # nor our reorientation loops (docs/workspace.md)
         "connect_tries": 0,  # every pair closer than delta is tried
         "clearance": 0.0,  # the paper keeps no margin: plans may touch (our default: 1 cm)
         "limit_margin": 0.0,  # nor from the joint limits (our default: 0.05 rad)
