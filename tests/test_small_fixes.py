@@ -72,7 +72,9 @@ def test_a_first_run_logs_only_our_lines(tmp_path):
     p = subprocess.run([sys.executable, "-m", "ffplanner.cli", "plot", str(plan_file),
                         "--out", str(tmp_path / "figs")], capture_output=True, text=True,
                        env=env, timeout=300)
-    assert p.returncode == 0, p.stderr
+    # the hand-made plan misses its goal: plotted, titled INVALID, exit 1
+    assert p.returncode == 1 and "INVALID" in p.stderr, p.stderr
+    assert (tmp_path / "figs" / "trees.png").is_file()
     assert (tmp_path / "mpl").is_dir()  # matplotlib did build its cache here
     assert "font_manager" not in p.stderr and "matplotlib" not in p.stderr
     assert "INFO ffplanner" in p.stderr  # "wrote .../trees.png"

@@ -139,18 +139,26 @@ class Plan:
         ``options``, when a planner made it: ``clearance`` grows the obstacles of the step
         check, ``max_speed`` bounds the rates; none without), the torque limits the
         model's.  Returns a :class:`Verdict`."""
-        from ffplanner.collision.world import SATWorld, inflate_polygon
+        from ffplanner.collision.tree_world import make_sat_world
+        from ffplanner.collision.world import inflate_polygon
         from ffplanner.problem.scenario import load_scenario
 
         sc = (self.scenario if scenario is None else
               scenario if isinstance(scenario, Scenario) else load_scenario(scenario))
         opts = self.options or {}  # the planner's margins, when a planner made it
         clearance = float(opts.get("clearance") or 0.0)
+        limit_margin = float(opts.get("limit_margin") or 0.0)
         max_speed = float(opts.get("max_speed") or math.inf)
         polys = list(sc.obstacle_polygons)
-        true_world = SATWorld(sc.model, sc.dem, polys)
-        world = (true_world if clearance == 0 else
-                 SATWorld(sc.model, sc.dem, [inflate_polygon(o, clearance) for o in polys]))
+        true_world = make_sat_world(sc.model, sc.dem, polys)  # a chain's or a tree's
+        world = (true_world if clearance == 0 and limit_margin == 0 else
+                 make_sat_world(sc.model, sc.dem, [inflate_polygon(o, clearance) for o in polys],
+                                self_margin=clearance, limit_margin=limit_margin))
+        if sc.path_attitude is not None:  # path: {base_attitude: [lo, hi]}
+            from ffplanner.plans.band import BandWorld
+
+            world = BandWorld(world, sc.path_attitude)
+            true_world = BandWorld(true_world, sc.path_attitude, margin=0.0)
         start = start_failures(self.start_state, sc)
         if start:  # nothing to re-simulate from
             v = Verdict(ok=False, sim=None)
@@ -158,7 +166,8 @@ class Plan:
         else:
             v = verify_plan(sc, self.controls, world, true_world, self.dt, self.integrator,
                             max_speed, start_state=self.start_state,
-                            torque_limits=sc.model.torque_limits, continuous=continuous)
+                            torque_limits=sc.model.torque_limits, continuous=continuous,
+                            margin=clearance)
             v.checks = {"start": True, **v.checks}
         v.checks["status"] = self.solved
         if not self.solved:
