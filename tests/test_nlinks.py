@@ -327,9 +327,8 @@ def test_builtin_models_and_tasks_with_more_joints(n):
     assert abs(sc.dem.reach - compute_dem(base).reach) < 0.01
     p = KinodynamicRRT(sc, PlannerOptions(), np.random.default_rng(0))
     p.check_start()
-    # the planning world grows the obstacles by the clearance margin
-    margin = p.opts.clearance
-    assert p.world.clearance(sc.start_q) > 0.03 - margin
+    # the planning world grows the obstacles (and the self pairs) by the clearance margin
+    assert p.world.clearance(sc.start_q) > 0.015
     assert not sc.start_state[sc.model.n_bodies:].any()
     roots = p.goal_states()
     assert roots.shape == (p.opts.goal_roots, 2 * (n + 1)) and p.world.valid(roots[:, :n + 1]).all()

@@ -44,7 +44,9 @@ def small():
         "goal": {"end_effector": [float(ee[0]) + 0.06, float(ee[1]) - 0.03], "tolerance": 0.02},
         "obstacles": [{"box": {"center": [0.235, 0.367], "size": [0.087, 0.052],
                                "angle": 0.0}}],
-        "planner": {"steps": STEPS}}, source="small")  # the bench's OMPL edges: 30 steps
+        # the bench's OMPL edges: 30 steps; no margins (its goal lies 6.7 mm from the box,
+        # closer than the default 1 cm clearance; the OMPL baselines keep none)
+        "planner": {"steps": STEPS, "clearance": 0.0, "limit_margin": 0.0}}, source="small")
 
 
 @pytest.fixture(scope="module", params=["fair", "basic"])

@@ -70,7 +70,7 @@ def test_a_solved_two_arm_plan_stops_on_its_goals_on_pinocchios_arm(goal):
     assert np.abs(X[-1, 5:]).max() <= 0.0101  # at rest, the base included
     np.testing.assert_allclose(X[1:, :5], result.states[:, :5], atol=1e-5)
     if len(goal) == 1:  # b3 free: it moved only with the base's reaction
-        assert result.scenario["goal"]["end_effector"] == {"a3": [0.3, 0.3]}
+        assert result.scenario.to_dict()["goal"]["end_effector"] == {"a3": [0.3, 0.3]}
 
 
 def test_goals_that_name_no_leaf_or_a_list_on_two_arms_are_bad_input():

@@ -160,7 +160,9 @@ class OmplProblem:
             from ffplanner.planners.rrt import KinodynamicRRT, PlannerOptions
 
             rng = np.random.default_rng(seed)
-            roots = KinodynamicRRT(scenario, PlannerOptions(goal_roots=goal_samples), rng)
+            # OMPL's planners plan and are verified without our margins (docs/ompl-fair.md)
+            bare = PlannerOptions(goal_roots=goal_samples, clearance=0.0, limit_margin=0.0)
+            roots = KinodynamicRRT(scenario, bare, rng)
             self.goal_pool = roots.goal_states()
             self.goal_rng = rng
         self.goal = goal_class(ob, sampleable=self.fair)(si, weakref.proxy(self))
