@@ -102,7 +102,8 @@ def test_small_campaign_the_papers_algorithm(capsys, tmp_path):
         o = t["options"]
         assert (o["integrator"], o["dt"], o["steps"], o["bridge"]) == ("euler", 0.001, 400,
                                                                         False)
-        assert t["steps_propagated"] % 400 == 0
+        # whole 400-step edges for the nodes; a candidate stops at its first invalid step
+        assert t["steps_propagated"] >= 400 * (t["nodes"] - 2)
 
 
 @pytest.mark.slow

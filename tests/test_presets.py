@@ -88,10 +88,10 @@ def test_paper_preset_runs_none_of_our_extras(paper, monkeypatch, fly):
     r = plan(sc, seed=1, options={**PRESETS["paper"], "max_nodes": 300, "connect_delta": 0.2})
     st = r.stats
     assert st["connection_attempts"] > 0  # connections were tried, without bridge or repair
-    assert st["restarts"] == 0 and st["nodes"] >= 300
-    # every propagation is an expansion: whole Euler edges of 400 steps, at most 9 sets each,
-    # at least one per node that is not a root (start + one goal root)
-    assert st["steps_propagated"] % 400 == 0
+    assert st["restarts"] == 0 and (st["nodes"] >= 300 or r.solved)
+    # every propagation is an expansion: Euler edges of at most 400 steps (a candidate stops
+    # at its first invalid step), at most 9 sets each, a whole edge for every node that is
+    # not a root (start + one goal root)
     assert 400 * (st["nodes"] - 2) <= st["steps_propagated"] <= 9 * 400 * st["expansions"]
     assert r.options["integrator"] == "euler" and r.options["dt"] == 0.001
 
