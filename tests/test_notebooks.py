@@ -52,7 +52,8 @@ def _number(pattern: str, text: str) -> float:
 def test_notebooks_are_stripped_and_present():
     names = sorted(p.name for p in NOTEBOOKS.glob("*.ipynb"))
     assert names == ["01_dem_equivalence.ipynb", "02_plan_uarm_e.ipynb", "03_benchmark.ipynb",
-                     "04_refine.ipynb", "05_tracking.ipynb"]
+                     "04_refine.ipynb", "05_tracking.ipynb",
+                     "07_reorienting_the_base.ipynb"]
 
 
 def test_01_dem_equivalence():
@@ -111,3 +112,16 @@ def test_05_tracking(monkeypatch):
     assert _number(r"re-simulated: max \|difference\| = (\S+)", out) == 0.0
     assert re.search(r"ddp\s+\d/3", out)  # the campaign's table
     assert _count_outputs(nb, "image/png") >= 1  # the funnel
+
+
+def test_07_reorienting_the_base(monkeypatch):
+    monkeypatch.setenv("FFPLANNER_NB_GRID", "41")  # inherited by the kernel: a coarse map
+    monkeypatch.setenv("PYTHONPATH", str(NOTEBOOKS.parent))  # this checkout's ffplanner
+    nb = _execute("07_reorienting_the_base.ipynb")
+    out = _stdout(nb)
+    assert _number(r"difference (\S+)", out) < 1e-3  # Stokes: path against area integral
+    assert "status: solved" in out
+    assert _number(r"loop turns: (\d+)", out) >= 1
+    assert abs(_number(r"final base attitude (\S+) rad", out) + 1.0) <= 0.05
+    assert "continuous re-simulation ok: True" in out
+    assert _count_outputs(nb, "image/png") >= 1  # the plan over the curvature map

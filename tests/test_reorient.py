@@ -86,3 +86,48 @@ def test_workspace_maps_of_uarm_e():
     assert np.min(np.abs(th - (-2.5))) > 0.5
     # the curvature changes sign over the joint plane (loops turn either way)
     assert maps.F.max() > 0.1 and maps.F.min() < -0.1
+
+
+def test_loops_both_ways_round_predict_the_goal_attitude():
+    """choose_loop offers loops both ways round: each one's predicted final attitude
+    (stop-free start, line to the loop, turns x rotation, line to the goal joints) equals
+    the root's attitude up to whole turns, and both senses of net rotation occur (the
+    long way sweeps the arm past the other side)."""
+    sc = scenario_from_dict(FREE)
+    reo, _ = _steer(sc)
+    x0 = sc.start_state
+    a_s, theta_s = x0[1:3], float(x0[0])
+    root = np.array([theta_s + 2.0, 0.8, -1.1])
+    specs = reo.choose_loop(theta_s, a_s, root)
+    assert specs
+    totals = []
+    for s in specs:
+        pred = (theta_s + reo._line_rotation(a_s, s.base) + s.turns * s.rotation
+                + reo._line_rotation(s.base, root[1:]))
+        k = (pred - root[0]) / (2 * np.pi)
+        assert abs(k - round(k)) < 1e-3
+        totals.append(pred - theta_s)
+    assert min(totals) < 0 < max(totals)
+
+
+def test_hot_loops_include_compact_ones():
+    """Besides the fastest loops, hot_loops keeps loops whose arm stays closer to the CoM
+    (what sweeps past obstacles near the base as it turns)."""
+    from ffplanner.core.curvature import circle_loop
+    from ffplanner.core.kinematics import dem_joint_positions
+
+    sc = scenario_from_dict(FREE)
+    reo, _ = _steer(sc)
+    phi = np.linspace(0, 2 * np.pi, 65)
+
+    def reach(c, u, v, r):
+        L = circle_loop(c + r * u, u, v, r, phi)
+        P = dem_joint_positions(sc.dem, np.column_stack([np.zeros(len(L)), L]))
+        return float(np.linalg.norm(P, axis=-1).max())
+
+    hot = reo.hot_loops()
+    for r in {h[3] for h in hot}:
+        rs = [reach(*h) for h in hot if h[3] == r]
+        assert len(rs) >= 2
+    reaches = [reach(*h) for h in hot]
+    assert min(reaches) < max(reaches) - 0.05

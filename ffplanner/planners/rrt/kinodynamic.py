@@ -114,6 +114,7 @@ class KinodynamicRRT(ReorientingSearch):
         #: the reorientation (.reorienting) and its own spawned stream (the search's
         #: stream is not advanced by it); needs_reorient is set by reorient_from_start
         self.reorient, self.needs_reorient = ReorientSteer(self.arrival), False
+        self.loops_from_nodes = False
         self._reorient_rng = rng.spawn(1)[0]
         self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
@@ -391,6 +392,9 @@ class KinodynamicRRT(ReorientingSearch):
                 found = self.try_arrive(fwd, k, err)
                 if found is not None:
                     return found
+            found = self.reorient_node(fwd, k)
+            if found is not None:
+                return found
         if bwd is None:
             return None
         other = bwd if tree is fwd else fwd

@@ -35,6 +35,7 @@ from __future__ import annotations
 import logging
 import math
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +43,7 @@ import numpy as np
 from ffplanner.collision.world import SATWorld
 from ffplanner.core.curvature import circle_loop
 from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
+from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
 from ffplanner.plans.checks import wrap_angle
@@ -55,6 +57,8 @@ _RADII = np.array([0.3, 0.55, 0.8, 1.05, 1.3, 1.6, 2.0])  # rad: candidate loop 
 _PHI = np.linspace(0.0, 2.0 * np.pi, 129)  # circle samples (one turn) for the path integral
 _LINE = np.linspace(0.0, 1.0, 33)[:, None]
 _MAX_TURNS = 40
+_PER_ROOT = 4  # loops kept per goal root (half each way round)
+_SIZED = 24  # sized candidates at most per goal root and way round
 
 
 def min_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -176,7 +180,9 @@ class ReorientSteer:
         plane, the ``per_radius`` circle centres (a grid over the joint box, random for
         more than three joints; at least one radius apart) whose one-turn rotation per
         estimated turn time (``|rho| / sqrt(r)``) is largest among circles inside the
-        joint limits and free of self-collision.  (centre, u, v, radius), once."""
+        joint limits and free of self-collision, and as many whose arm stays closest to
+        the CoM (largest DEM joint distance [m] over the loop) among those at least a
+        third as fast.  (centre, u, v, radius), once."""
         if self._hot is None:
             rng = np.random.default_rng(0)
             best = []
@@ -198,13 +204,22 @@ class ReorientSteer:
                     ok = self.self_world.valid_paths(
                         np.concatenate([np.zeros(L.shape[:2] + (1,)), L], axis=-1))
                     score = np.where(ok, rho, 0.0) / math.sqrt(r)
+                    # the fastest, then the most compact among those at least a third
+                    # as fast (a folded arm sweeps past obstacles as the base turns)
+                    reach = np.linalg.norm(dem_joint_positions(self.dem, np.concatenate(
+                        [np.zeros(L.shape[:2] + (1,)), L], axis=-1)), axis=-1).max(axis=(1, 2))
+                    compact = np.where(score >= score.max() / 3.0, reach, np.inf)
                     chosen: list[np.ndarray] = []
-                    for k in np.argsort(-score):
-                        if score[k] <= 0 or len(chosen) == per_radius:
-                            break
-                        if all(np.abs(C[k] - c).max() >= r for c in chosen):
-                            chosen.append(C[k])
-                            best.append((C[k], u, v, float(r)))
+                    for order in (np.argsort(-score, kind="stable"),
+                                  np.argsort(compact, kind="stable")):
+                        taken = 0
+                        for k in order:
+                            if score[k] <= 0 or taken == per_radius:
+                                break
+                            if all(np.abs(C[k] - c).max() >= r for c in chosen):
+                                chosen.append(C[k])
+                                best.append((C[k], u, v, float(r)))
+                                taken += 1
             self._hot = best
         return self._hot
 
@@ -246,11 +261,15 @@ class ReorientSteer:
         P = a[..., None, :] + _LINE * (b - a)[..., None, :]
         return attitude_along(self.dem, 0.0, P)[..., -1]
 
-    def choose_loop(self, theta_s: float, a_s: np.ndarray, root: np.ndarray
-                    ) -> list[LoopSpec]:
+    def choose_loop(self, theta_s: float, a_s: np.ndarray, root: np.ndarray,
+                    accept: Callable[[LoopSpec], bool] | None = None) -> list[LoopSpec]:
         """Loops, best first, that take the base from ``theta_s`` at rest at joints
-        ``a_s`` to the root's attitude at the root's joints: candidates ranked by joint
-        path length, each sized (turns, radius) for the predicted attitude."""
+        ``a_s`` to the root's attitude at the root's joints: candidates ranked by the
+        estimated duration, each sized (turns, radius) for the predicted attitude, both
+        ways round (``_PER_ROOT / 2`` each); with ``accept`` (e.g. the poses valid in the
+        planner's world) only accepted loops count, down the ranking for up to
+        ``_SIZED`` sized candidates each way (small slow loops whose arm sweeps clear
+        of the obstacles come after the fast wide ones)."""
         th_goal, a_goal = float(root[0]), root[1:self.n1]
         cands = self._candidates(a_s, a_goal)
         E = np.array([c[0] for c in cands])
@@ -264,32 +283,45 @@ class ReorientSteer:
         inside &= self.self_world.valid_paths(
             np.concatenate([np.zeros(loops.shape[:2] + (1,)), loops], axis=-1))
         rho = attitude_along(self.dem, 0.0, loops)[:, -1]
-        need = wrap_angle(th_goal - theta_s - self._line_rotation(a_s, E)
-                          - self._line_rotation(E, np.broadcast_to(a_goal, E.shape)))
+        raw = (th_goal - theta_s - self._line_rotation(a_s, E)
+               - self._line_rotation(E, np.broadcast_to(a_goal, E.shape)))
+        need = wrap_angle(raw)
+        # each candidate both ways round: the short turn, and the long one (2 pi - |need|
+        # the other way) whose arm sweeps the complementary directions, past other obstacles
+        need = np.concatenate([need, need - 2.0 * np.pi * np.sign(need)])
+        raw = np.tile(raw, 2)
+        cands, rho, inside = cands + cands, np.tile(rho, 2), np.tile(inside, 2)
+        E, R = np.tile(E, (2, 1)), np.tile(R, 2)
         ok = inside & (np.abs(rho) > 1e-4)
         turns = np.where(ok, np.ceil(np.abs(need) / np.maximum(np.abs(rho), 1e-12)), np.inf)
         turns = np.maximum(turns, 1)
         length = self.time_estimate(a_s, E, a_goal, R, turns)
         length = np.where(ok & (turns <= _MAX_TURNS), length, np.inf)
         out = []
-        seen = set()
-        for i in np.argsort(length):
-            if not np.isfinite(length[i]) or len(out) >= 10:
-                break
-            key = (tuple(np.round(E[i], 3)), tuple(np.round(U[i], 3)), round(float(R[i]), 3))
-            if key in seen:
-                continue
-            seen.add(key)
-            spec = self._size(theta_s, a_s, th_goal, a_goal, cands[i], int(turns[i]),
-                              float(np.sign(need[i] * rho[i]) or 1.0))
-            if spec is not None:
-                out.append(spec)
+        for way in (slice(0, len(U)), slice(len(U), 2 * len(U))):  # short, then long way
+            seen, kept = set(), 0
+            for i in way.start + np.argsort(length[way], kind="stable"):
+                if (not np.isfinite(length[i]) or kept >= _PER_ROOT // 2
+                        or len(seen) >= _SIZED):
+                    break
+                key = (tuple(np.round(E[i], 3)), tuple(np.round(cands[i][1], 3)),
+                       round(float(R[i]), 3))
+                if key in seen:
+                    continue
+                seen.add(key)
+                spec = self._size(theta_s, a_s, th_goal + (need[i] - raw[i]), a_goal,
+                                  cands[i], int(turns[i]),
+                                  float(np.sign(need[i] * rho[i]) or 1.0))
+                if spec is not None and (accept is None or accept(spec)):
+                    out.append(spec)
+                    kept += 1
         return out
 
     def _size(self, theta_s, a_s, th_goal, a_goal, cand, turns: int, sign: float
               ) -> LoopSpec | None:
-        """Solve the radius (secant, in (0, 1.1 r]) for the exact predicted attitude with
-        ``turns`` turns; entry points of centred candidates move with the radius."""
+        """Solve the radius (secant, in (0, 1.1 r]) for the exact predicted attitude
+        ``th_goal`` [rad, not wrapped: which way round] with ``turns`` turns; entry points
+        of centred candidates move with the radius."""
         entry, u, v, r0 = cand
         centre = entry - r0 * u
         anchored_at_entry = bool(np.allclose(entry, a_s) or np.allclose(entry, a_goal))
@@ -304,7 +336,7 @@ class ReorientSteer:
                                                                    _PHI))[-1])
             pred = (theta_s + self._line_rotation(a_s, s.base) + turns * rot
                     + self._line_rotation(s.base, a_goal))
-            return float(wrap_angle(pred - th_goal)), rot
+            return float(pred - th_goal), rot
 
         r_a, r_b = 0.5 * r0, r0
         f_a, f_b = miss(r_a)[0], miss(r_b)[0]
@@ -416,29 +448,35 @@ class ReorientSteer:
         theta_s = float(x0[0])
         if np.abs(x0[n1 + 1:]).max() > 1e-9:
             theta_s += float(self._stop_rotation(x0))
+        def accept(spec: LoopSpec) -> bool:
+            if self.poses_valid(float(x0[0]), self._segments_timed(x0, spec)):
+                return True
+            self._fail("collision")
+            return False
+
         options = []
         for root in roots:
-            for spec in self.choose_loop(theta_s, a_s, root[:n1]):
-                options.append(spec)
+            options += self.choose_loop(theta_s, a_s, root[:n1], accept)
         if not options:
             return self._fail("no loop")
         options.sort(key=lambda s: float(self.time_estimate(
             a_s, s.base, s.base, np.array(s.radius), np.array(abs(s.turns)))))
         tried = 0
-        for spec in options[:40]:
-            segs = self.segments(x0, spec)
-            if segs[0].v0 is not None:
-                self._time(segs[0])
-            if not self.poses_valid(float(x0[0]), segs):
-                self._fail("collision")
-                continue
-            found = self._try(x0, segs, spec, rng)
+        for spec in options:
+            found = self._try(x0, self._segments_timed(x0, spec), spec, rng)
             if found is not None:
                 return found
             tried += 1
             if tried >= 4:
                 break
         return None
+
+    def _segments_timed(self, x0: np.ndarray, spec: LoopSpec) -> list[_Segment]:
+        """:meth:`segments` with the stop (if any) timed: its path depends on its time."""
+        segs = self.segments(x0, spec)
+        if segs[0].v0 is not None:
+            self._time(segs[0])
+        return segs
 
     def _stop_rotation(self, x0: np.ndarray) -> float:
         """Base turn [rad] of the stop segment (at its timed duration)."""

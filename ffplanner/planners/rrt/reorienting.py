@@ -49,5 +49,13 @@ class ReorientingSearch:
         # goals that ask for an attitude, or no valid direct swing from the start: the
         # nodes' arrivals may need the base turned
         self.needs_reorient = self.scenario.goal.base_attitude is not None or swing != "valid"
-        return self.try_reorient(None) if swing == "no shape" else None
+        # no valid direct swing from the start: forward nodes reorient too whether or not
+        # they come near the goal (other attitudes and joints sweep the arm elsewhere)
+        self.loops_from_nodes = swing != "valid"
+        return self.try_reorient(None) if swing != "valid" else None
+
+    def reorient_node(self, fwd: Tree, k: int):
+        """A new forward node's reorientation (at most every ``reorient_every`` nodes)
+        when the start has no valid direct swing onto the goal; the plan or None."""
+        return self.try_reorient(fwd, k) if self.loops_from_nodes else None
 
