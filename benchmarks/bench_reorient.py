@@ -1,7 +1,8 @@
 """Goals anywhere in the workspace and base attitudes over their range: the reorientation.
 
     python benchmarks/bench_reorient.py [--tasks 20] [--cpu-limit 30] [--procs 2]
-        [--targets free,boxes,paper] [--write BENCHMARKS.md]
+        [--targets free,boxes,paper] [--planner birrt|ompl-RRT] [--fly-through]
+        [--write BENCHMARKS.md]
 
 Three targets (issue 20), each ``--tasks`` tasks made from seed i (task i), one search
 each (seed 0, ``--cpu-limit`` s of CPU, the default options), ``--procs`` processes:
@@ -17,7 +18,10 @@ each (seed 0, ``--cpu-limit`` s of CPU, the default options), ``--procs`` proces
   with it (the feasible range at the goal).
 
 A failure says ``unreachable`` (no collision-free goal configuration: the planner's
-set-up error) or ``gave up`` (the budget ran out).  Reported: solved / tasks, median
+set-up error) or ``gave up`` (the budget ran out; with the reorientation's failed loops
+by reason, e.g. ``collision``).  ``--planner ompl-RRT`` runs OMPL's control RRT on the
+same tasks (its constant-torque edges do not stop at rest: ``--fly-through`` drops the
+goals' ``max_rate`` for it and for ours alike).  Reported: solved / tasks, median
 CPU time of the search [s], median motion duration [s], the median number of loop
 turns of the reorienting plans and how many plans reoriented.
 """
@@ -42,12 +46,14 @@ from bench_propagation import cpu_model  # noqa: E402
 from ffplanner.collision import SATWorld  # noqa: E402
 from ffplanner.core.kinematics import end_effector, solve_ik  # noqa: E402
 from ffplanner.errors import InputError  # noqa: E402
+from ffplanner.planners.registry import Budget, solve  # noqa: E402
 from ffplanner.planners.rrt import plan  # noqa: E402
 from ffplanner.problem.scenario import load_scenario, scenario_from_dict  # noqa: E402
 
 BEGIN, END = "<!-- bench:reorient -->", "<!-- /bench:reorient -->"
 TARGETS = ("free", "boxes", "paper")
 REST = {"tolerance": 0.01, "max_rate": 0.01}
+FLY = ", goals flown through (no max_rate)"
 
 
 def _random_q(model, world, rng) -> np.ndarray:
@@ -118,21 +124,35 @@ def machine_line() -> str:
             f"{platform.release()}; Python {platform.python_version()}, numpy {np.__version__}")
 
 
-def run_task(args: tuple[str, int, float]) -> dict:
-    target, i, cpu = args
+def fly_through(d: dict) -> dict:
+    """The task without the rest conditions (a goal passed through: what OMPL's RRT,
+    whose edges are constant torques, can solve)."""
+    goal = {k: v for k, v in d["goal"].items() if k != "max_rate"}
+    return {**d, "goal": goal}
+
+
+def run_task(args: tuple[str, int, float, str, bool]) -> dict:
+    target, i, cpu, planner, fly = args
     d = make_task(target, i)
+    if fly:
+        d = fly_through(d)
     t0 = time.process_time()
     try:
-        r = plan(scenario_from_dict(d), seed=0, options={"cpu_limit": cpu})
+        if planner == "birrt":
+            r = plan(scenario_from_dict(d), seed=0, options={"cpu_limit": cpu})
+        else:
+            r = solve(scenario_from_dict(d), planner, seed=0, budget=Budget(cpu_limit=cpu))
     except InputError as exc:
         return {"target": target, "task": i, "status": "unreachable", "why": str(exc),
                 "cpu": time.process_time() - t0}
     st = r.stats
+    why = {k: v for k, v in st.get("reorient_failures", {}).items() if v}
     return {"target": target, "task": i,
             "status": "solved" if r.solved else "gave up",
             "cpu": time.process_time() - t0, "duration": r.duration,
             "reoriented": st.get("reorient_successes", 0) > 0,
-            "turns": st.get("reorient_turns", 0), "nodes": st["nodes"]}
+            "turns": st.get("reorient_turns", 0), "nodes": st.get("nodes", 0),
+            "why": ", ".join(f"{k} {v}" for k, v in why.items())}
 
 
 def summary(rows: list[dict]) -> list[str]:
@@ -145,7 +165,9 @@ def summary(rows: list[dict]) -> list[str]:
             continue
         ok = [r for r in rs if r["status"] == "solved"]
         reo = [r for r in ok if r["reoriented"]]
-        fails = [f"task {r['task']}: {r['status']}" for r in rs if r["status"] != "solved"]
+        fails = [f"task {r['task']}: {r['status']}"
+                 + (f" (failed loops: {r['why']})" if r.get("why") else "")
+                 for r in sorted(rs, key=lambda r: r["task"]) if r["status"] != "solved"]
 
         def med(xs):
             return f"{statistics.median(xs):.1f}" if xs else "-"
@@ -162,10 +184,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cpu-limit", type=float, default=30.0)
     ap.add_argument("--procs", type=int, default=2)
     ap.add_argument("--targets", default=",".join(TARGETS))
+    ap.add_argument("--planner", default="birrt", help="birrt (ours) or a registered "
+                    "planner, e.g. ompl-RRT")
+    ap.add_argument("--fly-through", action="store_true",
+                    help="drop the goals' rest conditions (max_rate)")
     ap.add_argument("--write", type=Path)
     args = ap.parse_args(argv)
     targets = [t for t in args.targets.split(",") if t]
-    jobs = [(t, i, args.cpu_limit) for t in targets for i in range(args.tasks)]
+    jobs = [(t, i, args.cpu_limit, args.planner, args.fly_through) for t in targets
+            for i in range(args.tasks)]
     t0 = time.perf_counter()
     with mp.get_context("fork").Pool(args.procs) as pool:
         rows = []
@@ -180,6 +207,7 @@ def main(argv: list[str] | None = None) -> int:
         BEGIN, "## Reorientation: goals anywhere, base attitudes over their range "
         "(bench:reorient)", "", f"`{cmd}` -- {_dt.date.today()}, {machine_line()}; "
         f"{args.procs} processes, {wall:.0f} s wall.", "",
+        f"Planner {args.planner}{FLY if args.fly_through else ''}. "
         f"One search per task (seed 0, default options, {args.cpu_limit:g} s CPU cap; "
         "CPU time of the search process). See the script's docstring for the tasks.", "",
         *summary(rows), "", END])

@@ -131,3 +131,22 @@ def test_hot_loops_include_compact_ones():
         assert len(rs) >= 2
     reaches = [reach(*h) for h in hot]
     assert min(reaches) < max(reaches) - 0.05
+
+
+def test_reorient_figure_script_small(tmp_path):
+    """benchmarks/reorient_figure.py (which made docs/reorient.png) on a coarse map: the
+    paper task asking for -1.0 rad is planned by reorienting, and the figure is written;
+    the committed figure exists and docs/workspace.md shows it."""
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    spec = importlib.util.spec_from_file_location("reorient_figure",
+                                                  root / "benchmarks" / "reorient_figure.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path / "r.png"
+    assert mod.main(["--grid", "31", "--out", str(out)]) == 0
+    assert out.stat().st_size > 10000
+    assert (root / "docs" / "reorient.png").stat().st_size > 10000
+    assert "](reorient.png)" in (root / "docs" / "workspace.md").read_text()

@@ -46,6 +46,7 @@ from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
 from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
+from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_loops
 from ffplanner.plans.checks import wrap_angle
 from ffplanner.plans.result import Control
 
@@ -70,20 +71,6 @@ def min_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 @dataclass(frozen=True)
-class LoopSpec:
-    """A joint-space loop: entry ``base`` [rad] on the circle of ``radius`` [rad] in the
-    plane of ``u``, ``v`` (centre ``base - radius u``), run ``turns`` times (the sign
-    gives the direction); ``rotation`` [rad] is the base's net turn, predicted."""
-
-    base: np.ndarray
-    u: np.ndarray
-    v: np.ndarray
-    radius: float
-    turns: int
-    rotation: float
-
-
-@dataclass(frozen=True)
 class Reorientation:
     """A steered reorientation: its controls (loops and arrival), the loop, the predicted
     and reached base attitude change of the loop part [rad] and the durations [s]."""
@@ -93,6 +80,13 @@ class Reorientation:
     loop_duration: float
     arrival_duration: float
     final_state: np.ndarray
+    #: the loops run, in order (one, or a chain: :mod:`.loop_chain`)
+    links: tuple[LoopSpec, ...] = ()
+
+    @property
+    def turns(self) -> int:
+        """Loop turns over all links."""
+        return sum(abs(s.turns) for s in self.links) or abs(self.loop.turns)
 
 
 class _Segment:
@@ -262,11 +256,13 @@ class ReorientSteer:
         return attitude_along(self.dem, 0.0, P)[..., -1]
 
     def choose_loop(self, theta_s: float, a_s: np.ndarray, root: np.ndarray,
-                    accept: Callable[[LoopSpec], bool] | None = None) -> list[LoopSpec]:
+                    accept: Callable[[LoopSpec, np.ndarray], bool] | None = None
+                    ) -> list[LoopSpec]:
         """Loops, best first, that take the base from ``theta_s`` at rest at joints
         ``a_s`` to the root's attitude at the root's joints: candidates ranked by the
         estimated duration, each sized (turns, radius) for the predicted attitude, both
-        ways round (``_PER_ROOT / 2`` each); with ``accept`` (e.g. the poses valid in the
+        ways round (``_PER_ROOT / 2`` each); with ``accept(spec, a_goal)`` (e.g. the poses,
+        and those of the straight line on to the goal joints, valid in the
         planner's world) only accepted loops count, down the ranking for up to
         ``_SIZED`` sized candidates each way (small slow loops whose arm sweeps clear
         of the obstacles come after the fast wide ones)."""
@@ -312,7 +308,7 @@ class ReorientSteer:
                 spec = self._size(theta_s, a_s, th_goal + (need[i] - raw[i]), a_goal,
                                   cands[i], int(turns[i]),
                                   float(np.sign(need[i] * rho[i]) or 1.0))
-                if spec is not None and (accept is None or accept(spec)):
+                if spec is not None and (accept is None or accept(spec, a_goal)):
                     out.append(spec)
                     kept += 1
         return out
@@ -358,9 +354,11 @@ class ReorientSteer:
         return LoopSpec(base=s.base, u=s.u, v=s.v, radius=r_b, turns=turns, rotation=rot)
 
     # ------------------------------------------------------------------ the motion
-    def segments(self, x0: np.ndarray, spec: LoopSpec) -> list[_Segment]:
-        """The joint paths of the loop part: stop (moving ``x0``), line to the loop's
-        entry, the loop's turns."""
+    def segments(self, x0: np.ndarray, spec: LoopSpec | list[LoopSpec], a_end=None
+                 ) -> list[_Segment]:
+        """The joint paths of the loop part: stop (moving ``x0``), then for each loop (one,
+        or a chain) the line to its entry and its turns; then the line on to ``a_end``
+        (the goal joints) if given."""
         n1 = self.n1
         a0, v0 = x0[1:n1], x0[n1 + 1:]
         segs = []
@@ -370,10 +368,14 @@ class ReorientSteer:
                             a1=self.stop_point(x0))
             segs.append(stop)
             a_s = stop.a1
-        d = float(np.abs(spec.base - a_s).sum())
-        if d > 1e-9:
-            segs.append(_Segment(_line(a_s, spec.base), d))
-        segs.append(_Segment(_loop_geom(spec), 2 * np.pi * spec.radius * abs(spec.turns)))
+        for sp in (spec if isinstance(spec, list) else [spec]):
+            d = float(np.abs(sp.base - a_s).sum())
+            if d > 1e-9:
+                segs.append(_Segment(_line(a_s, sp.base), d))
+            segs.append(_Segment(_loop_geom(sp), 2 * np.pi * sp.radius * abs(sp.turns)))
+            a_s = sp.base
+        if a_end is not None and float(np.abs(a_end - a_s).sum()) > 1e-9:
+            segs.append(_Segment(_line(a_s, a_end), float(np.abs(a_end - a_s).sum())))
         return segs
 
     def stop_point(self, x0: np.ndarray) -> np.ndarray:
@@ -404,10 +406,13 @@ class ReorientSteer:
                 return False
         return False
 
-    def poses_valid(self, theta0: float, segs: list[_Segment]) -> bool:
-        """Every pose of the joint paths (base attitude by zero momentum) valid."""
+    def poses_valid(self, theta0: float, segs: list[_Segment], a_end=None) -> bool:
+        """Every pose of the joint paths (base attitude by zero momentum), and of the
+        straight line on to joints ``a_end`` if given, valid."""
         A = np.concatenate([seg.eval(np.linspace(0.0, 1.0, seg.samples()))[0]
                             for seg in segs])
+        if a_end is not None:
+            A = np.concatenate([A, A[-1] + _LINE * (a_end - A[-1])])
         Q = np.column_stack([attitude_along(self.dem, theta0, A), A])
         return bool(np.all(self.world.valid(Q)))
 
@@ -448,22 +453,25 @@ class ReorientSteer:
         theta_s = float(x0[0])
         if np.abs(x0[n1 + 1:]).max() > 1e-9:
             theta_s += float(self._stop_rotation(x0))
-        def accept(spec: LoopSpec) -> bool:
-            if self.poses_valid(float(x0[0]), self._segments_timed(x0, spec)):
+        def accept(spec: LoopSpec, a_goal: np.ndarray) -> bool:
+            if self.poses_valid(float(x0[0]), self._segments_timed(x0, spec), a_goal):
                 return True
             self._fail("collision")
             return False
 
-        options = []
+        options: list = []
         for root in roots:
             options += self.choose_loop(theta_s, a_s, root[:n1], accept)
-        if not options:
-            return self._fail("no loop")
         options.sort(key=lambda s: float(self.time_estimate(
             a_s, s.base, s.base, np.array(s.radius), np.array(abs(s.turns)))))
+        if not options:
+            options = self._chains(x0, theta_s, a_s, roots)
+        if not options:
+            return self._fail("no loop")
         tried = 0
         for spec in options:
-            found = self._try(x0, self._segments_timed(x0, spec), spec, rng)
+            spec, a_end = spec if isinstance(spec, tuple) else (spec, None)
+            found = self._try(x0, self._segments_timed(x0, spec, a_end), spec, rng)
             if found is not None:
                 return found
             tried += 1
@@ -471,9 +479,32 @@ class ReorientSteer:
                 break
         return None
 
-    def _segments_timed(self, x0: np.ndarray, spec: LoopSpec) -> list[_Segment]:
+    def _chains(self, x0: np.ndarray, theta_s: float, a_s: np.ndarray, roots: np.ndarray
+                ) -> list[list[LoopSpec]]:
+        """Chains of loops (:func:`.loop_chain.chain_loops`) to each root both ways round
+        whose whole motion from ``x0`` is valid, the straight line on to the root's joints
+        included (tracked too: the arrival then only corrects the tracking's small error);
+        (links, goal joints), at most one chain per root."""
+        n1 = self.n1
+
+        def accept_last(theta: float, a: np.ndarray, spec: LoopSpec, a_goal) -> bool:
+            rest = np.concatenate(([theta], a, np.zeros(n1)))
+            return self.poses_valid(theta, self.segments(rest, spec), a_goal)
+
+        out = []
+        for root in roots:
+            need = float(wrap_angle(root[0] - theta_s))
+            for target in (theta_s + need, theta_s + need - 2.0 * np.pi * np.sign(need)):
+                links = chain_loops(self, theta_s, a_s, target, root[1:n1], accept_last)
+                if links is not None and self.poses_valid(
+                        float(x0[0]), self._segments_timed(x0, links, root[1:n1])):
+                    out.append((links, root[1:n1]))
+                    break
+        return out
+
+    def _segments_timed(self, x0: np.ndarray, spec, a_end=None) -> list[_Segment]:
         """:meth:`segments` with the stop (if any) timed: its path depends on its time."""
-        segs = self.segments(x0, spec)
+        segs = self.segments(x0, spec, a_end)
         if segs[0].v0 is not None:
             self._time(segs[0])
         return segs
@@ -486,9 +517,11 @@ class ReorientSteer:
         a = seg.eval(np.linspace(0.0, 1.0, 97))[0]
         return float(attitude_along(self.dem, 0.0, a)[-1])
 
-    def _try(self, x0: np.ndarray, segs: list[_Segment], spec: LoopSpec, rng
-             ) -> Reorientation | None:
-        """Time, execute and arrive for one loop whose poses are valid."""
+    def _try(self, x0: np.ndarray, segs: list[_Segment], spec: LoopSpec | list[LoopSpec],
+             rng) -> Reorientation | None:
+        """Time, execute and arrive for one loop (or chain) whose poses are valid."""
+        links = tuple(spec) if isinstance(spec, list) else (spec,)
+        spec = links[-1]
         if not all(self._time(seg) for seg in segs):
             return self._fail("torque")
         controls, traj, x = self.execute(x0, segs)
@@ -503,7 +536,7 @@ class ReorientSteer:
         return Reorientation(controls=controls + arrival.controls, loop=spec,
                              loop_duration=float(sum(seg.T for seg in segs)),
                              arrival_duration=arrival.duration,
-                             final_state=arrival.final_state)
+                             final_state=arrival.final_state, links=links)
 
     def _fail(self, why: str) -> None:
         self.failures[why] += 1

@@ -34,7 +34,8 @@ class ReorientingSearch:
         if sim is None:
             return None
         self.stats["reorient_successes"] += 1
-        self.stats["reorient_turns"] = abs(found.loop.turns)
+        self.stats["reorient_turns"] = found.turns
+        self.stats["reorient_links"] = len(found.links)
         return controls, sim
 
     def reorient_from_start(self):
