@@ -126,11 +126,12 @@ def test_hot_loops_include_compact_ones():
         return float(np.linalg.norm(P, axis=-1).max())
 
     hot = reo.hot_loops()
-    for r in {h[3] for h in hot}:
-        rs = [reach(*h) for h in hot if h[3] == r]
-        assert len(rs) >= 2
-    reaches = [reach(*h) for h in hot]
-    assert min(reaches) < max(reaches) - 0.05
+    by_radius = {}
+    for h in hot:  # per radius: the fastest first, then the compact ones
+        by_radius.setdefault(h[3], []).append(reach(*h))
+    assert len(by_radius) >= 5
+    gains = [rs[0] - min(rs[1:]) for rs in by_radius.values() if len(rs) >= 2]
+    assert gains and max(gains) > 0.02  # m: a compact loop keeps the arm nearer the CoM
 
 
 def test_reorient_figure_script_small(tmp_path):
@@ -150,3 +151,57 @@ def test_reorient_figure_script_small(tmp_path):
     assert out.stat().st_size > 10000
     assert (root / "docs" / "reorient.png").stat().st_size > 10000
     assert "](reorient.png)" in (root / "docs" / "workspace.md").read_text()
+
+
+#: a rest goal behind a box (task 1 of benchmarks/bench_reorient.py --targets boxes): every
+#: single loop that turns the base far enough sweeps the arm through the box
+BOX = {"model": "uarm-e",
+       "obstacles": [{"box": {"center": [0.28238498250362637, 0.19398299096950236],
+                              "size": [0.08429801911277945, 0.04057662259545673],
+                              "angle": 1.4557546044223966}}],
+       "start": {"q": [-2.194810594828093, 1.4908451013818813, 1.190184468840005]},
+       "goal": {"end_effector": [-0.4084938332601101, -0.14733757673384557],
+                "tolerance": 0.01, "max_rate": 0.01}}
+
+
+def _planner(sc):
+    from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT
+
+    return KinodynamicRRT(sc, PlannerOptions(), np.random.default_rng(0))
+
+
+def test_chain_of_loops_clears_the_box_and_predicts_the_goal_attitude():
+    """No single loop from the start is valid next to the box; a chain of several loops
+    is: every pose of its motion (and the line on to the goal joints) is valid with the
+    base attitude it has there, and its predicted attitude at the goal joints is the
+    root's, up to whole turns."""
+    from ffplanner.core.momentum import attitude_along
+
+    sc = scenario_from_dict(BOX)
+    pl = _planner(sc)
+    reo, roots, x0 = pl.reorient, pl.goal_states(), sc.start_state
+    single = [s for r in roots for s in reo.choose_loop(
+        float(x0[0]), x0[1:3], r[:3],
+        lambda s, g: reo.poses_valid(float(x0[0]), reo.segments(x0, s), g))]
+    assert single == []
+    chains = reo._chains(x0, float(x0[0]), x0[1:3], roots)
+    assert chains
+    for links, a_goal in chains:
+        assert len(links) >= 2 and all(s.turns >= 1 for s in links)
+        segs = reo.segments(x0, links, a_goal)
+        assert reo.poses_valid(float(x0[0]), segs)
+        A = np.concatenate([seg.eval(np.linspace(0, 1, 4 * seg.samples()))[0] for seg in segs])
+        np.testing.assert_allclose(A[-1], a_goal, atol=1e-12)
+        th = attitude_along(sc.dem, float(x0[0]), A)[-1]
+        root = next(r for r in roots if np.allclose(r[1:3], a_goal))
+        k = (th - root[0]) / (2 * np.pi)
+        assert abs(k - round(k)) * 2 * np.pi < 5e-3  # rad: the sizing and quadrature
+
+
+@pytest.mark.slow
+def test_goal_behind_a_box_is_planned_with_a_chain():
+    """The whole search on BOX: solved and verified, by a reorientation of several links."""
+    r = plan(scenario_from_dict(BOX), seed=0, options={"cpu_limit": 60})
+    assert r.solved, r.message
+    assert r.stats["reorient_successes"] == 1 and r.stats["reorient_links"] >= 2
+    assert r.checks["continuous"]["ok"] and r.checks["certified_clearance_m"] > 0
