@@ -124,6 +124,14 @@ def machine_line() -> str:
             f"{platform.release()}; Python {platform.python_version()}, numpy {np.__version__}")
 
 
+def nearest_box(d: dict) -> float:
+    """The smallest distance [m] from the system CoM (the origin) to a box corner's
+    circle: centre distance minus half the diagonal (UARM-E's base corners are 0.21 m
+    from its centre, so a base turn sweeps boxes nearer than about that)."""
+    return min((float(np.hypot(*o["box"]["center"]) - 0.5 * np.hypot(*o["box"]["size"]))
+                for o in d["obstacles"] if "box" in o), default=float("inf"))
+
+
 def fly_through(d: dict) -> dict:
     """The task without the rest conditions (a goal passed through: what OMPL's RRT,
     whose edges are constant torques, can solve)."""
@@ -147,6 +155,8 @@ def run_task(args: tuple[str, int, float, str, bool]) -> dict:
                 "cpu": time.process_time() - t0}
     st = r.stats
     why = {k: v for k, v in st.get("reorient_failures", {}).items() if v}
+    if d["obstacles"] and not r.solved:
+        why["nearest box corner [m from the CoM]"] = round(nearest_box(d), 2)
     return {"target": target, "task": i,
             "status": "solved" if r.solved else "gave up",
             "cpu": time.process_time() - t0, "duration": r.duration,
