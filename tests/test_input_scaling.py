@@ -15,6 +15,7 @@ import itertools
 
 import numpy as np
 import pytest
+from conftest import random_state
 from plan_records import RECORDS, plan_record
 from test_nlinks import random_model
 from test_parts import NoEdgeValid, with_parts
@@ -57,9 +58,19 @@ def test_large_grids_are_sampled_down_to_the_cap(n, k, m, cap):
     seen = set()
     for _ in range(200):
         s = sample_input_sets(rng, n, k, m, max_sets=cap)
-        # replay the per-joint picks: every set combines the m picked columns per joint
-        picks = [np.sort(replay.choice(k, size=m, replace=False)) for _ in range(n)]
-        replay.choice(m**n, size=cap, replace=False)
+        # replay the draws: one integer whose base-C(k, m) digits (joint 0 first) are
+        # the lexicographic ranks of the joints' m-subsets, then Floyd's cap draws
+        subsets = list(itertools.combinations(range(k), m))
+        r = int(replay.integers(0, len(subsets)**n))
+        picks = [np.array(subsets[(r // len(subsets)**(n - 1 - j)) % len(subsets)])
+                 for j in range(n)]
+        cells: list[int] = []
+        for j in range(m**n - cap, m**n):
+            v = int(replay.integers(0, j + 1))
+            cells.append(j if v in cells else v)
+        expect = np.array([[picks[j][(c // m**(n - 1 - j)) % m] for j in range(n)]
+                           for c in sorted(cells)])
+        np.testing.assert_array_equal(s, expect)
         assert s.shape == (cap, n)
         assert all(np.isin(s[:, j], picks[j]).all() for j in range(n))
         idx = input_indices(s, k)
@@ -175,7 +186,7 @@ def test_six_joint_expansions_integrate_max_input_sets_and_never_retry():
     p.prop = rec
     tree = p.new_tree(+1)
     p.add_node(tree, sc.start_state, np.zeros(6), -1)
-    target = p.target_features(p.sample_state())
+    target = p.target_features(random_state(p))
     table = input_table(tree.taus[0], p.delta, p.limits, p.opts.k)
     seen: set[int] = set()
     for e in range(40):
@@ -201,7 +212,7 @@ def test_dead_node_rule_in_the_six_joint_index_space(share):
     p = _planner(sc, seed=2, cvf_exhausted_share=share, parts={"validity": NoEdgeValid})
     tree = p.new_tree(+1)
     p.add_node(tree, sc.start_state, np.zeros(6), -1)
-    target = p.target_features(p.sample_state())
+    target = p.target_features(random_state(p))
     rounds, before = 0, 0
     while tree.alive[0]:
         assert p.expand_node(tree, 0, target) == -1
@@ -227,7 +238,7 @@ def test_tree_storage_per_node_does_not_grow_as_k_pow_n():
         tree = p.new_tree(+1)
         p.add_node(tree, sc.start_state, np.zeros(n), -1)
         for _ in range(2000):
-            p.extend(tree, p.target_features(p.sample_state()))
+            p.extend(tree, p.target_features(random_state(p)))
             if tree.size >= 150:
                 break
         assert tree.size >= 150
@@ -251,6 +262,7 @@ def test_index_space_overflow_and_bad_cap_are_input_errors():
 MAIN_PLANS = ["paper_task-1", "paper_task-3", "narrow_passage-0"]
 
 
+@pytest.mark.record
 @pytest.mark.parametrize("case", MAIN_PLANS)
 def test_two_joint_plans_are_those_of_main(case):
     """Exact: controls hash (torques to 1e-12 N m), nodes, iterations, expansions, trees;
@@ -273,6 +285,7 @@ def test_eq3_index_space_is_a_python_int():
 BEFORE_PARTS = [c for c in RECORDS if c not in MAIN_PLANS]
 
 
+@pytest.mark.record
 @pytest.mark.parametrize("case", BEFORE_PARTS)
 def test_plans_are_those_before_the_parts(case):
     """Exact, as :func:`test_two_joint_plans_are_those_of_main`."""

@@ -22,12 +22,14 @@ import statistics
 import sys
 import time
 from collections.abc import Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from pathlib import Path
 from typing import Any, TextIO
 
 from ffplanner.bench.tables import PAPER, format_table
+from ffplanner.bench.workers import start_pool, stop_pool
 from ffplanner.errors import InputError
+from ffplanner.output import dumps
 from ffplanner.planners.registry import (
     Budget,
     PlannerEntry,
@@ -155,7 +157,7 @@ def _run_trial(scenario: Scenario, planner: str | PlannerEntry, options: dict[st
         "goal_error_m": (float(result.checks["goal_error_m"])
                          if with_error and result.checks.get("goal_error_m") is not None
                          else None),
-        "options": json.dumps(options, sort_keys=True),
+        "options": dumps(options, sort_keys=True),
         "cpu_s": float(cpu),
         "final_max_rate": _maybe_float(checks.get("final_max_rate")),
         "attitude_error_rad": _maybe_float(checks.get("base_attitude_error_rad")),
@@ -270,7 +272,9 @@ class _Store:
 class _Progress:
     """A one-line ``\\r`` counter on a TTY stderr; a log line every ``every`` trials otherwise."""
 
-    def __init__(self, total: int, enabled: bool = True, stream: TextIO | None = None):
+    def __init__(self, total: int, enabled: bool = True, stream: TextIO | None = None,
+                 name: str = ""):
+        self.name = name  # the scenario (several maps in one run: which one this is)
         self.total = total
         self.done = 0
         self.solved = 0
@@ -286,7 +290,7 @@ class _Progress:
         if not self.enabled:
             return
         elapsed = time.perf_counter() - self.t0
-        text = (f"bench: {self.done}/{self.total} trials, {self.solved} solved, "
+        text = (f"bench {self.name}: {self.done}/{self.total} trials, {self.solved} solved, "
                 f"{elapsed:.0f} s")
         if self.tty:
             self.stream.write("\r" + text)
@@ -375,7 +379,7 @@ def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[s
         if results:
             log.info("%d of %d trials already in %s; %d to run", len(results),
                      len(planners) * trials, db, len(pending))
-        bar = _Progress(len(pending), enabled=progress)
+        bar = _Progress(len(pending), enabled=progress, name=scenario.name)
 
         def finish(trial: dict[str, Any]) -> None:
             store.add(trial)
@@ -391,17 +395,17 @@ def _campaign(scenario: Scenario, planners: list[str], options: dict[str, dict[s
                 for name, seed in pending:
                     finish(_run_trial(scenario, get_planner(name), options[name], seed))
             else:
-                with ProcessPoolExecutor(max_workers=min(workers, len(pending))) as pool:
-                    futures = [pool.submit(_run_trial, scenario, get_planner(name), options[name],
-                                           seed)
+                pool = start_pool(min(workers, len(pending)))
+                try:
+                    futures = [pool.submit(_run_trial, scenario, get_planner(name),
+                                           options[name], seed)
                                for name, seed in pending]
-                    try:
-                        for fut in as_completed(futures):
-                            finish(fut.result())
-                    except BaseException:
-                        for fut in futures:
-                            fut.cancel()
-                        raise
+                    for fut in as_completed(futures):
+                        finish(fut.result())
+                except BaseException:  # Ctrl-C, SIGTERM, a failed trial: no worker left
+                    stop_pool(pool)
+                    raise
+                pool.shutdown()
         finally:
             bar.close()
         return [results[(name, seed)] for name in planners for seed in seeds]

@@ -1,7 +1,8 @@
 """The ``ffplanner`` command line.
 
 Exit status: 0 solved / done, 1 searched and found no path, 2 bad input (one line on
-stderr, no traceback, nothing written).
+stderr, no traceback, nothing written), 130 interrupted by Ctrl-C (143 by SIGTERM; one line,
+no partial file).
 """
 
 from __future__ import annotations
@@ -9,10 +10,12 @@ from __future__ import annotations
 import argparse
 import logging
 import math
+import os
 import sys
 from pathlib import Path
 
 from ffplanner.errors import InputError, output_dir, output_file
+from ffplanner.output import write_text
 
 log = logging.getLogger("ffplanner")
 
@@ -26,10 +29,17 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_dem(args: argparse.Namespace) -> int:
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.model.dem import compute_dem, format_dem_table
     from ffplanner.model.loading import load_model
+    from ffplanner.model.treedem import format_tree_dem_table
 
-    model = load_model(args.model)
+    model = load_model(args.model, urdf_options=urdf_options(args))
+    if model.is_tree:
+        print(f"DEM of the tree {model.name}: a virtual base link at the system CoM, one "
+              "DEM chain per arm, the arms coupled (docs/two-arms.md)")
+        print(format_tree_dem_table(compute_dem(model), decimals=args.decimals))
+        return 0
     print(f"DEM of {model.name} (eq. 1; m'_1 is arbitrary, shown as the base mass)")
     dem = compute_dem(model)
     print(format_dem_table(dem, decimals=args.decimals))
@@ -40,10 +50,11 @@ def _cmd_dem(args: argparse.Namespace) -> int:
 
 
 def _cmd_urdf(args: argparse.Namespace) -> int:
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.model.loading import load_model
     from ffplanner.model.urdf_write import write_urdfs
 
-    model = load_model(args.model)
+    model = load_model(args.model, urdf_options=urdf_options(args))
     for path in write_urdfs(model, output_dir(args.out_dir, "--out-dir")):
         print(path)
     return 0
@@ -83,18 +94,20 @@ def _plan_baseline(args: argparse.Namespace, scenario, entry):
         raise InputError(f"{entry.name} is an {entry.family} planner: it takes no planner "
                          f"options (got --{given[0].replace('_', '-')})", field="--planner")
     budget = Budget(time_budget=args.time_limit or 10.0)
-    return solve(scenario, planner=entry.name, seed=args.seed, budget=budget)
+    return solve(scenario, planner=entry.name, seed=args.seed, budget=budget,
+                 jobs=getattr(args, "jobs", 1))
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
     """Validate a scenario as ``plan`` does before searching; a summary, no search."""
     import numpy as np
 
+    from ffplanner.cli.model_tools import urdf_options
     from ffplanner.cli.scenario_tools import check_scenario
     from ffplanner.cli.support import compile_notice
     from ffplanner.problem.scenario import load_scenario
 
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, urdf_options=urdf_options(args))
     _, opts = _run_options(args, scenario)
     compile_notice(sys.stderr.isatty())
     for line in check_scenario(scenario, opts, np.random.default_rng(args.seed)):
@@ -129,15 +142,19 @@ def _cmd_new(args: argparse.Namespace) -> int:
 def _cmd_plan(args: argparse.Namespace) -> int:
     import time
 
-    from ffplanner.cli.support import PlanProgress, compile_notice
+    from ffplanner.cli.model_tools import urdf_options
+    from ffplanner.cli.support import PlanProgress, compile_notice, plural
     from ffplanner.planners.rrt import plan
     from ffplanner.problem.scenario import load_scenario
 
     out = output_file(args.out, "--out")
     plot = output_file(args.plot, "--plot")
     html = output_file(args.html, "--html")
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, urdf_options=urdf_options(args))
     # validate before any search (bad options: exit 2, nothing written)
+    from ffplanner.cli.robust import check_robust_options
+
+    check_robust_options(args)
     entry = _registered(args)
     t0 = time.perf_counter()
     if entry is not None and entry.family != "ffplanner":
@@ -145,10 +162,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     else:
         overrides, opts = _run_options(args, scenario)
         compile_notice(not args.quiet)
-        progress = None if args.quiet else PlanProgress(
+        progress = None if args.quiet or args.jobs > 1 else PlanProgress(
             opts.max_nodes, time_limit=getattr(args, "time_limit", None))
         try:
-            result = plan(scenario, seed=args.seed, options=overrides, progress=progress)
+            result = plan(scenario, seed=args.seed, options=overrides, progress=progress,
+                          jobs=args.jobs)
         finally:
             if progress is not None:
                 progress.close()
@@ -161,7 +179,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if "tree_nodes" in st:
         line = (f"{result.status}: {st['nodes']} nodes ({st['tree_nodes'][0]} + "
                 f"{st['tree_nodes'][1]} in the last trees), {st['iterations']} iterations, "
-                f"{st['restarts']} restarts, {st['time_s']:.2f} s")
+                f"{plural(st['restarts'], 'restart')}, {st['time_s']:.2f} s")
     else:  # a baseline's search
         line = (f"{result.status} ({entry.name}): {st.get('nodes', 0)} nodes, "
                 f"{st.get('time_s', 0.0):.2f} s")
@@ -172,15 +190,21 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                  f"{c['final_max_rate']:.4f} rad/s")
         if "base_attitude_error_rad" in c:
             line += f", attitude error {c['base_attitude_error_rad']:.4f} rad"
-        line += (f", clearance {c['min_clearance_m'] * 1000:.1f} mm (certified "
-                 f"{c['certified_clearance_m'] * 1000:.2f} mm over the continuous motion)")
+        line += ", " + clearance_summary(c)
+        if "base_attitude_range" in c:
+            lo, hi = c["base_attitude_range"]
+            line += f", base attitude in [{lo:.4f}, {hi:.4f}] rad"
         if "continuous" in c:
             line += f", DOP853 check {'passed' if c['continuous']['ok'] else 'FAILED'}"
     else:
         line += f": {result.message}"
     print(line)
+    if args.robust is not None and result.solved:
+        from ffplanner.cli.robust import robust_planned
+
+        robust_planned(result, args)
     if out is not None:
-        out.write_text(result.to_json() + "\n")
+        write_text(out, result.to_json() + "\n")  # whole or not at all
         log.info("wrote %s", out)
     if plot is not None:
         from ffplanner.viz.figures import plan_figure
@@ -196,9 +220,25 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     return status
 
 
+def _mm(value: float | None) -> str:
+    return "none near (free space)" if value is None or value == float("inf") else \
+        f"{value * 1000:.2f} mm"
+
+
+def clearance_summary(checks: dict) -> str:
+    """What each clearance of a plan is: the sampled one to the obstacles (at every
+    integration step) and the certified one (a proven bound over the continuous motion,
+    obstacles and self pairs, naming the pair that sets it)."""
+    pair = (checks.get("continuous") or {}).get("certified_weakest_pair") or ""
+    kind = "self" if pair and "obstacle" not in pair else "obstacle" if pair else ""
+    where = f", set by {pair} ({kind})" if pair else ""
+    return (f"obstacle clearance {_mm(checks.get('min_clearance_m'))} (sampled at every "
+            f"step), certified clearance {_mm(checks.get('certified_clearance_m'))} "
+            f"(obstacles and self pairs, continuous motion{where})")
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     import datetime
-    import json
 
     from ffplanner.bench.campaign import (
         campaign_stats,
@@ -251,11 +291,15 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                   f"{args.seed0 + args.trials - 1}, budget {args.max_nodes} nodes (ours), "
                   + (f"{args.time_budget:g} s (ompl-*, fixed-base)" if args.cpu_limit is None
                      else f"{args.cpu_limit:g} s of CPU time per trial (all)"))
-            print(format_table(stats))
+            # the paper's own row belongs to the paper's task only
+            paper = scenario.name in ("paper_task", "paper_task-fly")
+            print(format_table(stats, include_paper=paper))
             if len(scenarios) > 1:
                 print()
     if args.json:
-        print(json.dumps(documents[0] if len(documents) == 1 else documents, indent=2))
+        from ffplanner.output import dumps
+
+        print(dumps(documents[0] if len(documents) == 1 else documents, indent=2))
     return 0
 
 
@@ -294,18 +338,20 @@ def _text_file(path: str) -> None:
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from ffplanner.plans.rollout import plan_view
+    from ffplanner.cli.verdicts import report_display
+    from ffplanner.plans.plan import as_rollout
     from ffplanner.viz.files import save_figures
 
     _text_file(args.plan)
-    view = plan_view(args.plan)  # validates (one-line errors) and re-simulates, once
+    view = as_rollout(args.plan)  # validates (one-line errors) and re-simulates, once
     for path in save_figures(view, output_dir(args.out, "--out")):
         print(path)
-    return 0
+    return report_display(view)
 
 
 def _add_check_and_new(sub, scenarios: str) -> None:
     """The ``check`` and ``new`` subcommands."""
+    from ffplanner.cli.model_tools import add_urdf_options
     from ffplanner.cli.support import nonneg_int
 
     c = sub.add_parser("check", help="validate a scenario without planning (exit 0 or 2)")
@@ -316,6 +362,7 @@ def _add_check_and_new(sub, scenarios: str) -> None:
                    "`plan`")
     c.add_argument("--seed", type=nonneg_int, default=0,
                    help="seed of the inverse kinematics that roots the goal tree")
+    add_urdf_options(c)
     c.set_defaults(func=_cmd_check)
 
     n = sub.add_parser("new", help="write a commented scenario template to start from")
@@ -328,13 +375,17 @@ def _add_check_and_new(sub, scenarios: str) -> None:
 
 def _add_plan_command(sub, scenarios: str) -> None:
     """``ffplanner plan``: its arguments (docs/cli.md)."""
-    from ffplanner.cli.support import nonneg_int
+    from ffplanner.cli.model_tools import add_urdf_options
+    from ffplanner.cli.support import nonneg_int, pos_int
 
     pl = sub.add_parser("plan", help="plan a torque sequence (default: the paper task)")
     pl.add_argument("scenario", nargs="?", default=None,
                     help=f"scenario YAML or built-in name ({scenarios}; default paper_task)")
     pl.add_argument("--seed", type=nonneg_int, default=0,
                     help="seed of the planner's random generator (>= 0; default 0)")
+    pl.add_argument("--jobs", type=pos_int, default=1, metavar="N",
+                    help="N independent searches in processes from the seed's stream; the "
+                    "plan of the lowest-index one that solves (default 1)")
     pl.add_argument("--out", help="write the plan JSON here")
     pl.add_argument("--plot", help="write the trees + path figure (PNG) here")
     pl.add_argument("--html", help="write a self-contained meshcat playback HTML here")
@@ -354,9 +405,13 @@ def _add_plan_command(sub, scenarios: str) -> None:
                     help="a registered planner, as for bench (default birrt with the "
                     "scenario's options; ompl-* take no planner options)")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    from ffplanner.cli.robust import add_plan_robust_options
+
+    add_plan_robust_options(pl)
     from ffplanner.cli.refine import add_plan_refine_options
 
     add_plan_refine_options(pl)
+    add_urdf_options(pl)
     pl.set_defaults(func=_cmd_plan)
 
 
@@ -408,6 +463,7 @@ def _add_bench_command(sub) -> None:
 def build_parser() -> argparse.ArgumentParser:
     from ffplanner._version import __version__
     from ffplanner.cli.export import add_export_command
+    from ffplanner.cli.model_tools import add_model_command, add_urdf_options
     from ffplanner.cli.view import add_view_command
     from ffplanner.model.loading import MODEL_NAMES
     from ffplanner.problem.scenario import BUILTIN_SCENARIOS
@@ -427,13 +483,16 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("model", nargs="?", default="uarm-e",
                    help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
     d.add_argument("--decimals", type=int, default=4)
+    add_urdf_options(d)
     d.set_defaults(func=_cmd_dem)
 
     u = sub.add_parser("urdf", help="write the SM and DEM URDFs of a model")
     u.add_argument("model", nargs="?", default="uarm-e",
                    help=f"model YAML, URDF or built-in name ({models}; default uarm-e)")
     u.add_argument("--out-dir", default=".", help="folder for <name>_sm.urdf, <name>_dem.urdf")
+    add_urdf_options(u)
     u.set_defaults(func=_cmd_urdf)
+    add_model_command(sub)
 
     _add_plan_command(sub, scenarios)
     _add_bench_command(sub)
@@ -462,17 +521,35 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    argv = sys.argv[1:] if argv is None else list(argv)
-    if not [a for a in argv if a not in ("-v", "--verbose")]:
-        parser.print_help(sys.stderr)  # no command: the usage, as a bad-input exit
-        return 2
-    args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
-                        format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
-    try:
-        return int(args.func(args))
-    except InputError as exc:
-        sys.stderr.write(f"ffplanner: error: {exc}\n")
-        return 2
+    """Run the command line on ``argv`` (default ``sys.argv[1:]``); returns the exit status.
 
+    Ctrl-C or SIGTERM at any point: one line on stderr, status 130 (143), no partial file;
+    run as the ``ffplanner`` program (``argv`` None) the process then exits at once."""
+    from ffplanner.cli.signals import exit_status, interrupts, report
+
+    script = argv is None
+    with interrupts() as stop:  # Ctrl-C and SIGTERM: one line, 128 + signal, no partial file
+        try:
+            return _main(sys.argv[1:] if argv is None else list(argv))
+        except InputError as exc:
+            sys.stderr.write(f"ffplanner: error: {exc}\n")
+            return 2
+        except KeyboardInterrupt:
+            report(stop)
+            if script:  # every file is already whole or removed: skip the slow teardown
+                sys.stdout.flush()
+                os._exit(exit_status(stop))
+            return exit_status(stop)
+
+
+def _main(argv: list[str]) -> int:
+    parser = build_parser()
+    if not [a for a in argv if a not in ("-v", "--verbose")]:
+        parser.print_help()  # no command: what a user asked for, the commands
+        return 0
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
+    # our INFO lines (what was written), not other packages' (matplotlib's font cache)
+    logging.getLogger("ffplanner").setLevel(logging.DEBUG if args.verbose else logging.INFO)
+    return int(args.func(args))

@@ -11,6 +11,8 @@ import logging
 from pathlib import Path
 from typing import Any
 
+from ffplanner.trajopt.inputs import OBJECTIVES
+
 __all__ = ["add_refine_command", "add_plan_refine_options", "refine_planned", "summary"]
 
 log = logging.getLogger("ffplanner")
@@ -42,22 +44,30 @@ def _options(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _cmd_refine(args: argparse.Namespace) -> int:
+    from ffplanner.cli.verdicts import refuse_invalid
     from ffplanner.errors import InputError, output_file
+    from ffplanner.output import write_bytes, write_text
+    from ffplanner.plans.plan import Plan
     from ffplanner.trajopt import RefinementFailed, refine
+    from ffplanner.trajopt.inputs import read_plan
 
     out = output_file(args.out, "--out")
+    plan = Plan.load(args.plan)
+    read_plan(plan, args.scenario)  # bad input (exit 2) before the verdict (exit 1)
+    if refuse_invalid(plan, args.force, "refine"):
+        return 1
     try:
         raw = Path(args.plan).read_bytes()
     except OSError as exc:
         raise InputError(f"cannot read file ({exc.strerror})", source=args.plan) from None
     try:
-        result = refine(args.plan, scenario=args.scenario, objective=args.objective,
+        result = refine(plan, scenario=args.scenario, objective=args.objective,
                         duration=args.duration, **_options(args))
     except RefinementFailed as exc:
-        out.write_bytes(raw)
+        write_bytes(out, raw)
         print(f"not refined: {exc.reason}; wrote the input plan unchanged to {out}")
         return 1
-    out.write_text(result.to_json() + "\n")
+    write_text(out, result.to_json() + "\n")  # whole or not at all
     print(summary(result))
     log.info("wrote %s", out)
     return 0
@@ -71,9 +81,11 @@ def add_refine_command(subparsers) -> argparse.ArgumentParser:
     r.add_argument("plan", help="a solved plan file (ffplanner.plan/1)")
     r.add_argument("--out", required=True, help="write the refined plan here (on failure: "
                    "the input plan, unchanged)")
-    r.add_argument("--objective", choices=("effort", "time"), default="effort",
+    r.add_argument("--objective", choices=OBJECTIVES, default="effort",
                    help="effort: least integral of squared torques at a fixed duration "
-                   "(default); time: the shortest duration within the torque limits")
+                   "(default); time: the shortest duration within the torque limits; "
+                   "robust: least effort with the clearance costs asking for 1 cm more "
+                   "(room for the tracking funnel)")
     r.add_argument("--duration", type=float, help="seconds of motion (effort) or the longest "
                    "duration tried (time); default: the plan's")
     r.add_argument("--scenario", help="refine for this scenario (same model and start; "
@@ -81,6 +93,8 @@ def add_refine_command(subparsers) -> argparse.ArgumentParser:
     r.add_argument("--step", type=float, help="optimiser step [s] (default 0.1)")
     r.add_argument("--margin", type=float, help="clearance [m] the optimiser keeps beyond "
                    "the planner's (default 0.005)")
+    r.add_argument("--force", action="store_true",
+                   help="refine a plan that fails its verification (INVALID) anyway")
     r.set_defaults(func=_cmd_refine)
     return r
 
@@ -90,7 +104,7 @@ def add_plan_refine_options(plan_parser: argparse.ArgumentParser) -> None:
     plan_parser.add_argument("--refine", action="store_true",
                              help="refine the solved plan (ffplanner refine) before writing")
     plan_parser.add_argument("--refine-objective", dest="refine_objective",
-                             choices=("effort", "time"), default="effort",
+                             choices=OBJECTIVES, default="effort",
                              help="objective of --refine (default effort)")
 
 

@@ -7,7 +7,6 @@ imports nothing heavy (the command's work is imported when it runs).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -46,6 +45,8 @@ def add_track_command(subparsers) -> argparse.ArgumentParser:
                    "DIR/<controller>/trial_000.json ...)")
     t.add_argument("--json", action="store_true", help="print a JSON document of the stats")
     t.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    t.add_argument("--force", action="store_true",
+                   help="track a plan that fails its verification (INVALID) anyway")
     t.set_defaults(func=_cmd_track)
     return t
 
@@ -68,12 +69,17 @@ def _check_args(args: argparse.Namespace) -> Path:
 
 
 def _cmd_track(args: argparse.Namespace) -> int:
+    from ffplanner.cli.verdicts import refuse_invalid
+    from ffplanner.plans.plan import Plan
     from ffplanner.tracking.reference import make_reference
     from ffplanner.tracking.trials import format_table, run_trials, summarize
 
     out = _check_args(args)
+    plan = Plan.load(args.plan)
+    if refuse_invalid(plan, args.force, "track"):
+        return 1
     try:
-        ref = make_reference(args.plan, settle=args.settle, period=args.period)
+        ref = make_reference(plan, settle=args.settle, period=args.period)
     except InputError as exc:  # name the plan file in every message
         if exc.source is None:
             raise InputError(str(exc), source=args.plan) from None
@@ -91,7 +97,9 @@ def _cmd_track(args: argparse.Namespace) -> int:
     summaries = {name: summarize(rows) for name, rows in results.items()}
     unit = "m" if ref.scenario.goal.end_effector is not None else "rad"
     if args.json:
-        print(json.dumps({
+        from ffplanner.output import dumps
+
+        print(dumps({
             "plan": args.plan, "trials": args.trials, "model_error": args.model_error,
             "state_error_rad": args.state_error, "torque_noise_nm": args.torque_noise,
             "seed": args.seed, "settle_s": ref.settle, "period_s": ref.period,

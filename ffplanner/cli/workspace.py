@@ -11,7 +11,7 @@ from ffplanner.errors import output_file
 
 def _cmd_workspace(args: argparse.Namespace) -> int:
     from ffplanner.model.loading import read_text
-    from ffplanner.plans.rollout import plan_view
+    from ffplanner.plans.plan import as_rollout
     from ffplanner.problem.scenario import load_scenario
     from ffplanner.viz.workspace import attitude_range, workspace_figure, workspace_maps
 
@@ -22,7 +22,7 @@ def _cmd_workspace(args: argparse.Namespace) -> int:
     if args.plan:
         if Path(args.plan).is_file():
             read_text(Path(args.plan))  # a binary file: one-line error
-        view = plan_view(args.plan)
+        view = as_rollout(args.plan)
         states, times = view.states, view.times
     workspace_figure(sc, maps, states, times).savefig(out, dpi=110)
     r = maps.radii[1] - maps.radii[0]

@@ -27,7 +27,8 @@ from ffplanner.core.kinematics import sm_body_polygons
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.loading import ArmModel
 
-__all__ = ["SATWorld", "body_polygons", "collision_report", "inflate_polygon", "polygon_distance"]
+__all__ = ["SATWorld", "body_polygons", "collision_report", "config_valid", "inflate_polygon",
+           "polygon_distance"]
 
 
 def body_polygons(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> list[np.ndarray]:
@@ -79,47 +80,63 @@ def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
     return float(min(_vertex_edge_distance(b, a), _vertex_edge_distance(a, b)))
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def config_valid(q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
+                 self_pairs, self_shapes, grow_self, world, bmin, bmax, grown, gmin, gmax,
+                 ox, oy, c, s, scratch):  # pragma: no cover - compiled
+    """Validity of one configuration ``q`` (n+1,): the joint limits, then SAT against every
+    obstacle (AABB prefilter) and between non-adjacent bodies (on ``self_shapes``, the
+    bodies grown by half the self margin, when ``grow_self``).  Scratch: that of
+    :func:`~ffplanner.core.kincore.placement_scratch`, ``grown`` / ``gmin`` / ``gmax``
+    like ``world`` / ``bmin`` / ``bmax`` (``grown`` may be ``world`` when not
+    ``grow_self``) and ``scratch`` (2V + V_obst, 2)."""
+    n = W.shape[0]
+    for j in range(1, n):
+        if q[j] < lo[j - 1] or q[j] > hi[j - 1]:
+            return False
+    sm_frames(q, W, lengths, ox, oy, c, s)
+    place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
+    for i in range(n):
+        for o in range(obst.shape[0]):
+            if (bmax[i, 0] < omin[o, 0] or omax[o, 0] < bmin[i, 0]
+                    or bmax[i, 1] < omin[o, 1] or omax[o, 1] < bmin[i, 1]):
+                continue  # bounding boxes apart: no SAT needed
+            if _sat_pair_nb(world[i], shape_n[i], obst[o], obst_n[o], scratch, False):
+                return False
+    if grow_self and self_pairs.shape[0] > 0:
+        place_bodies(self_shapes, shape_n, ox, oy, c, s, grown, gmin, gmax)
+    for p in range(self_pairs.shape[0]):
+        a = self_pairs[p, 0]
+        b = self_pairs[p, 1]
+        if _sat_pair_nb(grown[a], shape_n[a], grown[b], shape_n[b], scratch, True):
+            return False
+    return True
+
+
 @numba.njit(cache=True, nogil=True)
 def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
-                  self_pairs, group, out):  # pragma: no cover - compiled
-    """out[g] = True if all ``group`` consecutive configurations of group g are valid."""
+                  self_pairs, self_shapes, grow_self, group, out):  # pragma: no cover
+    """out[g] = True if all ``group`` consecutive configurations of group g are valid.
+
+    Self pairs are tested on ``self_shapes`` (the bodies grown by half the self margin)
+    when ``grow_self``, else on ``shapes``."""
     K = Q.shape[0]
     n = W.shape[0]
     V = shapes.shape[1]
     # body polygons and their AABBs (for the obstacle prefilter)
     world, bmin, bmax, ox, oy, c, s = placement_scratch(n, V)
+    grown = np.empty_like(world) if grow_self else world
+    gmin = np.empty_like(bmin)
+    gmax = np.empty_like(bmax)
     scratch = np.empty((V + obst.shape[1] + V, 2))
     G = K // group
     for g in range(G):
         ok = True
         for r in range(g * group, (g + 1) * group):
-            q = Q[r]
-            for j in range(1, n):
-                if q[j] < lo[j - 1] or q[j] > hi[j - 1]:
-                    ok = False
-            if not ok:
-                break
-            sm_frames(q, W, lengths, ox, oy, c, s)
-            place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
-            for i in range(n):
-                for o in range(obst.shape[0]):
-                    if (bmax[i, 0] < omin[o, 0] or omax[o, 0] < bmin[i, 0]
-                            or bmax[i, 1] < omin[o, 1] or omax[o, 1] < bmin[i, 1]):
-                        continue  # bounding boxes apart: no SAT needed
-                    if _sat_pair_nb(world[i], shape_n[i], obst[o], obst_n[o], scratch, False):
-                        ok = False
-                        break
-                if not ok:
-                    break
-            if not ok:
-                break
-            for p in range(self_pairs.shape[0]):
-                a = self_pairs[p, 0]
-                b = self_pairs[p, 1]
-                if _sat_pair_nb(world[a], shape_n[a], world[b], shape_n[b], scratch, True):
-                    ok = False
-                    break
-            if not ok:
+            if not config_valid(Q[r], W, lengths, lo, hi, shapes, shape_n, obst, obst_n,
+                                omin, omax, self_pairs, self_shapes, grow_self, world, bmin,
+                                bmax, grown, gmin, gmax, ox, oy, c, s, scratch):
+                ok = False
                 break
         out[g] = ok
 
@@ -128,20 +145,34 @@ def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, om
 class SATWorld:
     """Validity checker (OMPL's StateValidityChecker role) with the hand-written SAT.
 
-    ``obstacles`` are convex CCW polygons in the inertial frame [m].
+    ``obstacles`` are convex CCW polygons in the inertial frame [m].  ``self_margin`` [m]:
+    non-adjacent bodies must stay more than this apart (each is grown by half of it,
+    :func:`inflate_polygon`, for the self pairs only; 0: touching is the only
+    self-collision).  The obstacle checks use the true bodies: grow the obstacles for an
+    obstacle margin.  ``limit_margin`` [rad]: the actuated joints must stay this far inside
+    their limits.
     """
 
     model: ArmModel
     dem: DEMParameters
     obstacles: Sequence[np.ndarray] = ()
+    self_margin: float = 0.0
+    limit_margin: float = 0.0
 
     def __post_init__(self) -> None:
         m = self.model
         self._W = np.ascontiguousarray(self.dem.W, dtype=np.float64)
         self._lengths = sm_lengths(m)
-        self._lo = np.ascontiguousarray(m.joint_lower, dtype=np.float64)
-        self._hi = np.ascontiguousarray(m.joint_upper, dtype=np.float64)
+        if not (math.isfinite(self.limit_margin) and self.limit_margin >= 0):
+            raise ValueError(f"limit_margin must be finite and >= 0 (got {self.limit_margin})")
+        self._lo = np.ascontiguousarray(m.joint_lower, dtype=np.float64) + self.limit_margin
+        self._hi = np.ascontiguousarray(m.joint_upper, dtype=np.float64) - self.limit_margin
         self._shapes, self._shape_n = pack_polygons([b.shape for b in m.bodies])
+        if not (math.isfinite(self.self_margin) and self.self_margin >= 0):
+            raise ValueError(f"self_margin must be finite and >= 0 (got {self.self_margin})")
+        self._self_shapes = (pack_polygons([inflate_polygon(b.shape, self.self_margin / 2)
+                                            for b in m.bodies])[0]
+                             if self.self_margin > 0 else self._shapes)
         obs = [np.asarray(o, dtype=float) for o in self.obstacles]
         self._obst, self._obst_n = pack_polygons(obs)
         self._omin = np.array([o.min(axis=0) for o in obs]).reshape(-1, 2)
@@ -149,6 +180,22 @@ class SATWorld:
         n = m.n_bodies
         pairs = [(i, j) for i in range(n) for j in range(i + 2, n)]
         self.self_pairs = np.array(pairs, dtype=np.int64).reshape(-1, 2)
+
+    @property
+    def lengths(self) -> np.ndarray:
+        """(n+1,) [m]: the SM lengths of the bodies (read-only use)."""
+        return self._lengths
+
+    @property
+    def joint_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The actuated joints' lower and upper limits (n,) [rad, relative angles]."""
+        return self._lo, self._hi
+
+    def geometry_arrays(self) -> tuple[np.ndarray, ...]:
+        """The packed arrays of the compiled kernels: ``(W, lengths, shapes, shape_n,
+        obstacles, obstacle_n, obstacle_min, obstacle_max)`` (read-only use)."""
+        return (self._W, self._lengths, self._shapes, self._shape_n, self._obst,
+                self._obst_n, self._omin, self._omax)
 
     def valid(self, Q: np.ndarray) -> np.ndarray:
         """Validity of each configuration in ``Q`` (..., n+1) -> bool (...)."""
@@ -175,10 +222,14 @@ class SATWorld:
         Q = np.asarray(Q)
         return np.all((Q[..., 1:] >= self._lo) & (Q[..., 1:] <= self._hi), axis=-1)
 
+    def kernel_args(self) -> tuple:
+        """The arrays of :func:`config_valid` after ``q`` (the compiled expansion's)."""
+        return (self._W, self._lengths, self._lo, self._hi, self._shapes, self._shape_n,
+                self._obst, self._obst_n, self._omin, self._omax, self.self_pairs,
+                self._self_shapes, self.self_margin > 0)
+
     def _run(self, flat: np.ndarray, group: int, out: np.ndarray) -> None:
-        _world_kernel(flat, self._W, self._lengths, self._lo, self._hi, self._shapes,
-                      self._shape_n, self._obst, self._obst_n, self._omin, self._omax,
-                      self.self_pairs, group, out)
+        _world_kernel(flat, *self.kernel_args(), group, out)
 
     def body_polygons(self, q: np.ndarray) -> list[np.ndarray]:
         return body_polygons(self.model, self.dem, q)

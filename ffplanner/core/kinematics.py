@@ -14,15 +14,26 @@ from dataclasses import dataclass
 import numpy as np
 
 from ffplanner.core import detmath as dm
+from ffplanner.core.angles import wrap_angle
 from ffplanner.core.kincore import (
     dem_com_positions_batch,
     dem_end_effector_jacobians_batch,
     sm_frames_batch,
     sm_lengths,
 )
+from ffplanner.core.tree_ik import solve_tree_ik
+from ffplanner.core.treekin import (
+    tree_base_velocity,
+    tree_body_frames,
+    tree_body_polygons,
+    tree_coms,
+    tree_end_effector_jacobians,
+    tree_end_effectors,
+)
 from ffplanner.errors import InputError
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.loading import ArmModel
+from ffplanner.model.treedem import TreeDEM
 
 __all__ = [
     "absolute_angles",
@@ -45,7 +56,15 @@ def absolute_angles(q: np.ndarray) -> np.ndarray:
 
 
 def _dem_joints(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
-    """DEM joints 2 .. n+1 and the end-effector (..., n+1, 2) [m], compiled core."""
+    """DEM joints 2 .. n+1 and the end-effector (..., n+1, 2) [m], compiled core.
+
+    A tree (:class:`~ffplanner.model.treedem.TreeDEM`): its SM joints 2 .. n+1 then the
+    end-effector of every leaf (..., n + n_leaves, 2), the lead one last."""
+    if isinstance(dem, TreeDEM):
+        org, _ = tree_body_frames(dem, q)
+        ee = tree_end_effectors(dem, q)
+        order = [e for e in range(ee.shape[-2]) if e != dem.lead] + [dem.lead]
+        return np.concatenate([org[..., 1:, :], ee[..., order, :]], axis=-2)
     q = np.asarray(q, dtype=np.float64)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     P = np.empty(flat.shape + (2,))
@@ -62,13 +81,19 @@ def dem_joint_positions(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
 
 
 def end_effector(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
-    """End-effector position [m], inertial frame, shape (..., 2)."""
+    """End-effector position [m], inertial frame, shape (..., 2) (a tree: its lead
+    end-effector, ``dem.lead``)."""
+    if isinstance(dem, TreeDEM):
+        return tree_end_effectors(dem, q)[..., dem.lead, :]
     return _dem_joints(dem, q)[..., -1, :]
 
 
 def end_effector_jacobian(dem: DEMParameters, q: np.ndarray) -> np.ndarray:
     """d p_ee / d q (..., 2, n+1) [m/rad] of the DEM end-effector
-    (:func:`ffplanner.core.kincore.dem_end_effector_jacobian`)."""
+    (:func:`ffplanner.core.kincore.dem_end_effector_jacobian`; a tree: its lead
+    end-effector)."""
+    if isinstance(dem, TreeDEM):
+        return tree_end_effector_jacobians(dem, q)[..., dem.lead, :, :]
     q = np.asarray(q, dtype=np.float64)
     flat = np.ascontiguousarray(q.reshape(-1, q.shape[-1]))
     J = np.empty((flat.shape[0], 2, flat.shape[1]))
@@ -118,8 +143,11 @@ def sm_body_frames(model: ArmModel, dem: DEMParameters, q: np.ndarray):
 
     As the paper's Build SM block: start at the end-effector (common to SM and DEM) and
     walk back along the chain, joint by joint, to the base CoM (the compiled
-    :func:`ffplanner.core.kincore.sm_frames`, bit for bit the SAT world's).
+    :func:`ffplanner.core.kincore.sm_frames`, bit for bit the SAT world's).  A tree: the
+    tree core's frames (:func:`ffplanner.core.treekin.tree_body_frames`).
     """
+    if isinstance(dem, TreeDEM):
+        return tree_body_frames(dem, q)
     origins, _, _ = _sm_frames(model, dem, q)
     return origins, absolute_angles(q)
 
@@ -128,6 +156,8 @@ def sm_body_polygons(model: ArmModel, dem: DEMParameters, Q: np.ndarray) -> list
     """Every SM body's polygon at every configuration of ``Q`` (..., n+1): one
     (..., V_i, 2) array per body [m, inertial frame] (vertices placed as the SAT world's
     compiled kernel places them, :func:`ffplanner.core.kincore.place_bodies`)."""
+    if isinstance(dem, TreeDEM):
+        return tree_body_polygons(model, dem, Q)
     origins, c, s = _sm_frames(model, dem, Q)
     out = []
     for i, body in enumerate(model.bodies):
@@ -144,6 +174,10 @@ def build_sm(model: ArmModel, dem: DEMParameters, q: np.ndarray) -> SMPose:
     q = np.asarray(q, dtype=float)
     if q.shape != (model.n_bodies,):
         raise ValueError(f"q must have shape ({model.n_bodies},), got {q.shape}")
+    if isinstance(dem, TreeDEM):
+        origins, phi = tree_body_frames(dem, q)
+        return SMPose(body_angles=phi, body_origins=origins, coms=tree_coms(dem, q),
+                      end_effector=end_effector(dem, q))
     origins, c, s = _sm_frames(model, dem, q)
     coms = origins.copy()  # link i: its CoM is L_i along its x axis from joint i
     coms[1:] += model.L[1:, None] * np.stack([c[1:], s[1:]], axis=-1)
@@ -158,6 +192,8 @@ def sm_base_velocity(model: ArmModel, dem: DEMParameters, q: np.ndarray,
     The base CoM is ``sum_i c_i e(phi_i)`` with ``c_1 = W_1 - R_1`` and
     ``c_i = W_i - (L_i + R_i)``; its velocity is ``sum_i c_i dphi_i e_perp(phi_i)``.
     """
+    if isinstance(dem, TreeDEM):
+        return tree_base_velocity(dem, q, dq)
     phi = absolute_angles(q)
     w = np.cumsum(np.asarray(dq, dtype=float), axis=-1)
     c = dem.W - sm_lengths(model)
@@ -174,10 +210,6 @@ def workspace_radii(dem: DEMParameters) -> tuple[float, float]:
     r_max = float(W.sum())
     r_min = float(max(0.0, 2 * W.max() - W.sum()))
     return r_min, r_max
-
-
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2 * np.pi) - np.pi
 
 
 def ik_last_two(dem: DEMParameters, q_free: np.ndarray, goal: np.ndarray, elbow: np.ndarray
@@ -200,7 +232,7 @@ def ik_last_two(dem: DEMParameters, q_free: np.ndarray, goal: np.ndarray, elbow:
     t_last = np.asarray(elbow, dtype=float) * dm.arccos(np.clip(c, -1.0, 1.0))
     phi_a = dm.arctan2(dy, dx) - dm.arctan2(b * dm.sin(t_last), a + b * dm.cos(t_last))
     prev = phi_free[:, -1] if nf else np.zeros(k)
-    return np.column_stack([q_free, _wrap(phi_a - prev), t_last]), np.abs(c) <= 1.0
+    return np.column_stack([q_free, wrap_angle(phi_a - prev), t_last]), np.abs(c) <= 1.0
 
 
 def _reachable_free_angles(dem: DEMParameters, goal: np.ndarray, rng: np.random.Generator,
@@ -230,7 +262,7 @@ def _reachable_free_angles(dem: DEMParameters, goal: np.ndarray, rng: np.random.
             phi[:, i] = np.where(empty, np.nan, dm.arctan2(v[:, 1], v[:, 0]) + beta)
         p = p + W[i] * np.column_stack([dm.cos(phi[:, i]), dm.sin(phi[:, i])])
     q = np.diff(phi, axis=1, prepend=0.0)
-    q[:, 1:] = _wrap(q[:, 1:])
+    q[:, 1:] = wrap_angle(q[:, 1:])
     return q
 
 
@@ -258,8 +290,13 @@ def solve_ik(
     angles [rad].
 
     Raises :class:`InputError` if the goal is outside the workspace or no solution within
-    the limits (and accepted) is found in ``max_tries`` samples.
+    the limits (and accepted) is found in ``max_tries`` samples.  A tree: the lead
+    end-effector on ``goal``, the other leaves free (:func:`ffplanner.core.tree_ik.solve_tree_ik`).
     """
+    if isinstance(dem, TreeDEM):
+        leaf = model.leaf_names[dem.lead]
+        return solve_tree_ik(model, dem, {leaf: np.asarray(goal, dtype=float)}, rng,
+                             count=count, accept=accept, base_attitude=base_attitude)
     goal = np.asarray(goal, dtype=float)
     if goal.shape != (2,) or not np.all(np.isfinite(goal)):
         raise InputError(f"end-effector goal must be two finite numbers (got {goal})")
@@ -294,7 +331,7 @@ def solve_ik(
             qs, ok = ik_last_two(dem, free, goal, elbow_sign * sign_flip)
             within = ok & np.all((qs >= lo) & (qs <= hi), axis=1)
             if base_attitude is not None:  # (an arm of one link has no free attitude)
-                within &= np.abs(_wrap(qs[:, 0] - base_attitude[0])) <= base_attitude[1]
+                within &= np.abs(wrap_angle(qs[:, 0] - base_attitude[0])) <= base_attitude[1]
             for qi in qs[within]:
                 if accept is None or accept(qi):
                     found.append(qi)

@@ -16,10 +16,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ffplanner.collision.tree_world import TreeSATWorld, make_sat_world
 from ffplanner.collision.world import SATWorld, collision_report, min_clearance
 from ffplanner.core.angles import wrap_angle
 from ffplanner.core.integrators import BatchPropagator
-from ffplanner.plans.result import Control
+from ffplanner.plans.band import band_report
+from ffplanner.plans.controls import Control, as_arrays, propagate_controls
 from ffplanner.problem.conditions import (
     GoalReport,
     goal_error,
@@ -57,7 +59,7 @@ class Resimulation:
         Q = self.trajectory[::clearance_stride, :n1]
         out = {
             "goal_error_m": self.goal_error,
-            "min_clearance_m": min_clearance(world, Q) if self.valid else 0.0,
+            "min_clearance_m": _finite(min_clearance(world, Q)) if self.valid else 0.0,
             "collision_free": self.valid,
             "reached_goal": self.reached,
             "resimulated": True,
@@ -66,7 +68,14 @@ class Resimulation:
             out.update(self.report.checks())
         if self.continuous is not None:
             out["continuous"] = self.continuous
+            if "base_attitude_range" in self.continuous:
+                out["base_attitude_range"] = self.continuous["base_attitude_range"]
         return out
+
+
+def _finite(x: float) -> float | None:
+    """``x``, or None where it is infinite (no obstacles: JSON has no inf)."""
+    return x if math.isfinite(x) else None
 
 
 def _step_ok(world: SATWorld, traj: np.ndarray, max_speed: float) -> np.ndarray:
@@ -88,14 +97,9 @@ def resimulate(scenario: Scenario, world, controls: list[Control], dt: float,
     x = scenario.start_state if start_state is None else np.asarray(start_state, dtype=float)
     prop = (BatchPropagator(scenario.dem, dt=dt, method=integrator) if propagator is None
             else propagator)
-    states = np.empty((len(controls), len(x)))
-    pieces = [x[None]]
-    for i, c in enumerate(controls):
-        traj = prop.propagate(x, np.asarray(c.tau)[None], int(c.steps))[0]
-        pieces.append(traj)
-        x = traj[-1]
-        states[i] = x
-    trajectory = np.concatenate(pieces, axis=0)
+    taus, steps = as_arrays(controls, scenario.model.n_actuated)
+    trajectory = propagate_controls(prop, x, taus, steps)
+    states = trajectory[np.cumsum(steps)] if len(steps) else np.empty((0, len(x)))
     ok = _step_ok(world, trajectory, max_speed)
     bad = np.flatnonzero(~ok)
     report = (goal_report(scenario, trajectory[-1]) if goal is None
@@ -106,7 +110,9 @@ def resimulate(scenario: Scenario, world, controls: list[Control], dt: float,
 
 
 def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
-                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True) -> dict:
+                     rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True,
+                     margin: float = 0.0, *, goal=None,
+                     start_state: np.ndarray | None = None) -> dict:
     """Re-simulate with DOP853 (adaptive, 8th order) under the same piecewise torques, in
     ``world`` (the true obstacles), sampled every ``dt``; with ``certify``, also the
     continuous-time clearance certificate of that motion
@@ -114,14 +120,18 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
     clearance to obstacles and between the checked body pairs, between samples too).
 
     ``ok`` holds when the motion is collision-free at every sample, meets every goal
-    condition at its end and, with ``certify``, its certified clearance is > 0."""
+    condition at its end and, with ``certify``, its certified clearance is > 0 and at
+    least ``margin`` [m] (the planner's ``clearance``: obstacles and self pairs alike).
+    ``goal`` (a :class:`~ffplanner.planners.protocols.GoalRegion`; default the scenario's)
+    judges the end, ``start_state`` (default the scenario's) is where the motion starts."""
     from scipy.integrate import solve_ivp
 
     from ffplanner.core.dynamics import DEMDynamics
 
     dyn = DEMDynamics(scenario.dem)
     n1 = scenario.model.n_bodies
-    x = scenario.start_state.copy()
+    x = (scenario.start_state if start_state is None
+         else np.asarray(start_state, dtype=float)).copy()
     samples = [x[None]]
     for c in controls:
         tau = np.asarray(c.tau, dtype=float)
@@ -139,7 +149,7 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         x = sol.y[:, -1]
     traj = np.concatenate(samples, axis=0)
     valid = bool(np.all(world.valid(traj[:, :n1])))
-    report = goal_report(scenario, traj[-1])
+    report = goal_report(scenario, traj[-1]) if goal is None else goal.report(traj[-1])
     out = {
         "method": "DOP853",
         "rtol": rtol,
@@ -148,27 +158,50 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
         "final_max_rate": report.final_max_rate,
         "reached_goal": report.met,
         "collision_free": valid,
-        "min_clearance_m": min_clearance(world, traj[:, :n1]) if valid else 0.0,
+        "min_clearance_m": _finite(min_clearance(world, traj[:, :n1])) if valid else 0.0,
         "ok": bool(valid and report.met),
     }
     if report.attitude_error is not None:
         out["base_attitude_error_rad"] = report.attitude_error
+    band_missed = None
     if certify and valid:
-        from ffplanner.collision.certificate import certify_clearance
+        from ffplanner.collision.certificate import ANGLE_ERROR, certify_clearance
 
-        taus = np.repeat(np.array([c.tau for c in controls], dtype=float).reshape(
-            len(controls), -1), [int(c.steps) for c in controls], axis=0)
+        taus, steps = as_arrays(controls, scenario.model.n_actuated)
+        taus = np.repeat(taus, steps, axis=0)
         # the certificate bounds the true geometry: the SAT world of the checker's
         # obstacles (a user's checker may add constraints, checked at the samples above)
-        geometry = (world if isinstance(world, SATWorld)
-                    else SATWorld(world.model, world.dem, list(world.obstacles)))
+        geometry = (world if isinstance(world, (SATWorld, TreeSATWorld))
+                    else make_sat_world(world.model, world.dem, list(world.obstacles)))
         cert = certify_clearance(geometry, traj, dt, taus)
         out["certified_clearance_m"] = float(cert.clearance)
+        if scenario.path_attitude is not None:  # proven between the samples
+            out["base_attitude_range"], band_missed = band_report(
+                traj[:, 0], cert.alpha, dt, ANGLE_ERROR, scenario.path_attitude)
+            out["ok"] = bool(out["ok"] and band_missed is None)
         out["certified_weakest_pair"] = cert.weakest_pair
         out["certified_weakest_time_s"] = float(cert.weakest_interval * dt)
-        out["ok"] = bool(out["ok"] and cert.clearance > 0)
+        out["margin_m"] = float(margin)
+        out["ok"] = bool(out["ok"] and cert.clearance > 0 and cert.clearance >= margin)
     if not out["ok"]:
         out["missed"] = (([] if valid else ["collision"]) + report.missed()
-                         + (["certified clearance <= 0"]
-                            if out.get("certified_clearance_m", 1.0) <= 0 else []))
+                         + _certificate_missed(out.get("certified_clearance_m"), margin)
+                         + ([band_missed] if band_missed else []))
     return out
+
+
+def _certificate_missed(cert: float | None, margin: float) -> list[str]:
+    """Why the certificate fails (none when it proves the margin, or was not run)."""
+    if cert is None or (cert > 0 and cert >= margin):
+        return []
+    if cert <= 0:
+        return ["certified clearance <= 0"]
+    return [f"certified clearance {1000 * cert:.3f} mm < margin {1000 * margin:.3f} mm "
+            f"(short by {1000 * (margin - cert):.3f} mm)"]
+
+
+def cert_failed(checks: dict) -> bool:
+    """The clearance certificate of ``checks`` is there and not > 0 (None: nothing to
+    certify, no obstacle and no checked body pair)."""
+    value = checks.get("certified_clearance_m")
+    return value is not None and value <= 0

@@ -14,6 +14,7 @@ import numpy as np
 from ffplanner.core.angles import wrap_angle
 from ffplanner.core.kinematics import end_effector
 from ffplanner.problem.scenario import Goal, Scenario
+from ffplanner.problem.tree_goal import leaf_distance
 
 __all__ = ["GoalReport", "goal_report", "goal_error", "position_error", "in_goal",
            "goal_met_steps"]
@@ -26,6 +27,8 @@ def position_error(scenario: Scenario, states: np.ndarray) -> np.ndarray:
     g: Goal = scenario.goal
     n1 = scenario.model.n_bodies
     states = np.asarray(states, dtype=float)
+    if g.points is not None:  # a tree: the farthest named leaf
+        return leaf_distance(scenario, states[..., :n1])
     if g.end_effector is not None:
         ee = end_effector(scenario.dem, states[..., :n1])
         return np.hypot(*np.moveaxis(ee - g.end_effector, -1, 0))

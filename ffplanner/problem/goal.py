@@ -21,6 +21,7 @@ from ffplanner.core.kinematics import end_effector, solve_ik
 from ffplanner.errors import InputError
 from ffplanner.problem.conditions import GoalReport, goal_report, position_error
 from ffplanner.problem.scenario import Scenario
+from ffplanner.problem.tree_goal import leaf_errors, tree_goal_roots
 
 __all__ = ["ScenarioGoal"]
 
@@ -34,7 +35,9 @@ class ScenarioGoal:
         self.dem = scenario.dem
         self.n1 = scenario.model.n_bodies
         self.at_rest = self.spec.at_rest
-        self.point = self.spec.end_effector
+        # several named leaves (a tree): no one point stands for the goal, the trees aim at
+        # the goal roots' states instead (every joint, both arms)
+        self.point = (None if len(self.spec.leaves) > 1 else self.spec.end_effector)
         self.position_tolerance = self.spec.position_tolerance
 
     def report(self, state: np.ndarray) -> GoalReport:
@@ -59,24 +62,41 @@ class ScenarioGoal:
         torques that reach the goal, slower arrivals win); the wrapped base attitude error
         over its tolerance when one is asked.  A condition holds when its part is <= 1."""
         g, n1 = self.spec, self.n1
-        if g.end_effector is not None:
-            err = (end_effector(self.dem, X[:, :n1]) - g.end_effector) / g.tolerance
-        else:
-            err = X[:, :n1] - g.q
-            err[:, 0] = wrap_angle(err[:, 0])
-            err = err / g.q_tolerance
+        parts = self._configuration_parts(X[:, :n1])
         rates = (X[:, n1:] / g.max_rate if g.max_rate is not None
                  else rate_weight * X[:, n1:] / g.position_tolerance)
-        parts = [err, rates]
+        return np.hstack([parts[0], rates, *parts[1:]])
+
+    def configuration_residual(self, Q: np.ndarray) -> np.ndarray:
+        """The position error of configurations Q (B, n+1) over its tolerance
+        (end-effector x, y [m / m] or the joint errors [rad / rad]) and, when one is
+        asked, the wrapped base attitude error over its tolerance: (B, M)."""
+        return np.hstack(self._configuration_parts(Q))
+
+    def _configuration_parts(self, Q: np.ndarray) -> list[np.ndarray]:
+        g = self.spec
+        if g.points is not None:  # a tree: every named leaf's (x, y)
+            err = leaf_errors(self.scenario, Q).reshape(len(Q), -1) / g.tolerance
+        elif g.end_effector is not None:
+            err = (end_effector(self.dem, Q) - g.end_effector) / g.tolerance
+        else:
+            err = Q - g.q
+            err[:, 0] = wrap_angle(err[:, 0])
+            err = err / g.q_tolerance
+        parts = [err]
         if g.base_attitude is not None:
-            parts.append(wrap_angle(X[:, :1] - g.base_attitude) / g.attitude_tolerance)
-        return np.hstack(parts)
+            parts.append(wrap_angle(Q[:, :1] - g.base_attitude) / g.attitude_tolerance)
+        return parts
 
     def residual_ok(self, r: np.ndarray, margin: float = 0.5) -> bool:
         """Every goal condition of a scaled residual row holds within ``margin``."""
         g, n1 = self.spec, self.n1
         m = 2 if g.end_effector is not None else n1
-        pos = float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
+        if g.points is not None:  # a tree: (x, y) per named leaf
+            m = 2 * len(g.leaves)
+            pos = float(np.hypot(r[0:m:2], r[1:m:2]).max())
+        else:
+            pos = float(np.hypot(*r[:2])) if m == 2 else float(np.abs(r[:m]).max())
         ok = pos <= margin
         if g.max_rate is not None:
             ok &= float(np.abs(r[m:m + n1]).max()) <= margin
@@ -106,13 +126,20 @@ class ScenarioGoal:
             return np.concatenate([q, zeros])[None]
         att = (None if g.base_attitude is None
                else (g.base_attitude, 0.8 * g.attitude_tolerance))
+        if att is None and sc.path_attitude is not None:  # the band: roots inside it
+            lo, hi = sc.path_attitude
+            att = (0.5 * (lo + hi), 0.4 * (hi - lo))
         try:
-            qs = solve_ik(sc.model, self.dem, g.end_effector, rng, count=count,
-                          accept=accept.is_valid, base_attitude=att)
+            if g.points is not None:
+                qs = tree_goal_roots(sc, rng, count, accept, att)
+            else:
+                qs = solve_ik(sc.model, self.dem, g.end_effector, rng, count=count,
+                              accept=accept.is_valid, base_attitude=att)
         except InputError as exc:
-            fld = "goal.end_effector" if att is None else "goal.base_attitude"
+            fld = ("goal.end_effector" if att is None else "goal.base_attitude"
+                   if g.base_attitude is not None else "path.base_attitude")
             raise InputError(str(exc) + ("" if att is None else
-                                         f" with the base attitude {g.base_attitude:g} +- "
+                                         f" with the base attitude {att[0]:g} +- "
                                          f"{att[1]:g} rad"),
                              source=sc.source, field=fld) from None
         return np.hstack([qs, np.zeros_like(qs)])

@@ -7,7 +7,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from ffplanner.errors import InputError
+from ffplanner.errors import InputError, unknown_key
 
 __all__ = ["PlannerOptions", "ALGORITHMS", "METRICS", "GROUPS", "DEFAULTS", "group_class",
            "flatten_groups",
@@ -26,9 +26,9 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
                 "sample_speed", "max_nodes", "time_limit", "cpu_limit", "progress_interval")),
     "inputs": ("Table 1 and the Model Integration",
                ("integrator", "dt", "steps", "k", "m", "max_input_sets", "delta_torque",
-                "cvf_exhausted_share")),
+                "scale_inputs", "cvf_exhausted_share")),
     "limits": ("state and torque constraints of every plan, and who checks them",
-               ("max_speed", "clearance", "torque_headroom", "validity")),
+               ("max_speed", "clearance", "limit_margin", "torque_headroom", "validity")),
     "reset": ("when an attempt restarts (the Reset block)",
               ("reset_iterations", "reset_distance", "reset_patience", "reset_min_growth")),
     "connection": ("joining the trees, and steering onto the goal",
@@ -79,12 +79,21 @@ class PlannerOptions:
     max_input_sets: int = 9  # input sets integrated per expansion: all m**n when at most
     #                          this many, else this many of them drawn at random
     delta_torque: float = 0.3  # Delta_i as a fraction of each joint's torque limit
+    scale_inputs: bool = True  # Table 1 scaled to the robot: torques x min(1, 7.77 rad/s^2 /
+    #   the arm's largest limit/inertia), 1 for the UARM-E (planners/rrt/inputs.py)
     cvf_exhausted_share: float = 0.5  # tried share after which an all-failed node is dead
 
     # --- limits (GROUPS)
     max_speed: float = 2.0  # rad/s: joint-rate bound (a state constraint)
-    clearance: float = 0.0  # m: plan with the obstacles grown by this margin (0: touching
-    #                         is the only collision); checks report the true clearance
+    clearance: float = 0.01  # m: margin every plan keeps from the obstacles and between
+    #   the arm's own non-adjacent bodies, proven over the continuous motion (a plan is
+    #   solved only if checks.certified_clearance_m >= clearance); sized by the tracking
+    #   funnel: executions at 10 % mass and inertia error lose up to this much clearance
+    #   near obstacles in 97 % of trials (docs/options.md, *The clearance margin*); 0:
+    #   touching is the only collision (the default before issue 23)
+    limit_margin: float = 0.05  # rad: every actuated joint stays this far inside its limits
+    #   (closed-loop executions at 10 % model error move the joints by up to 0.025 rad near
+    #   a limit with the DDP controller, 0.08 rad at most; docs/options.md); 0: the limits
     torque_headroom: float = 0.0  # share of every torque limit kept free for feedback:
     #   the plan's torques stay within (1 - torque_headroom) x the limits (tracking, docs)
     validity: str = "sat"  # the validity checker: "sat" (the paper's SAT, compiled), "coal"
@@ -169,10 +178,9 @@ class PlannerOptions:
         error."""
         data = flatten_groups(dict(data or {}), source)
         names = {f.name: f for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - set(names))
+        unknown = sorted(set(data) - set(names), key=str)
         if unknown:
-            raise InputError(f"unknown planner option (known: {', '.join(sorted(names))})",
-                             source=source, field=unknown[0])
+            raise unknown_key(unknown[0], names, source=source, what="planner option")
         kwargs: dict[str, Any] = {}
         for key, value in data.items():
             default = names[key].default
@@ -250,6 +258,8 @@ class PlannerOptions:
                 bad(fld, "must be finite and > 0")
         if not math.isfinite(self.clearance) or self.clearance < 0:
             bad("clearance", "must be finite and >= 0")
+        if not math.isfinite(self.limit_margin) or self.limit_margin < 0:
+            bad("limit_margin", "must be finite and >= 0")
         if not 0 <= self.torque_headroom < 1:
             bad("torque_headroom", "must be in [0, 1)")
         if not math.isfinite(self.time_limit) or self.time_limit < 0:
@@ -291,9 +301,8 @@ def flatten_groups(data: dict[str, Any], source: str) -> dict[str, Any]:
         members = GROUPS[name][1]
         for key, value in block.items():
             if key not in members:
-                raise InputError(f"not an option of the {name} group (its options: "
-                                 f"{', '.join(members)})", source=source,
-                                 field=f"{name}.{key}")
+                raise unknown_key(key, members, source=source, field=f"{name}.{key}",
+                                  what=f"option of the {name} group")
             if key in flat:
                 raise InputError("is given twice (flat and in its group)", source=source,
                                  field=key)

@@ -24,9 +24,11 @@ import numpy as np
 
 from ffplanner.model.dem import DEMParameters, compute_dem
 from ffplanner.errors import InputError
+from ffplanner.output import atomic_path
 from ffplanner.core.kinematics import end_effector
+from ffplanner.core.treekin import tree_end_effectors
 from ffplanner.model.loading import ArmModel, builtin_model_path, load_model
-from ffplanner.plans.result import PlanResult
+from ffplanner.plans.plan import Plan
 from ffplanner.tasks.obstacles import Box, ObstacleOptions, place_obstacles, survey
 from ffplanner.tasks.witness import Witness, WitnessOptions, build_witness, sample_path
 from ffplanner.tasks.writer import TaskCheckError, load_task_text, model_reference, task_yaml, verify_task
@@ -60,7 +62,7 @@ class Task:
     index: int
     name: str  # file stem, task_000
     yaml_text: str
-    witness: PlanResult
+    witness: Plan
     blocking: list[bool]  # per obstacle: blocks the straight joint-space path
     time_s: float  # generation time (not written to the files)
 
@@ -73,8 +75,10 @@ class Task:
         """Write ``NAME.yaml`` and ``NAME.witness.json`` into ``out_dir``."""
         out_dir = Path(out_dir)
         y, w = out_dir / f"{self.name}.yaml", out_dir / f"{self.name}.witness.json"
-        y.write_text(self.yaml_text)
-        w.write_text(self.witness.to_json() + "\n")
+        # both whole or neither: written to temporary files, renamed together at the end
+        with atomic_path(y) as ty, atomic_path(w) as tw:
+            ty.write_text(self.yaml_text, encoding="utf-8")
+            tw.write_text(self.witness.to_json() + "\n", encoding="utf-8")
         return y, w
 
 
@@ -99,6 +103,11 @@ def _draw(rng: np.random.Generator, model: ArmModel, dem: DEMParameters, count: 
     return fallback
 
 
+def _clear(value: float | None) -> str:
+    """A clearance [m] for the text; None: no obstacles."""
+    return "none to keep: no obstacles" if value is None else f"{value:.4f} m"
+
+
 def _plural(k: int, word: str) -> str:
     return f"{k} {word}" + ("" if k == 1 else "es" if word.endswith("x") else "s")
 
@@ -118,7 +127,7 @@ def _header(index: int, seed: int, model: ArmModel, w: Witness, name: str,
         f"{wo.control_s:g} s (RK4, dt = {wo.dt:g} s), the last {wo.settle_controls} "
         f"corrected to end at rest. The goal: where that replay ends, reached {goal}. "
         f"Obstacles: {_plural(len(blocking), 'box')}, each at least {po.margin:g} m from "
-        f"every body along the witness (clearance {checks['dense_clearance_m']:.4f} m, "
+        f"every body along the witness (clearance {_clear(checks['dense_clearance_m'])}, "
         f"checked every {checks['dense_dt']:g} s; DOP853 re-simulation passed); "
         f"{k} of them {'blocks' if k == 1 else 'block'} the straight joint-space path (the "
         "joints linearly from their start to their end angles, the base reacting).")
@@ -133,9 +142,12 @@ def _compose(index: int, seed: int, model: ArmModel, dem: DEMParameters, model_r
     name = f"task_{index:03d}"
     n1 = model.n_bodies
     final = w.final_state
-    ee = end_effector(dem, final[:n1])
-    goal: dict[str, Any] = {"end_effector": [round(float(v), 5) for v in ee],
-                            "tolerance": opts.tolerance}
+    if model.is_tree:  # a tree: every end-effector where the replay ends
+        ee_goal: Any = {k: [round(float(v), 5) for v in p] for k, p in
+                        zip(model.leaf_names, tree_end_effectors(dem, final[:n1]))}
+    else:
+        ee_goal = [round(float(v), 5) for v in end_effector(dem, final[:n1])]
+    goal: dict[str, Any] = {"end_effector": ee_goal, "tolerance": opts.tolerance}
     if not opts.fly_through:
         goal["max_rate"] = opts.witness.max_rate
     task = {"generator": "ffplanner tasks", "seed": seed, "index": index,

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ffplanner.collision.tree_world import make_sat_world
 from ffplanner.collision.world import SATWorld
 from ffplanner.model.dem import DEMParameters
 from ffplanner.core.dynamics import passive_inverse_dynamics
@@ -41,7 +42,7 @@ from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import bend_profile  # b(s) = 64 s^3 (1 - s)^3, b', b''
 from ffplanner.planners.rrt.lsq import least_squares_batched
 from ffplanner.problem.options import DEFAULTS
-from ffplanner.plans.result import Control
+from ffplanner.plans.controls import Control, as_arrays, propagate_controls
 
 __all__ = ["JointPath", "Witness", "WitnessOptions", "sample_path", "duration_for",
            "smooth_motion", "smooth_configurations", "discretise", "replay", "settle",
@@ -135,14 +136,9 @@ def replay(prop: BatchPropagator, x0: np.ndarray, controls: list[Control]
            ) -> tuple[np.ndarray, np.ndarray]:
     """Every integration step from ``x0`` (the start included) and the state after each
     control: shapes (steps + 1, 2(n+1)) and (len(controls), 2(n+1))."""
-    x = np.asarray(x0, dtype=float)
-    pieces, states = [x[None]], []
-    for c in controls:
-        traj = prop.propagate(x, np.asarray(c.tau)[None], int(c.steps))[0]
-        pieces.append(traj)
-        x = traj[-1]
-        states.append(x)
-    return np.concatenate(pieces), np.array(states)
+    taus, steps = as_arrays(controls, prop.dem.n_joints - 1)
+    trajectory = propagate_controls(prop, x0, taus, steps)
+    return trajectory, trajectory[np.cumsum(steps)]
 
 
 def settle(prop: BatchPropagator, x0: np.ndarray, controls: list[Control], end_q: np.ndarray,
@@ -190,7 +186,7 @@ def sample_path(rng: np.random.Generator, model: ArmModel, dem: DEMParameters,
     with enough travel and detour, within the limits and free of self-collision all along."""
     lo, hi = model.joint_lower, model.joint_upper
     pad = opts.limit_margin * (hi - lo) * 0.5
-    free = SATWorld(model, dem, [])
+    free = make_sat_world(model, dem, [])
     for _ in range(opts.max_tries):
         theta1 = round(float(rng.uniform(-math.pi, math.pi)), decimals)
         a, b, v = (np.round(rng.uniform(lo + pad, hi - pad), decimals) for _ in range(3))
@@ -255,7 +251,7 @@ def build_witness(model: ArmModel, dem: DEMParameters, theta1: float, path: Join
     traj, states = replay(prop, x0, controls)
     rest = np.abs(traj[-1, n1:]).max() <= opts.rest_share * opts.max_rate
     fast = np.abs(traj[:, n1:]).max() > opts.max_speed
-    if not rest or fast or not np.all(SATWorld(model, dem, []).valid(traj[:, :n1])):
+    if not rest or fast or not np.all(make_sat_world(model, dem, []).valid(traj[:, :n1])):
         return None
     return Witness(start_state=x0, controls=controls, trajectory=traj, states=states,
                    path=path, duration=T, dt=opts.dt, torque_limits=limits)

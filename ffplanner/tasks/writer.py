@@ -13,12 +13,14 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ffplanner.collision.world import SATWorld, min_clearance
+from ffplanner.collision.tree_world import make_sat_world
+from ffplanner.collision.world import min_clearance
 from ffplanner.core.integrators import BatchPropagator
+from ffplanner.output import finite_or_none
 from ffplanner.problem.options import DEFAULTS
 from ffplanner.plans.verify import verify_plan
 from ffplanner.problem.options import PlannerOptions
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.problem.scenario import Scenario, scenario_from_dict
 
 __all__ = ["TaskCheckError", "dense_configurations", "verify_task", "model_reference",
@@ -52,7 +54,7 @@ def verify_task(scenario: Scenario, controls: list[Control], dt: float, margin: 
     * every body keeps at least ``margin`` [m] from every obstacle at every ``dt / sub``;
     * DOP853 re-simulation (:func:`~ffplanner.plans.checks.continuous_check`) passes.
     """
-    world = SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons)
+    world = make_sat_world(scenario.model, scenario.dem, scenario.obstacle_polygons)
     # the verification of every solved plan (re-simulation, then DOP853 + certificate)
     v = verify_plan(scenario, controls, world, world, dt, "rk4", DEFAULTS.max_speed)
     sim, report = v.sim, v.sim.report
@@ -67,7 +69,8 @@ def verify_task(scenario: Scenario, controls: list[Control], dt: float, margin: 
     cont = v.continuous
     if problems:
         raise TaskCheckError(f"{scenario.source}: " + "; ".join(problems))
-    return {**sim.checks(world), **report.checks(), "dense_clearance_m": dense_clear,
+    # None: no obstacles, nothing to be clear of (JSON has no inf)
+    return {**sim.checks(world), **report.checks(), "dense_clearance_m": finite_or_none(dense_clear),
             "dense_dt": dt / sub, "margin_m": margin, "continuous": cont}
 
 
@@ -93,8 +96,12 @@ def task_yaml(header: list[str], model_ref: str, start_q: np.ndarray, goal: dict
               obstacles: list[dict[str, Any]], task: dict[str, Any]) -> str:
     """The scenario text: comment lines ``header``, then the fields in flow style."""
     lines = [f"# {h}" if h else "#" for h in header]
-    g = ", ".join(f"{k}: {_list(v) if isinstance(v, (list, tuple)) else _num(v)}"
-                  for k, v in goal.items())
+    def value(v) -> str:
+        if isinstance(v, dict):  # a tree's goal: {leaf: [x, y], ...}
+            return "{" + ", ".join(f"{k}: {_list(p)}" for k, p in v.items()) + "}"
+        return _list(v) if isinstance(v, (list, tuple)) else _num(v)
+
+    g = ", ".join(f"{k}: {value(v)}" for k, v in goal.items())
     lines += [f"model: {model_ref}", f"start: {{q: {_list(start_q)}}}", f"goal: {{{g}}}",
               "obstacles:"]
     for o in obstacles:
@@ -115,10 +122,10 @@ def load_task_text(text: str, name: str, out_dir: Path) -> Scenario:
 
 def witness_result(scenario: Scenario, start_state: np.ndarray, controls: list[Control],
                    states: np.ndarray, dt: float, checks: dict[str, Any], seed: int,
-                   stats: dict[str, Any]) -> PlanResult:
+                   stats: dict[str, Any]) -> Plan:
     """The witness as an ``ffplanner.plan/1`` result (status solved, ``stats.planner``
     ``witness``; no timings, so the same seed gives the same file)."""
-    return PlanResult(status="solved", scenario=scenario.to_dict(), integrator="rk4", dt=dt,
+    return Plan(status="solved", scenario=scenario, integrator="rk4", dt=dt,
                       start_state=np.asarray(start_state, dtype=float), controls=controls,
                       states=states, stats={"planner": "witness", **stats}, checks=checks,
                       options={}, seed=seed,

@@ -11,9 +11,11 @@ only the nominal plan and model and measures the state:
   robot's scenario (:func:`true_scenario`);
 * :mod:`.controllers` — ``open-loop``, ``pd`` (computed torque through the nominal DEM),
   and :mod:`.ddp` — ``ddp`` (Crocoddyl's DDP feedback gains around the plan);
-* :mod:`.simulate` — :func:`execute` / :func:`simulate_trial`, the :class:`Trial` and its
+* :mod:`.simulate` — :func:`track` / :func:`simulate_trial`, the :class:`Trial` and its
   ``ffplanner.plan/1`` trial file;
-* :mod:`.trials` — seeded campaigns and their summary; :mod:`.cli` — ``ffplanner track``.
+* :mod:`.trials` — seeded campaigns and their summary; :mod:`.cli` — ``ffplanner track``;
+* :mod:`.robustness` — ``plan --robust E``: a few executions recorded in the plan's
+  ``checks.robustness``; :mod:`.funnel` — how far executions stray from the plan.
 
 Names are imported lazily (this package loads numba kernels, Crocoddyl only for ``ddp``).
 """
@@ -31,9 +33,11 @@ _EXPORTS = {
     "Controller": "controllers", "OpenLoop": "controllers", "ComputedTorquePD": "controllers",
     "make_controller": "make", "CONTROLLERS": "controllers",
     "DDPController": "ddp", "DDPWeights": "ddp",
-    "Trial": "simulate", "execute": "simulate", "simulate_trial": "simulate",
+    "Trial": "simulate", "track": "simulate", "simulate_trial": "simulate",
     "run_trials": "trials", "summarize": "trials", "format_table": "trials",
     "trial_perturbation": "trials",
+    "check_robustness": "robustness", "with_robustness": "robustness",
+    "body_deviation": "funnel", "clearance_loss": "funnel",
 }
 
 __all__ = sorted(_EXPORTS)

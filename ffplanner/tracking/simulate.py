@@ -25,16 +25,16 @@ import numpy as np
 from ffplanner.collision.world import SATWorld, min_clearance
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import end_effector
+from ffplanner.output import finite_or_none
 from ffplanner.plans.checks import GoalReport, goal_report
-from ffplanner.plans.result import Control, PlanResult
-from ffplanner.plans.rollout import PlanLike
+from ffplanner.plans.plan import Control, Plan, PlanLike
 from ffplanner.problem.scenario import Scenario
 from ffplanner.tracking.controllers import Controller
 from ffplanner.tracking.make import make_controller
 from ffplanner.tracking.perturbation import Perturbation, true_scenario
 from ffplanner.tracking.reference import DEFAULT_PERIOD, Reference, make_reference
 
-__all__ = ["Trial", "simulate_trial", "execute", "trial_outcome"]
+__all__ = ["Trial", "simulate_trial", "track", "trial_outcome"]
 
 log = logging.getLogger(__name__)
 
@@ -82,10 +82,10 @@ class Trial:
         ends = np.cumsum([c.steps for c in self.controls])
         checks = {**self.report.checks(), "reached_goal": self.report.met,
                   "collision_free": self.collision_free,
-                  "min_clearance_m": self.min_clearance, "resimulated": True,
+                  "min_clearance_m": finite_or_none(self.min_clearance), "resimulated": True,
                   "judged_at_s": self.judged_step * self.dt}
-        result = PlanResult(
-            status="solved" if self.success else "failed", scenario=self.scenario.to_dict(),
+        result = Plan(
+            status="solved" if self.success else "failed", scenario=self.scenario,
             integrator="rk4", dt=self.dt, start_state=self.trajectory[0],
             controls=self.controls, states=self.trajectory[ends], checks=checks,
             message="" if self.success else "; ".join(self._missed()))
@@ -158,14 +158,15 @@ def simulate_trial(controller: Controller, perturbation: Perturbation | None = N
                  saturated_share=saturated / len(controls), settle=ref.settle)
 
 
-def execute(plan: PlanLike,
-            perturbation: Perturbation | None = None,
-            controller: str | Controller = "open-loop", *, settle: float | None = None,
-            period: float = DEFAULT_PERIOD, dt: float | None = None,
-            **controller_options: Any) -> Trial:
-    """Execute ``plan`` with ``controller`` on the robot of ``perturbation``.
+def track(plan: PlanLike,
+          perturbation: Perturbation | None = None,
+          controller: str | Controller = "open-loop", *, settle: float | None = None,
+          period: float = DEFAULT_PERIOD, dt: float | None = None,
+          **controller_options: Any) -> Trial:
+    """Fly ``plan`` with ``controller`` on the robot of ``perturbation`` (one trial of
+    ``ffplanner track``).
 
-    ``plan`` is a plan file, a :class:`PlanResult` or a plan dict (solved); ``controller``
+    ``plan`` is a plan file, a :class:`Plan` or a plan dict (solved); ``controller``
     a name (``open-loop``, ``pd``, ``ddp``, built with ``controller_options``) or a
     :class:`Controller` already built for this plan (then ``settle``, ``period`` and ``dt``
     are its reference's).  ``perturbation`` None runs the nominal robot.

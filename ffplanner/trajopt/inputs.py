@@ -17,13 +17,17 @@ from typing import Any
 import numpy as np
 
 from ffplanner.errors import InputError
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.problem.options import PlannerOptions
 from ffplanner.problem.scenario import Scenario, load_scenario
 
 __all__ = ["RefineInput", "read_plan", "PlanLike"]
 
-PlanLike = PlanResult | Mapping[str, Any] | str | os.PathLike
+#: the refinement's objectives (:class:`~.solver.RefineOptions`; here, away from Crocoddyl,
+#: for the command line)
+OBJECTIVES = ("effort", "time", "robust")
+
+PlanLike = Plan | Mapping[str, Any] | str | os.PathLike
 
 
 @dataclass
@@ -40,6 +44,7 @@ class RefineInput:
     trajectory: np.ndarray  # (steps + 1, 2(n+1)): the re-simulated states at every dt
     clearance: float  # m: the planner's clearance option (kept by the refined plan)
     max_speed: float  # rad/s: the planner's joint-rate bound (kept)
+    limit_margin: float = 0.0  # rad: the planner's limit_margin (0 in plans made before it)
 
     @property
     def duration(self) -> float:
@@ -47,15 +52,15 @@ class RefineInput:
 
 
 def _plan_dict(plan: PlanLike) -> tuple[dict[str, Any], str]:
-    from ffplanner.plans.result import load_plan_json
+    from ffplanner.plans.plan import read_json
 
-    if isinstance(plan, PlanResult):
-        return plan.to_dict(), "<plan>"
+    if isinstance(plan, Plan):
+        return plan.to_dict(), plan.source
     if isinstance(plan, (str, os.PathLike)):
-        return load_plan_json(plan), str(plan)
+        return read_json(plan), str(plan)
     if isinstance(plan, Mapping):
         return dict(plan), "<plan>"
-    raise InputError(f"a plan must be a PlanResult, a mapping or a file (got {type(plan)})")
+    raise InputError(f"a plan must be a Plan, a mapping or a file (got {type(plan)})")
 
 
 def _option(options: Mapping[str, Any], key: str, src: str, positive: bool) -> float:
@@ -88,14 +93,17 @@ def _same_model(a: Scenario, b: Scenario) -> bool:
 def read_plan(plan: PlanLike, scenario: Scenario | str | Path | None = None) -> RefineInput:
     """Read and check a solved plan; ``scenario`` (default: the plan's own) must be for
     the plan's model and start state."""
-    from ffplanner.plans.rollout import plan_view
+    from ffplanner.plans.plan import as_rollout
 
     data, src = _plan_dict(plan)
-    view = plan_view(data, source=src)  # validates every field the motion needs
+    view = as_rollout(data, source=src)  # validates every field the motion needs
     status = data.get("status", "solved")
     if status != "solved":
         raise InputError(f"is {status!r}: only a solved plan can be refined", source=src,
                          field="status")
+    if view.model.is_tree:
+        raise InputError("refinement supports serial chains only, not a tree (two arms)",
+                         source=src, field="scenario.model")
     if scenario is None:
         sc = view.scenario
     else:
@@ -123,4 +131,6 @@ def read_plan(plan: PlanLike, scenario: Scenario | str | Path | None = None) -> 
                        integrator=view.integrator, start_state=x0, controls=controls,
                        trajectory=view.states,
                        clearance=_option(options, "clearance", src, positive=False),
+                       limit_margin=_option({"limit_margin": 0.0, **options}, "limit_margin",
+                                            src, positive=False),
                        max_speed=_option(options, "max_speed", src, positive=True))

@@ -29,9 +29,10 @@ import crocoddyl
 import numpy as np
 
 from ffplanner.errors import InputError
-from ffplanner.plans.result import Control
+from ffplanner.output.interrupts import native_section
+from ffplanner.plans.plan import Control
 from ffplanner.trajopt.certify import Certificate, certify
-from ffplanner.trajopt.inputs import RefineInput
+from ffplanner.trajopt.inputs import OBJECTIVES, RefineInput
 from ffplanner.trajopt.problem import ProblemSpec, build_problem
 from ffplanner.trajopt.warmstart import Guess
 
@@ -41,20 +42,22 @@ __all__ = ["RefineOptions", "Solution", "Attempts", "solve_duration", "attitude_
 log = logging.getLogger(__name__)
 
 SOLVER_NAME = "crocoddyl.SolverBoxFDDP"
-OBJECTIVES = ("effort", "time")
 
 
 @dataclass(frozen=True)
 class RefineOptions:
     """Options of a refinement (SI units)."""
 
-    objective: str = "effort"  # "effort" (fixed duration) or "time" (shortest duration)
+    objective: str = "effort"  # "effort" (fixed duration), "time" (shortest duration) or
+    #                            "robust" (effort, the clearance costs asking for
+    #                            robust_margin more: room for the tracking funnel)
     duration: float | None = None  # s: the motion's duration (effort) or the longest one
     #                                tried (time); None: the plan's
     step: float = 0.1  # s: optimiser step (rounded to a multiple of the plan's dt)
     integration_step: float = 0.05  # s: the optimiser's RK4 step for RK4 plans
     coarse: tuple[int, ...] = (4,)  # coarse levels first: this many times fewer steps
     margin: float = 0.005  # m: clearance the costs keep beyond the planner's clearance
+    robust_margin: float = 0.01  # m: objective "robust": asked for beyond ``margin`` too
     max_iterations: int = 200  # per solve
     chunk: int = 10  # iterations between two convergence checks
     rtol: float = 0.05  # stop when a chunk lowers the cost by less than this share
@@ -76,7 +79,8 @@ class RefineOptions:
         if self.duration is not None and not (math.isfinite(self.duration)
                                               and self.duration > 0):
             bad("duration", "must be finite and > 0")
-        for fld in ("step", "integration_step", "margin", "w_goal", "w_clearance", "w_bounds",
+        for fld in ("step", "integration_step", "margin", "robust_margin", "w_goal",
+                    "w_clearance", "w_bounds",
                     "th_stop", "rtol"):
             v = getattr(self, fld)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
@@ -148,7 +152,8 @@ def _solve(spec: ProblemSpec, x0: np.ndarray, us0: np.ndarray, xs0: np.ndarray,
         n = min(opts.chunk, opts.max_iterations - done)
         # the regularisation carries over from chunk to chunk (a restart at reg_min would
         # cost several rejected iterations, ten rollouts each, to climb back)
-        converged = solver.solve(xs, us, n, feasible, reg)
+        with native_section():  # Ctrl-C: raised after this chunk, never inside C++
+            converged = solver.solve(xs, us, n, feasible, reg)
         reg = float(solver.preg)
         done += max(int(solver.iter), 1)
         xs, us = list(solver.xs), list(solver.us)
@@ -178,12 +183,14 @@ def _integration(inp: RefineInput, opts: RefineOptions, k: int) -> tuple[str, fl
 def _base_spec(inp: RefineInput, opts: RefineOptions, nodes: int, k: int,
                target: float | None) -> ProblemSpec:
     method, dt, sub = _integration(inp, opts, k)
+    extra = opts.margin + (opts.robust_margin if opts.objective == "robust" else 0.0)
     return ProblemSpec(scenario=inp.scenario, dt=dt, integrator=method, substeps=sub,
-                       samples=k, nodes=nodes, margin=inp.clearance + opts.margin,
-                       self_margin=opts.margin, max_speed=inp.max_speed,
+                       samples=k, nodes=nodes, margin=inp.clearance + extra,
+                       self_margin=inp.clearance + extra, max_speed=inp.max_speed,
                        attitude_target=target, w_goal=opts.w_goal,
                        w_clearance=opts.w_clearance, w_bounds=opts.w_bounds,
-                       softness=opts.softness)
+                       softness=opts.softness,
+                       limit_margin=inp.limit_margin + ProblemSpec.limit_margin)
 
 
 def _tighten(spec: ProblemSpec, cert: Certificate, inp: RefineInput) -> ProblemSpec:
@@ -191,9 +198,10 @@ def _tighten(spec: ProblemSpec, cert: Certificate, inp: RefineInput) -> ProblemS
     changes: dict = {}
     if "goal" in cert.kinds:
         changes["w_goal"] = spec.w_goal * 10
-    if "collision" in cert.kinds:
+    if cert.kinds & {"collision", "margin"}:
         extra = 2 * (spec.margin - inp.clearance)
-        changes.update(margin=inp.clearance + extra, self_margin=2 * spec.self_margin,
+        changes.update(margin=inp.clearance + extra,
+                       self_margin=inp.clearance + 2 * (spec.self_margin - inp.clearance),
                        w_clearance=spec.w_clearance * 10, band=spec.band + extra)
     if "limits" in cert.kinds:
         changes.update(w_bounds=spec.w_bounds * 10, limit_margin=2 * spec.limit_margin,
@@ -236,7 +244,7 @@ def solve_duration(inp: RefineInput, opts: RefineOptions, nodes: int, k: int,
         us, xs, cost = _solve(spec, x0, us, xs, opts, attempts)
         controls = [Control(np.array(u), k) for u in us]
         cert = certify(inp.scenario, controls, inp.dt, inp.integrator, inp.clearance,
-                       inp.max_speed, start_state=x0)
+                       inp.max_speed, start_state=x0, limit_margin=inp.limit_margin)
         log.debug("duration %.3f s: %s", T, "certified" if cert.ok else "; ".join(cert.reasons))
         if cert.ok:
             break

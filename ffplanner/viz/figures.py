@@ -1,10 +1,10 @@
 """Figures of a plan, after the paper's Figs. 6-8, from the plan alone.
 
-Every function takes a plan as :func:`ffplanner.plans.rollout.plan_view` does (a plan file's
-path, its parsed JSON, a :class:`~ffplanner.plans.result.PlanResult`, or a
-:class:`~ffplanner.plans.rollout.PlanView`): the scenario (model, start, goal, obstacles) comes
+Every function takes a plan as :func:`ffplanner.plans.plan.as_rollout` does (a plan file's
+path, its parsed JSON, a :class:`~ffplanner.plans.plan.Plan`, or a
+:class:`~ffplanner.plans.rollout.Rollout`): the scenario (model, start, goal, obstacles) comes
 from the plan's ``scenario``, the motion from re-simulating its ``controls`` forward from
-its ``start_state`` with the plan's integrator and step.  Pass a PlanView to draw several
+its ``start_state`` with the plan's integrator and step.  Pass a Rollout to draw several
 figures from one re-simulation (:func:`ffplanner.viz.files.save_figures` does).  Coordinates are
 the inertial
 frame (origin = system CoM) in metres, angles in radians, time in seconds.
@@ -37,8 +37,17 @@ from matplotlib.patches import Circle, Polygon
 from ffplanner.collision.world import body_polygons
 from ffplanner.core.kinematics import dem_joint_positions, end_effector
 from ffplanner.model.dem import DEMParameters
-from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
+from ffplanner.model.treedem import TreeDEM
+from ffplanner.output import atomic_path
+from ffplanner.plans.plan import PlanLike, Rollout, as_rollout
 from ffplanner.problem.scenario import Scenario
+from ffplanner.viz.tree_drawing import (
+    arm_polylines,
+    goal_discs,
+    is_tree_scenario,
+    leaf_traces,
+    tree_momentum_scale,
+)
 
 __all__ = [
     "OKABE_ITO",
@@ -133,6 +142,11 @@ def _draw_scene(ax: Axes, sc: Scenario) -> None:
                         edgecolor="none", zorder=2, gid="goal-region-fill"))
     ax.add_patch(Circle(tuple(centre), radius, fill=False, edgecolor=GOAL_COLOR, lw=1.2,
                         zorder=4, label="goal region", gid="goal-region"))
+    for leaf, c, r in goal_discs(sc)[1:]:  # a tree: the other named leaves' goals
+        ax.add_patch(Circle(tuple(c), r, facecolor=GOAL_COLOR, alpha=0.25, edgecolor="none",
+                            zorder=2, gid=f"goal-region-fill-{leaf}"))
+        ax.add_patch(Circle(tuple(c), r, fill=False, edgecolor=GOAL_COLOR, lw=1.2, zorder=4,
+                            gid=f"goal-region-{leaf}"))
     ax.plot([0.0], [0.0], marker="+", color="0.3", ms=8, ls="none", zorder=2,
             label="system CoM (origin)")
 
@@ -146,7 +160,7 @@ def _finish(ax: Axes, title: str) -> None:
     ax.autoscale_view()
 
 
-def _label(view: PlanView) -> str:
+def _label(view: Rollout) -> str:
     """``<scenario>, seed <seed>`` (figure titles name both)."""
     return f"{view.scenario.name}, seed {'?' if view.seed is None else view.seed}"
 
@@ -158,7 +172,7 @@ def plot_trees(plan: PlanLike, ax: Axes | None = None) -> Axes:
     vermillion, one dot per node; the start and goal end-effectors marked.
     """
     ax = _new_axes(ax)
-    view = plan_view(plan)
+    view = as_rollout(plan)
     sc = view.scenario
     empty = np.zeros((0, 2))
     fwd, bwd = view.trees.get("forward", empty), view.trees.get("backward", empty)
@@ -178,7 +192,7 @@ def plot_trees(plan: PlanLike, ax: Axes | None = None) -> Axes:
     ax.legend(loc="best", fontsize=7, markerscale=1.5, framealpha=0.85)
     nodes = view.stats.get("nodes")
     extra = f", {nodes} nodes grown" if nodes is not None else ""
-    _finish(ax, f"Trees, {_label(view)} ({view.status}{extra})")
+    _finish(ax, f"Trees, {_label(view)} ({view.label}{extra})")
     return ax
 
 
@@ -201,15 +215,18 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
     end-effector trace (orange).
     """
     ax = _new_axes(ax)
-    view = plan_view(plan)
+    view = as_rollout(plan)
     sc = view.scenario
     n1 = sc.model.n_bodies
     Q = view.states[:, :n1]
     _draw_scene(ax, sc)
+    idx = _pose_indices(len(Q), n_poses)
+    if is_tree_scenario(sc):
+        _plot_tree_path(ax, sc, Q, idx)
+        return _path_title(ax, view)
     ee = end_effector(sc.dem, Q)
     ax.plot(ee[:, 0], ee[:, 1], color=EE_TRACE_COLOR, lw=1.6, zorder=20,
             label="end-effector trace", gid="ee-trace")
-    idx = _pose_indices(len(Q), n_poses)
     joints = dem_joint_positions(sc.dem, Q[idx])
     last = len(idx) - 1
     for k, (i, J) in enumerate(zip(idx, joints)):
@@ -224,16 +241,46 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
         ax.plot(J[:, 0], J[:, 1], color=DEM_COLOR, alpha=alpha, lw=1.2, marker="o", ms=2.5,
                 zorder=z + 0.5,
                 label="its DEM" if k == last else None, gid=f"dem-pose-{k}")
-    # below the axes: the arm sweeps most of the picture
+    return _path_title(ax, view)
+
+
+def _plot_tree_path(ax: Axes, sc: Scenario, Q: np.ndarray, idx: np.ndarray) -> None:
+    """plot_path of a tree: each leaf's end-effector trace (gid ``ee-trace-<leaf>``), the
+    bodies at the chosen instants and each arm's skeleton (gid ``arm-pose-<k>-<leaf>``:
+    base CoM, joints, end-effector; a tree's DEM is no polyline)."""
+    for j, (leaf, ee) in enumerate(leaf_traces(sc, Q)):
+        ax.plot(ee[:, 0], ee[:, 1], color=EE_TRACE_COLOR, lw=1.6, zorder=20,
+                ls="-" if j == 0 else "--", label=f"end-effector trace ({leaf})",
+                gid=f"ee-trace-{leaf}")
+    last = len(idx) - 1
+    arms = arm_polylines(sc, Q[idx])
+    for k, i in enumerate(idx):
+        g = pose_grey(k, len(idx))
+        z = 7 + 2 * k / len(idx)
+        for b, poly in enumerate(body_polygons(sc.model, sc.dem, Q[i])):
+            ax.add_patch(Polygon(poly, closed=True, facecolor=(g, g, g, 0.2 if k == last else 0.04),
+                                 edgecolor=(g, g, g), lw=0.9, zorder=z,
+                                 label="space manipulator (darker towards the goal)"
+                                 if k == last and b == 0 else None, gid=f"sm-pose-{k}-{b}"))
+        alpha = 0.35 + 0.65 * k / last if last else 1.0
+        for j, (leaf, pts) in enumerate(arms):
+            ax.plot(pts[k, :, 0], pts[k, :, 1], color=DEM_COLOR, alpha=alpha, lw=1.2,
+                    marker="o", ms=2.5, zorder=z + 0.5, gid=f"arm-pose-{k}-{leaf}",
+                    label="the arms' joints" if k == last and j == 0 else None)
+
+
+def _path_title(ax: Axes, view: Rollout) -> Axes:
+    """plot_path's legend (below the axes: the arm sweeps most of the picture), title."""
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=7,
               frameon=False)
     checks = view.checks
     parts = [f"{view.duration:.1f} s", f"{len(view.plan.steps)} controls"]
     if "goal_error_m" in checks:
         parts.append(f"goal error {1000 * float(checks['goal_error_m']):.1f} mm")
-    if "min_clearance_m" in checks and math.isfinite(float(checks["min_clearance_m"])):
+    if (checks.get("min_clearance_m") is not None
+            and math.isfinite(float(checks["min_clearance_m"]))):
         parts.append(f"clearance {100 * float(checks['min_clearance_m']):.1f} cm")
-    _finish(ax, f"Path, {_label(view)} ({view.status})\n" + ", ".join(parts))
+    _finish(ax, f"Path, {_label(view)} ({view.label})\n" + ", ".join(parts))
     return ax
 
 
@@ -242,7 +289,7 @@ def _wrapped_near(target: float, value: float) -> float:
     return target + 2 * math.pi * round((value - target) / (2 * math.pi))
 
 
-def _plot_base(a: Axes, view: PlanView) -> None:
+def _plot_base(a: Axes, view: Rollout) -> None:
     """Base attitude theta_1 [rad]; the goal's band base_attitude +- attitude_tolerance
     (gid ``attitude-band``, at the 2 pi turn nearest the final attitude) when asked."""
     t, X = view.times, view.states
@@ -259,11 +306,17 @@ def _plot_base(a: Axes, view: PlanView) -> None:
         a.axhspan(c - tol, c + tol, color=BAND_COLOR, alpha=0.25, lw=0, gid="attitude-band",
                   label=f"goal {goal.base_attitude:g} ± {tol:g} rad (final error {err:.2g} "
                   f"{'≤' if err <= tol else '>'} {tol:g})")
+    band = view.scenario.path_attitude
+    if band is not None:  # path: {base_attitude: [lo, hi]}, kept over the whole motion
+        lo, hi = band
+        a.axhspan(lo, hi, color=OKABE_ITO["bluish green"], alpha=0.15, lw=0, gid="path-band",
+                  label=f"path constraint [{lo:g}, {hi:g}] rad (motion in "
+                  f"[{X[:, 0].min():.3f}, {X[:, 0].max():.3f}])")
     a.set_ylabel("base attitude [rad]")
     a.legend(loc="best", fontsize=7)
 
 
-def _plot_rates(a: Axes, view: PlanView) -> None:
+def _plot_rates(a: Axes, view: Rollout) -> None:
     """The DEM rates [rad/s]; with a rest goal, the band +-max_rate (gid ``rate-limit``) and
     an inset (gid ``rate-inset``) zoomed on the end of the motion, where the band applies."""
     t, X = view.times, view.states
@@ -295,7 +348,7 @@ def _plot_rates(a: Axes, view: PlanView) -> None:
     a.legend(loc="lower left", fontsize=7, ncol=n1 + 1)
 
 
-def _plot_torques(a: Axes, view: PlanView) -> None:
+def _plot_torques(a: Axes, view: Rollout) -> None:
     """The actuated torques [N m], a step plot of the controls, with the limits dotted."""
     limits = [b.torque_limit for b in view.model.bodies[1:]]
     pf = view.plan
@@ -326,7 +379,7 @@ def plot_time_series(plan: PlanLike, fig: Figure | None = None) -> Figure:
     if fig is None:
         fig = Figure(figsize=(8.0, 11.0), dpi=DPI)
         FigureCanvasAgg(fig)
-    view = plan_view(plan)
+    view = as_rollout(plan)
     sc = view.scenario
     n1 = sc.model.n_bodies
     t, X = view.times, view.states
@@ -356,7 +409,7 @@ def plot_time_series(plan: PlanLike, fig: Figure | None = None) -> Figure:
     a_h.legend(loc="best", fontsize=7)
     for a in axes:
         a.grid(True, lw=0.3, alpha=0.5)
-    fig.suptitle(f"{_label(view)} ({view.status}): time series ({view.integrator}, "
+    fig.suptitle(f"{_label(view)} ({view.label}): time series ({view.integrator}, "
                  f"dt = {view.dt:g} s)", fontsize=10)
     fig.align_ylabels(axes)
     fig.tight_layout()
@@ -366,6 +419,8 @@ def plot_time_series(plan: PlanLike, fig: Figure | None = None) -> Figure:
 def _momentum_scale(dem: DEMParameters, X: np.ndarray) -> float:
     """Typical size [kg m^2/s] of the links' own momentum terms (max over time of I_i |w_i|
     summed, plus m_i |c_i| |v_i|); a scale for the conserved total."""
+    if isinstance(dem, TreeDEM):
+        return tree_momentum_scale(dem, X)
     n1 = dem.n_joints
     w = np.abs(np.cumsum(X[:, n1:], axis=-1))
     return float((w * (dem.inertia + dem.mass * (np.cumsum(dem.W) ** 2))).sum(axis=-1).max())
@@ -377,19 +432,20 @@ def _momentum_scale(dem: DEMParameters, X: np.ndarray) -> float:
 def save_png(fig: Figure, path: Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
+    with atomic_path(path) as tmp:  # whole or not at all
+        fig.savefig(tmp, dpi=DPI)
     log.info("wrote %s", path)
     return path
 
 
 def plan_figure(plan: PlanLike, path: str | Path) -> Path:
     """One PNG with the trees (Fig. 6/7, left) and the path (Fig. 8, right)."""
-    view = plan_view(plan)
+    view = as_rollout(plan)
     fig = Figure(figsize=(12.0, 6.0), dpi=DPI)
     FigureCanvasAgg(fig)
     left, right = fig.subplots(1, 2)
     plot_trees(view, ax=left)
     plot_path(view, ax=right)
-    fig.suptitle(f"{_label(view)}: {view.status}", fontsize=11)
+    fig.suptitle(f"{_label(view)}: {view.label}", fontsize=11)
     fig.tight_layout()
     return save_png(fig, Path(path))

@@ -5,16 +5,18 @@ Blocks of Fig. 5 and where they live:
 * Init Parameters / Init Map — :class:`PlannerOptions`,
 :class:`~ffplanner.problem.scenario.Scenario`;
 * IK Solver — :func:`ffplanner.core.kinematics.solve_ik` (goal roots, at rest, collision-free);
-* Random Sampler — :meth:`KinodynamicRRT.sample_state`;
+* Random Sampler — the injected sampler part (:mod:`~ffplanner.planners.rrt.samplers`);
 * Closest Neighbor — :meth:`KinodynamicRRT.nearest` (CVF rejection, dead nodes skipped);
-* Input Sampler — :func:`~ffplanner.planners.rrt.inputs.sample_input_sets` over Table 1
+* Input Sampler — :func:`~ffplanner.planners.rrt.inputs.sample_columns` over Table 1
   (all m**n sets, or ``max_input_sets`` of them drawn at random);
 * Model Integration — :class:`~ffplanner.core.integrators.BatchPropagator` (all sets at once);
-* Build SM / Collision Detection — :class:`~ffplanner.collision.world.SATWorld`;
+* Build SM / Collision Detection — :class:`~ffplanner.collision.world.SATWorld` (with the
+  integration and the rate check in one compiled call per expansion for the built-in parts:
+  :mod:`~ffplanner.planners.rrt.expansion`);
 * Update Info — :meth:`Tree.add_cvf` and the tried inputs (:meth:`Tree.mark_tried`);
 * Select Best Set / Add to Tree — :meth:`KinodynamicRRT.extend`;
 * Check Connection — :meth:`KinodynamicRRT.try_connect` (rho < delta, re-simulate, repair);
-* Build Path — :meth:`KinodynamicRRT.build_controls`;
+* Build Path — :func:`~ffplanner.planners.rrt.tree.build_controls`;
 * Reset — the restart in :meth:`KinodynamicRRT.solve`.
 
 The backward tree is integrated with dt' = -dt: a child c of node p satisfies
@@ -36,23 +38,20 @@ import numpy as np
 
 from ffplanner.core.kinematics import end_effector
 from ffplanner.errors import InputError
+from ffplanner.planners.margin import closest_pair, largest_margin, margin_advice, search_note
 from ffplanner.planners.parts import PlannerParts, PointTarget, default_parts
 from ffplanner.planners.rrt.arrive import ArrivalSteer
-from ffplanner.planners.rrt.inputs import (
-    draw_untried,
-    input_indices,
-    input_table,
-    sample_input_sets,
-)
+from ffplanner.planners.rrt.expansion import Expander
+from ffplanner.planners.rrt.inputs import input_scale
 from ffplanner.planners.rrt.metric import Metric
 from ffplanner.planners.rrt.nearest import nearest_euclidean
 from ffplanner.planners.rrt.reorient import ReorientSteer
 from ffplanner.planners.rrt.reorienting import ReorientingSearch
-from ffplanner.planners.rrt.samplers import StateSampler, configuration_bounds
+from ffplanner.planners.rrt.samplers import configuration_bounds
 from ffplanner.planners.rrt.steering import Steering
-from ffplanner.planners.rrt.tree import Tree
+from ffplanner.planners.rrt.tree import Tree, backward_controls, build_controls, forward_controls
 from ffplanner.plans.checks import collision_report
-from ffplanner.plans.result import Control, PlanResult
+from ffplanner.plans.plan import Control, Plan
 from ffplanner.plans.verify import verify_plan
 from ffplanner.problem.options import PlannerOptions
 from ffplanner.problem.scenario import Scenario
@@ -89,13 +88,18 @@ class KinodynamicRRT(ReorientingSearch):
         #: the torque limits the planner uses: the model's, less the headroom kept for
         #: feedback (``torque_headroom``; a tracking controller may use the rest)
         self.limits = self.model.torque_limits * (1.0 - options.torque_headroom)
-        self.delta = options.delta_torque * self.limits
+        #: Table 1 scaled to the robot (1 for the UARM-E): the search's torques are within
+        #: these; steering and the arrival may use all of ``limits``
+        self.input_scale = input_scale(self.dem, self.limits) if options.scale_inputs else 1.0
+        self.search_limits = self.input_scale * self.limits
+        self.delta = options.delta_torque * self.search_limits
         self.n_inputs = options.k**self.n  # eq. 3 index space (a Python int)
         if self.n_inputs >= 2**63:
             raise InputError(f"k**n = {options.k}**{self.n} input sets overflow the int64 "
                              "indices of eq. 3", source="planner options", field="k")
+        #: the candidates of an expansion (compiled for the built-in parts)
+        self.expander = Expander(options, self.n, self.delta, self.search_limits)
         self.lo, self.hi = configuration_bounds(scenario)
-        self._state_sampler = StateSampler(self.world, self.lo, self.hi, options.sample_speed)
         #: the goal point as a target (end-effector goals aimed at with the default metric)
         self._goal_point = (PointTarget(self.goal.point)
                             if self.goal.point is not None and options.metric == "default"
@@ -104,13 +108,20 @@ class KinodynamicRRT(ReorientingSearch):
         #: the goal asks to arrive at rest: plans end by a connection to the backward
         #: tree (rooted at rest) or by the rest-steering repair, never in passing
         self.rest = self.goal.at_rest
+        #: arrivals are tried from forward nodes this close to the goal; with a path
+        #: constraint from any node (the arrival's shape keeps the band, random edges
+        #: rarely get near the goal inside it)
+        self.arrive_radius = (options.arrive_radius if scenario.path_attitude is None
+                              else math.inf)
         self.steering = Steering(self.prop, self.goal, self.limits, options,
                                  scenario.start_state)
         # the arrival and the verification integrate with copies of the propagator (their
         # own step counters: the verification's steps are not search work)
         self.arrival = ArrivalSteer(scenario, self.world, options, options.max_speed,
-                                    propagator=copy.copy(self.prop))
+                                    propagator=copy.copy(self.prop), goal=self.goal)
         self._verify_prop = copy.copy(self.prop)
+        #: the largest certificate of the candidates demoted for the margin [m]
+        self.best_short = -math.inf
         #: the reorientation (.reorienting) and its own spawned stream (the search's
         #: stream is not advanced by it); needs_reorient is set by reorient_from_start
         self.reorient, self.needs_reorient = ReorientSteer(self.arrival), False
@@ -120,15 +131,22 @@ class KinodynamicRRT(ReorientingSearch):
                       "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
                       "goal_steer_successes": 0,
                       "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0, "demoted": 0,
+                      "margin_demoted": 0,
                       "tree_nodes": [0, 0], "steps_propagated": 0, "reorient_attempts": 0,
                       "reorient_successes": 0, "reorient_turns": 0}
 
     # ------------------------------------------------------------------ set-up checks
     def _why(self, q: np.ndarray) -> str:
-        why = collision_report(self.world, q)
-        if self.opts.clearance > 0 and "obstacle" in why:
-            why += f" grown by clearance = {self.opts.clearance:g} m"
-        return why
+        """Why ``q`` is invalid in the planning world: a limit or a collision, or (valid
+        in the true world) the margin it cannot keep, by how much, and the option."""
+        why = collision_report(self.true_world, q)
+        if why != "valid" or self.true_world is self.world:
+            return why
+        if not self.world.within_limits(np.asarray(q)[None])[0]:
+            return (f"a joint is within {self.opts.limit_margin:g} rad of its limit (planner "
+                    "option limit_margin)")
+        return margin_advice(*closest_pair(self.scenario, q), self.opts.clearance,
+                             largest_margin(self.scenario, q, self.opts.validity))
 
     def check_start(self) -> None:
         q0 = self.scenario.start_q
@@ -138,8 +156,25 @@ class KinodynamicRRT(ReorientingSearch):
 
     def goal_states(self) -> np.ndarray:
         """Goal roots at rest (:meth:`~.parts.GoalRegion.roots`): ``goal_roots`` of them,
-        valid in the planning world."""
-        return self.goal.roots(self.rng, self.opts.goal_roots, self.world, why=self._why)
+        valid in the planning world.  When none keeps the clearance margin but some are
+        collision-free, the error says by how much the best of them falls short."""
+        try:
+            return self.goal.roots(self.rng, self.opts.goal_roots, self.world, why=self._why)
+        except InputError as exc:
+            if self.opts.clearance == 0 or self.true_world is self.world:
+                raise
+            try:  # collision-free goal configurations, if any (a separate generator)
+                free = self.goal.roots(np.random.default_rng(0), self.opts.goal_roots,
+                                       self.true_world)
+            except InputError:
+                raise exc from None
+            keeps, q = max((largest_margin(self.scenario, g[: self.n1], self.opts.validity),
+                            tuple(g[: self.n1])) for g in free)
+            raise InputError(f"no goal configuration keeps the clearance margin: the best "
+                             f"of {len(free)} collision-free ones found: "
+                             + margin_advice(*closest_pair(self.scenario, np.array(q)),
+                                             self.opts.clearance, keeps),
+                             source=exc.source, field=exc.field) from None
 
     # ------------------------------------------------------------------ blocks
     def new_tree(self, direction: int) -> Tree:
@@ -147,19 +182,18 @@ class KinodynamicRRT(ReorientingSearch):
         return Tree(2 * self.n1, self.n, self.n_inputs, feat_dim, direction)
 
     def add_node(self, tree: Tree, state: np.ndarray, tau: np.ndarray, parent: int,
-                 steps: int | None = None) -> int:
-        feat = self.metric.features(state, tau)
-        ee = end_effector(self.dem, state[: self.n1])
+                 steps: int | None = None, feat: np.ndarray | None = None,
+                 ee: np.ndarray | None = None) -> int:
+        """Add to Tree; ``feat`` and ``ee`` (the node's metric features and end-effector
+        [m]) when the caller computed them already."""
+        feat = self.metric.features(state, tau) if feat is None else feat
+        ee = end_effector(self.dem, state[: self.n1]) if ee is None else ee
         self.stats["nodes"] += 1
         return tree.add(state, tau, parent, feat, ee, self.opts.steps if steps is None else steps)
 
-    def sample_state(self) -> np.ndarray:
-        """A random state of the configuration sampler (:class:`~.samplers.StateSampler`)."""
-        return self._state_sampler.sample(self.rng)
-
     def target_features(self, state: np.ndarray, tau: np.ndarray | None = None) -> np.ndarray:
         if tau is None:
-            tau = self.rng.uniform(-self.limits, self.limits)
+            tau = self.rng.uniform(-self.search_limits, self.search_limits)
         return self.metric.features(state, tau)
 
     def _rho(self, tree: Tree, target) -> np.ndarray:
@@ -204,24 +238,12 @@ class KinodynamicRRT(ReorientingSearch):
         """Input Sampler, Model Integration, Collision Detection, Update Info, Select Best
         Set and Add to Tree for node ``i``; returns the new node or -1."""
         opts = self.opts
-        cols = sample_input_sets(self.rng, self.n, opts.k, opts.m, opts.max_input_sets)
-        idx = input_indices(cols, opts.k)
-        fresh = ~tree.is_tried(i, idx)
-        if not fresh.any():
-            idx = draw_untried(self.rng, tree.tried_indices(i), self.n_inputs, len(cols))
-            if idx.size == 0:
-                tree.alive[i] = False
-                return -1
-            cols = np.stack(np.unravel_index(idx, (opts.k,) * self.n), axis=1)
-        else:
-            cols, idx = cols[fresh], idx[fresh]
-        table = input_table(tree.taus[i], self.delta, self.limits, opts.k)
-        taus = table[np.arange(self.n)[None, :], cols]  # (B, n)
-        traj = self.prop.propagate(tree.states[i], taus, opts.steps,
-                                   dt=tree.direction * opts.dt)
+        cand = self.expander.candidates(tree, i, self.rng, self.prop, self.world)
+        if cand is None:
+            tree.alive[i] = False
+            return -1
+        idx, taus, traj, ok = cand.idx, cand.taus, cand.traj, cand.ok
         self.stats["expansions"] += 1
-        ok = self.world.valid_paths(traj[..., : self.n1])
-        ok &= np.all(np.abs(traj[..., self.n1:]) <= opts.max_speed, axis=(1, 2))
         # Update Info: tried inputs and the CVF
         tree.mark_tried(i, idx)
         c = int((~ok).sum())
@@ -247,10 +269,10 @@ class KinodynamicRRT(ReorientingSearch):
         if isinstance(target, PointTarget):
             ee = end_effector(self.dem, ends[:, : self.n1])
             b = int(np.argmin(np.hypot(*(ee - target.point).T)))
-        else:
-            feats = self.metric.features(ends, taus[ok])
-            b = int(np.argmin(self.metric.distance(feats, target)))
-        return self.add_node(tree, ends[b], taus[ok][b], i)
+            return self.add_node(tree, ends[b], taus[ok][b], i, ee=ee[b])
+        feats = self.metric.features(ends, taus[ok])
+        b = int(np.argmin(self.metric.distance(feats, target)))
+        return self.add_node(tree, ends[b], taus[ok][b], i, feat=feats[b])
 
     # ------------------------------------------------------------------ connection
     def try_goal(self, fwd: Tree, i: int):
@@ -307,22 +329,9 @@ class KinodynamicRRT(ReorientingSearch):
         self.stats["arrive_successes"] += 1
         return controls, sim
 
-    def forward_controls(self, tree: Tree, i: int) -> list[Control]:
-        """Controls from the forward tree's root to node i."""
-        path = tree.path_to_root(i)[::-1]
-        return [Control(tau=tree.taus[j].copy(), steps=int(tree.steps[j])) for j in path[1:]]
-
-    def backward_controls(self, tree: Tree, j: int) -> list[Control]:
-        """Controls from the backward tree's node j forward in time to its root."""
-        path = tree.path_to_root(j)
-        return [Control(tau=tree.taus[k].copy(), steps=int(tree.steps[k])) for k in path[:-1]]
-
-    def build_controls(self, fwd: Tree, i: int, bwd: Tree | None, j: int) -> list[Control]:
-        """Build Path: the forward half then the backward half, in forward time."""
-        out = self.forward_controls(fwd, i)
-        if bwd is not None:
-            out += self.backward_controls(bwd, j)
-        return out
+    forward_controls = staticmethod(forward_controls)
+    backward_controls = staticmethod(backward_controls)
+    build_controls = staticmethod(build_controls)
 
     def try_connect(self, fwd: Tree, i: int, bwd: Tree, j: int):
         """Check Connection: bridge the actuated-joint gap (``bridge``), join the halves,
@@ -358,11 +367,15 @@ class KinodynamicRRT(ReorientingSearch):
         opts = self.opts
         v = verify_plan(self.scenario, controls, self.world, self.true_world, opts.dt,
                         opts.integrator, opts.max_speed, propagator=self._verify_prop,
-                        goal=self.goal)
+                        goal=self.goal, margin=opts.clearance)
         if not v.ok:
             if "continuous" in v.kinds:
                 self.stats["demoted"] += 1
                 log.debug("candidate demoted by the DOP853 check: %s", v.reasons)
+            if "margin" in v.kinds:  # certified clear, but closer than the margin
+                self.stats["margin_demoted"] += 1
+                self.best_short = max(self.best_short,
+                                      float(v.continuous["certified_clearance_m"]))
             return None
         v.sim.continuous = v.continuous
         return v.sim
@@ -388,7 +401,7 @@ class KinodynamicRRT(ReorientingSearch):
                 self.best_goal = err
                 if err < self.closest.goal_error:
                     self.closest = report
-            if self.rest and opts.arrive and err <= opts.arrive_radius:
+            if self.rest and opts.arrive and err <= self.arrive_radius:
                 found = self.try_arrive(fwd, k, err)
                 if found is not None:
                     return found
@@ -432,7 +445,7 @@ class KinodynamicRRT(ReorientingSearch):
             return float(np.hypot(*(tree.ee[i] - target.point)))
         return float(self.metric.distance(tree.feats[i:i + 1], target)[0])
 
-    def solve(self, progress: Callable[[dict], None] | None = None) -> PlanResult:
+    def solve(self, progress: Callable[[dict], None] | None = None) -> Plan:
         """Run the search until a verified plan is found or the budget is spent: attempts
         (fresh trees) until one finds a plan, the node budget is spent or a time cap hits."""
         opts = self.opts
@@ -541,8 +554,8 @@ class KinodynamicRRT(ReorientingSearch):
         return None, False
 
     def _result(self, found, out_of_time: bool, fwd: Tree, bwd: Tree | None,
-                goals: np.ndarray) -> PlanResult:
-        """The search's :class:`PlanResult`: the verified plan, or why there is none."""
+                goals: np.ndarray) -> Plan:
+        """The search's :class:`Plan`: the verified plan, or why there is none."""
         opts = self.opts
         self.stats["tree_nodes"] = [int(fwd.size), int(bwd.size) if bwd is not None else 0]
         # integration steps of the search (expansions, bridges, repairs, arrivals; not the
@@ -557,22 +570,28 @@ class KinodynamicRRT(ReorientingSearch):
         trees = {"forward": fwd.ee[: fwd.size].copy()}
         if bwd is not None:
             trees["backward"] = bwd.ee[: bwd.size].copy()
-        common = dict(scenario=self.scenario.to_dict(), integrator=opts.integrator, dt=opts.dt,
+        common = dict(scenario=self.scenario, integrator=opts.integrator, dt=opts.dt,
                       start_state=self.scenario.start_state.copy(), stats=stats,
                       options=opts.to_dict(), trees=trees)
         if found is None:
-            budget = (f"{opts.max_nodes} nodes" if not out_of_time
+            budget = (f"the budget of {opts.max_nodes} nodes" + (
+                          f" (the last iteration ended at {self.stats['nodes']})"
+                          if self.stats["nodes"] > opts.max_nodes else "")
+                      if not out_of_time
                       else f"the time limit of {opts.time_limit:g} s"
                       if time.perf_counter() > self._deadline
                       else f"the CPU limit of {opts.cpu_limit:g} s")
             missed = "; ".join(self.closest.missed()) or "all goal conditions met"
-            return PlanResult(status="failed",
+            return Plan(status="failed",
                               message=f"no path within {budget}; closest forward node: "
                                       f"{missed}; the goal is reachable ({len(goals)} "
                                       "collision-free goal configurations, at rest, root "
-                                      "the backward tree)", **common)
+                                      "the backward tree)" + search_note(
+                                          opts.clearance, self.stats["margin_demoted"],
+                                          self.best_short), **common)
         controls, sim = found
         checks = sim.checks(self.true_world)
         checks["certified_clearance_m"] = sim.continuous["certified_clearance_m"]
-        return PlanResult(status="solved", controls=controls, states=sim.states, checks=checks,
+        checks["clearance_margin_m"] = opts.clearance  # what the certificate proved it keeps
+        return Plan(status="solved", controls=controls, states=sim.states, checks=checks,
                           message="solved", **common)

@@ -40,11 +40,14 @@ PRESETS: dict[str, dict[str, Any]] = {
         "repair": False,
         "arrive": False,
         "connect_tries": 0,  # every pair closer than delta is tried
+        "clearance": 0.0,  # the paper keeps no margin: plans may touch (our default: 1 cm)
+        "limit_margin": 0.0,  # nor from the joint limits (our default: 0.05 rad)
         # what the paper leaves open (docs/paper-preset.md gives the reasons)
         "steps": 400,  # edge duration 0.4 s, as ours
         "k": 5,
         "m": 3,
         "delta_torque": 0.3,
+        "scale_inputs": False,  # Table 1 in the limits as given (1 for the UARM-E anyway)
         "goal_bias": 0.15,
         "connect_delta": 0.007,  # rho < delta <=> about sum |p_a - p_b| < 1 cm
         "goal_roots": 1,  # the second tree is rooted at one IK solution, at rest

@@ -28,8 +28,10 @@ from matplotlib.patches import Circle, Patch, Polygon
 
 from ffplanner.core.kinematics import dem_joint_positions, end_effector
 from ffplanner.errors import InputError
-from ffplanner.plans.rollout import PlanLike, PlanView, plan_view
+from ffplanner.output import atomic_path
+from ffplanner.plans.plan import PlanLike, Rollout, as_rollout
 from ffplanner.viz.figures import goal_region
+from ffplanner.viz.tree_drawing import arm_polylines, goal_discs, is_tree_scenario, leaf_traces
 from ffplanner.viz.viewer.scene import (
     COLORS,
     HOLD_S,
@@ -56,7 +58,7 @@ def _c(key: str) -> str:
     return f"#{COLORS[key]:06x}"
 
 
-def _legend_handles(view: PlanView) -> list:
+def _legend_handles(view: Rollout) -> list:
     """Proxy artists for the figure legend, the same entries as the viewer's legend."""
     handles = []
     for key, label, colors in legend_entries(view):
@@ -84,7 +86,7 @@ def _legend_handles(view: PlanView) -> list:
 class _FrameRenderer:
     """One figure: the still parts drawn once, the moving ones blitted over them per frame."""
 
-    def __init__(self, view: PlanView, size: tuple[int, int]) -> None:
+    def __init__(self, view: Rollout, size: tuple[int, int]) -> None:
         self.view = view
         w, h = size
         self.fig = Figure(figsize=(w / _DPI, h / _DPI), dpi=_DPI)
@@ -107,6 +109,9 @@ class _FrameRenderer:
         centre, radius = goal_region(sc)
         ax.add_patch(Circle(tuple(centre), radius, facecolor=_c("goal"), alpha=0.5,
                             edgecolor=_c("goal"), zorder=1))
+        for _, c, r in goal_discs(sc)[1:]:  # a tree: the other named leaves' goals
+            ax.add_patch(Circle(tuple(c), r, facecolor=_c("goal"), alpha=0.5,
+                                edgecolor=_c("goal"), zorder=1))
         for name, pts in view.trees.items():
             if len(pts):
                 color = f"#{COLORS.get(name, COLORS['tree_other']):06x}"
@@ -116,6 +121,9 @@ class _FrameRenderer:
         self.trace = end_effector(view.dem, view.states[:, :n1])
         ax.plot(self.trace[:, 0], self.trace[:, 1], color=_c("path"), lw=0.8, alpha=0.25,
                 zorder=3)
+        if is_tree_scenario(sc):  # every leaf's trace, faint
+            for _, tr in leaf_traces(sc, view.states[:, :n1]):
+                ax.plot(tr[:, 0], tr[:, 1], color=_c("path"), lw=0.8, alpha=0.25, zorder=3)
         ax.plot([0.0], [0.0], marker="+", color="0.3", ms=8, zorder=3)
         # equal scales: the limits take the axes' own width / height ratio
         lo, hi = scene_bounds(view)
@@ -156,10 +164,16 @@ class _FrameRenderer:
         for b, (body, patch) in enumerate(zip(view.model.bodies, self.bodies)):
             c, s = math.cos(phi[0, b]), math.sin(phi[0, b])
             patch.set_xy(body.shape @ np.array([[c, s], [-s, c]]) + origins[0, b])
-        J = dem_joint_positions(view.dem, q[0])
+        if is_tree_scenario(view.scenario):  # each arm's joints, NaN between the arms
+            arms = [pts for _, pts in arm_polylines(view.scenario, q[0])]
+            J = np.vstack([np.vstack([a, [[np.nan, np.nan]]]) for a in arms])
+            tips = np.array([a[-1] for a in arms])
+        else:
+            J = dem_joint_positions(view.dem, q[0])
+            tips = J[-1:]
         self.dem_line.set_data(J[:, 0], J[:, 1])
         self.done.set_data(self.trace[:i + 1, 0], self.trace[:i + 1, 1])
-        self.ee.set_data([J[-1, 0]], [J[-1, 1]])
+        self.ee.set_data(tips[:, 0], tips[:, 1])
         T = view.duration
         t = float(view.times[i])
         self.clock.set_text(f"t = {t:5.2f} s / {T:.2f} s" + ("  (end)" if end else ""))
@@ -178,7 +192,7 @@ def render_frames(plan: PlanLike, fps: float = 15.0, size: tuple[int, int] = FRA
     would be needed) plus the final state; every frame shows for 1/fps s, the last one for
     1/fps + HOLD_S.  ``size`` = (width, height) [px].
     """
-    view = plan_view(plan)
+    view = as_rollout(plan)
     idx, _, fps = sample_times(view, float(fps), int(max_frames))
     r = _FrameRenderer(view, size)
     for k, i in enumerate(idx):
@@ -207,7 +221,7 @@ def write_gif(plan: PlanLike, path: str | os.PathLike, fps: float = 15.0,
     from PIL import Image
 
     out = output_path(path, ".gif", "--gif")
-    view = plan_view(plan)
+    view = as_rollout(plan)
     frames: list = []
     durations: list[int] = []
     palette = None
@@ -223,8 +237,9 @@ def write_gif(plan: PlanLike, path: str | os.PathLike, fps: float = 15.0,
         ms = max(20, 10 * int(round(100 * elapsed)) - shown)
         durations.append(ms)
         shown += ms
-    frames[0].save(out, save_all=True, append_images=frames[1:], duration=durations, loop=0,
-                   optimize=False, disposal=1)
+    with atomic_path(out) as tmp:  # whole or not at all
+        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:],
+                       duration=durations, loop=0, optimize=False, disposal=1)
     log.info("wrote %s (%d frames, %.1f MB)", out, len(frames), out.stat().st_size / 1e6)
     return out
 
@@ -236,24 +251,25 @@ def write_mp4(plan: PlanLike, path: str | os.PathLike, fps: float = 30.0,
     import imageio_ffmpeg
 
     out = output_path(path, ".mp4", "--mp4")
-    view = plan_view(plan)
+    view = as_rollout(plan)
     writer = None
     count = 0
-    try:
-        for rgb, seconds in render_frames(view, fps=fps, size=size):
-            if writer is None:
-                h, w = rgb.shape[:2]
-                writer = imageio_ffmpeg.write_frames(
-                    str(out), (w, h), fps=fps, codec="libx264", pix_fmt_in="rgb24",
-                    pix_fmt_out="yuv420p", quality=7, macro_block_size=16,
-                    ffmpeg_log_level="error")
-                writer.send(None)  # start ffmpeg
-            for _ in range(max(1, int(round(seconds * fps)))):
-                writer.send(np.ascontiguousarray(rgb))
-                count += 1
-    finally:
-        if writer is not None:
-            writer.close()
+    with atomic_path(out) as tmp:  # whole or not at all
+        try:
+            for rgb, seconds in render_frames(view, fps=fps, size=size):
+                if writer is None:
+                    h, w = rgb.shape[:2]
+                    writer = imageio_ffmpeg.write_frames(
+                        str(tmp), (w, h), fps=fps, codec="libx264", pix_fmt_in="rgb24",
+                        pix_fmt_out="yuv420p", quality=7, macro_block_size=16,
+                        ffmpeg_log_level="error")
+                    writer.send(None)  # start ffmpeg
+                for _ in range(max(1, int(round(seconds * fps)))):
+                    writer.send(np.ascontiguousarray(rgb))
+                    count += 1
+        finally:
+            if writer is not None:
+                writer.close()
     log.info("wrote %s (%d frames at %g fps, %.1f MB)", out, count, fps,
              out.stat().st_size / 1e6)
     return out
