@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 from ffplanner.planners.rrt import plan
-from ffplanner.plans.rollout import plan_view
+from ffplanner.plans.plan import as_rollout
 from ffplanner.problem.scenario import load_scenario, scenario_from_dict
 from ffplanner.viz.workspace import workspace_figure, workspace_maps
 
@@ -45,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     if not result.solved or not result.stats.get("reorient_successes"):
         print(f"not a reorienting plan: {result.status}, {result.message}", file=sys.stderr)
         return 1
-    view = plan_view(result)
+    view = as_rollout(result)
     fig = workspace_figure(sc, workspace_maps(sc, grid=args.grid), view.states, view.times)
     fig.savefig(args.out, dpi=90)
     print(f"solved: motion {result.duration:.1f} s, {turns} loop turns, final base attitude "

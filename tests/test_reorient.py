@@ -167,7 +167,9 @@ BOX = {"model": "uarm-e",
 def _planner(sc):
     from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT
 
-    return KinodynamicRRT(sc, PlannerOptions(), np.random.default_rng(0))
+    # clearance 0: the chain this test knows was found without the default 1 cm margin
+    # (with it, no chain from the start is valid next to this box)
+    return KinodynamicRRT(sc, PlannerOptions(clearance=0.0), np.random.default_rng(0))
 
 
 def test_chain_of_loops_clears_the_box_and_predicts_the_goal_attitude():
@@ -201,7 +203,7 @@ def test_chain_of_loops_clears_the_box_and_predicts_the_goal_attitude():
 @pytest.mark.slow
 def test_goal_behind_a_box_is_planned_with_a_chain():
     """The whole search on BOX: solved and verified, by a reorientation of several links."""
-    r = plan(scenario_from_dict(BOX), seed=0, options={"cpu_limit": 60})
+    r = plan(scenario_from_dict(BOX), seed=0, options={"cpu_limit": 60, "clearance": 0.0})
     assert r.solved, r.message
     assert r.stats["reorient_successes"] == 1 and r.stats["reorient_links"] >= 2
     assert r.checks["continuous"]["ok"] and r.checks["certified_clearance_m"] > 0
