@@ -35,6 +35,7 @@ from __future__ import annotations
 import logging
 import math
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,8 +44,10 @@ from ffplanner.collision.tree_world import make_sat_world
 from ffplanner.core import detmath as dm
 from ffplanner.core.curvature import circle_loop
 from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
+from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
+from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_loops
 from ffplanner.plans.checks import wrap_angle
 from ffplanner.plans.controls import Control
 
@@ -58,6 +61,8 @@ _PHI = np.linspace(0.0, 2.0 * np.pi, 129)  # circle samples (one turn) for the p
 _COS_PHI, _SIN_PHI = dm.cos(_PHI), dm.sin(_PHI)
 _LINE = np.linspace(0.0, 1.0, 33)[:, None]
 _MAX_TURNS = 40
+_PER_ROOT = 4  # loops kept per goal root (half each way round)
+_SIZED = 24  # sized candidates at most per goal root and way round
 
 
 def min_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -66,20 +71,6 @@ def min_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     t2 = tau * tau
     return (t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2), 30.0 * t2 * (1.0 - tau) ** 2,
             60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau))
-
-
-@dataclass(frozen=True)
-class LoopSpec:
-    """A joint-space loop: entry ``base`` [rad] on the circle of ``radius`` [rad] in the
-    plane of ``u``, ``v`` (centre ``base - radius u``), run ``turns`` times (the sign
-    gives the direction); ``rotation`` [rad] is the base's net turn, predicted."""
-
-    base: np.ndarray
-    u: np.ndarray
-    v: np.ndarray
-    radius: float
-    turns: int
-    rotation: float
 
 
 @dataclass(frozen=True)
@@ -92,6 +83,13 @@ class Reorientation:
     loop_duration: float
     arrival_duration: float
     final_state: np.ndarray
+    #: the loops run, in order (one, or a chain: :mod:`.loop_chain`)
+    links: tuple[LoopSpec, ...] = ()
+
+    @property
+    def turns(self) -> int:
+        """Loop turns over all links."""
+        return sum(abs(s.turns) for s in self.links) or abs(self.loop.turns)
 
 
 class _Segment:
@@ -179,7 +177,9 @@ class ReorientSteer:
         plane, the ``per_radius`` circle centres (a grid over the joint box, random for
         more than three joints; at least one radius apart) whose one-turn rotation per
         estimated turn time (``|rho| / sqrt(r)``) is largest among circles inside the
-        joint limits and free of self-collision.  (centre, u, v, radius), once."""
+        joint limits and free of self-collision, and as many whose arm stays closest to
+        the CoM (largest DEM joint distance [m] over the loop) among those at least a
+        third as fast.  (centre, u, v, radius), once."""
         if self._hot is None:
             rng = np.random.default_rng(0)
             best = []
@@ -201,13 +201,22 @@ class ReorientSteer:
                     ok = self.self_world.valid_paths(
                         np.concatenate([np.zeros(L.shape[:2] + (1,)), L], axis=-1))
                     score = np.where(ok, rho, 0.0) / math.sqrt(r)
+                    # the fastest, then the most compact among those at least a third
+                    # as fast (a folded arm sweeps past obstacles as the base turns)
+                    reach = np.linalg.norm(dem_joint_positions(self.dem, np.concatenate(
+                        [np.zeros(L.shape[:2] + (1,)), L], axis=-1)), axis=-1).max(axis=(1, 2))
+                    compact = np.where(score >= score.max() / 3.0, reach, np.inf)
                     chosen: list[np.ndarray] = []
-                    for k in np.argsort(-score):
-                        if score[k] <= 0 or len(chosen) == per_radius:
-                            break
-                        if all(np.abs(C[k] - c).max() >= r for c in chosen):
-                            chosen.append(C[k])
-                            best.append((C[k], u, v, float(r)))
+                    for order in (np.argsort(-score, kind="stable"),
+                                  np.argsort(compact, kind="stable")):
+                        taken = 0
+                        for k in order:
+                            if score[k] <= 0 or taken == per_radius:
+                                break
+                            if all(np.abs(C[k] - c).max() >= r for c in chosen):
+                                chosen.append(C[k])
+                                best.append((C[k], u, v, float(r)))
+                                taken += 1
             self._hot = best
         return self._hot
 
@@ -249,11 +258,17 @@ class ReorientSteer:
         P = a[..., None, :] + _LINE * (b - a)[..., None, :]
         return attitude_along(self.dem, 0.0, P)[..., -1]
 
-    def choose_loop(self, theta_s: float, a_s: np.ndarray, root: np.ndarray
+    def choose_loop(self, theta_s: float, a_s: np.ndarray, root: np.ndarray,
+                    accept: Callable[[LoopSpec, np.ndarray], bool] | None = None
                     ) -> list[LoopSpec]:
         """Loops, best first, that take the base from ``theta_s`` at rest at joints
-        ``a_s`` to the root's attitude at the root's joints: candidates ranked by joint
-        path length, each sized (turns, radius) for the predicted attitude."""
+        ``a_s`` to the root's attitude at the root's joints: candidates ranked by the
+        estimated duration, each sized (turns, radius) for the predicted attitude, both
+        ways round (``_PER_ROOT / 2`` each); with ``accept(spec, a_goal)`` (e.g. the poses,
+        and those of the straight line on to the goal joints, valid in the
+        planner's world) only accepted loops count, down the ranking for up to
+        ``_SIZED`` sized candidates each way (small slow loops whose arm sweeps clear
+        of the obstacles come after the fast wide ones)."""
         th_goal, a_goal = float(root[0]), root[1:self.n1]
         cands = self._candidates(a_s, a_goal)
         E = np.array([c[0] for c in cands])
@@ -267,32 +282,45 @@ class ReorientSteer:
         inside &= self.self_world.valid_paths(
             np.concatenate([np.zeros(loops.shape[:2] + (1,)), loops], axis=-1))
         rho = attitude_along(self.dem, 0.0, loops)[:, -1]
-        need = wrap_angle(th_goal - theta_s - self._line_rotation(a_s, E)
-                          - self._line_rotation(E, np.broadcast_to(a_goal, E.shape)))
+        raw = (th_goal - theta_s - self._line_rotation(a_s, E)
+               - self._line_rotation(E, np.broadcast_to(a_goal, E.shape)))
+        need = wrap_angle(raw)
+        # each candidate both ways round: the short turn, and the long one (2 pi - |need|
+        # the other way) whose arm sweeps the complementary directions, past other obstacles
+        need = np.concatenate([need, need - 2.0 * np.pi * np.sign(need)])
+        raw = np.tile(raw, 2)
+        cands, rho, inside = cands + cands, np.tile(rho, 2), np.tile(inside, 2)
+        E, R = np.tile(E, (2, 1)), np.tile(R, 2)
         ok = inside & (np.abs(rho) > 1e-4)
         turns = np.where(ok, np.ceil(np.abs(need) / np.maximum(np.abs(rho), 1e-12)), np.inf)
         turns = np.maximum(turns, 1)
         length = self.time_estimate(a_s, E, a_goal, R, turns)
         length = np.where(ok & (turns <= _MAX_TURNS), length, np.inf)
         out = []
-        seen = set()
-        for i in np.argsort(length):
-            if not np.isfinite(length[i]) or len(out) >= 10:
-                break
-            key = (tuple(np.round(E[i], 3)), tuple(np.round(U[i], 3)), round(float(R[i]), 3))
-            if key in seen:
-                continue
-            seen.add(key)
-            spec = self._size(theta_s, a_s, th_goal, a_goal, cands[i], int(turns[i]),
-                              float(np.sign(need[i] * rho[i]) or 1.0))
-            if spec is not None:
-                out.append(spec)
+        for way in (slice(0, len(U)), slice(len(U), 2 * len(U))):  # short, then long way
+            seen, kept = set(), 0
+            for i in way.start + np.argsort(length[way], kind="stable"):
+                if (not np.isfinite(length[i]) or kept >= _PER_ROOT // 2
+                        or len(seen) >= _SIZED):
+                    break
+                key = (tuple(np.round(E[i], 3)), tuple(np.round(cands[i][1], 3)),
+                       round(float(R[i]), 3))
+                if key in seen:
+                    continue
+                seen.add(key)
+                spec = self._size(theta_s, a_s, th_goal + (need[i] - raw[i]), a_goal,
+                                  cands[i], int(turns[i]),
+                                  float(np.sign(need[i] * rho[i]) or 1.0))
+                if spec is not None and (accept is None or accept(spec, a_goal)):
+                    out.append(spec)
+                    kept += 1
         return out
 
     def _size(self, theta_s, a_s, th_goal, a_goal, cand, turns: int, sign: float
               ) -> LoopSpec | None:
-        """Solve the radius (secant, in (0, 1.1 r]) for the exact predicted attitude with
-        ``turns`` turns; entry points of centred candidates move with the radius."""
+        """Solve the radius (secant, in (0, 1.1 r]) for the exact predicted attitude
+        ``th_goal`` [rad, not wrapped: which way round] with ``turns`` turns; entry points
+        of centred candidates move with the radius."""
         entry, u, v, r0 = cand
         centre = entry - r0 * u
         anchored_at_entry = bool(np.allclose(entry, a_s) or np.allclose(entry, a_goal))
@@ -307,7 +335,7 @@ class ReorientSteer:
                                                                    _PHI))[-1])
             pred = (theta_s + self._line_rotation(a_s, s.base) + turns * rot
                     + self._line_rotation(s.base, a_goal))
-            return float(wrap_angle(pred - th_goal)), rot
+            return float(pred - th_goal), rot
 
         r_a, r_b = 0.5 * r0, r0
         f_a, f_b = miss(r_a)[0], miss(r_b)[0]
@@ -329,9 +357,11 @@ class ReorientSteer:
         return LoopSpec(base=s.base, u=s.u, v=s.v, radius=r_b, turns=turns, rotation=rot)
 
     # ------------------------------------------------------------------ the motion
-    def segments(self, x0: np.ndarray, spec: LoopSpec) -> list[_Segment]:
-        """The joint paths of the loop part: stop (moving ``x0``), line to the loop's
-        entry, the loop's turns."""
+    def segments(self, x0: np.ndarray, spec: LoopSpec | list[LoopSpec], a_end=None
+                 ) -> list[_Segment]:
+        """The joint paths of the loop part: stop (moving ``x0``), then for each loop (one,
+        or a chain) the line to its entry and its turns; then the line on to ``a_end``
+        (the goal joints) if given."""
         n1 = self.n1
         a0, v0 = x0[1:n1], x0[n1 + 1:]
         segs = []
@@ -341,10 +371,14 @@ class ReorientSteer:
                             a1=self.stop_point(x0))
             segs.append(stop)
             a_s = stop.a1
-        d = float(np.abs(spec.base - a_s).sum())
-        if d > 1e-9:
-            segs.append(_Segment(_line(a_s, spec.base), d))
-        segs.append(_Segment(_loop_geom(spec), 2 * np.pi * spec.radius * abs(spec.turns)))
+        for sp in (spec if isinstance(spec, list) else [spec]):
+            d = float(np.abs(sp.base - a_s).sum())
+            if d > 1e-9:
+                segs.append(_Segment(_line(a_s, sp.base), d))
+            segs.append(_Segment(_loop_geom(sp), 2 * np.pi * sp.radius * abs(sp.turns)))
+            a_s = sp.base
+        if a_end is not None and float(np.abs(a_end - a_s).sum()) > 1e-9:
+            segs.append(_Segment(_line(a_s, a_end), float(np.abs(a_end - a_s).sum())))
         return segs
 
     def stop_point(self, x0: np.ndarray) -> np.ndarray:
@@ -375,10 +409,13 @@ class ReorientSteer:
                 return False
         return False
 
-    def poses_valid(self, theta0: float, segs: list[_Segment]) -> bool:
-        """Every pose of the joint paths (base attitude by zero momentum) valid."""
+    def poses_valid(self, theta0: float, segs: list[_Segment], a_end=None) -> bool:
+        """Every pose of the joint paths (base attitude by zero momentum), and of the
+        straight line on to joints ``a_end`` if given, valid."""
         A = np.concatenate([seg.eval(np.linspace(0.0, 1.0, seg.samples()))[0]
                             for seg in segs])
+        if a_end is not None:
+            A = np.concatenate([A, A[-1] + _LINE * (a_end - A[-1])])
         Q = np.column_stack([attitude_along(self.dem, theta0, A), A])
         return bool(np.all(self.world.valid(Q)))
 
@@ -419,29 +456,61 @@ class ReorientSteer:
         theta_s = float(x0[0])
         if np.abs(x0[n1 + 1:]).max() > 1e-9:
             theta_s += float(self._stop_rotation(x0))
-        options = []
+        def accept(spec: LoopSpec, a_goal: np.ndarray) -> bool:
+            if self.poses_valid(float(x0[0]), self._segments_timed(x0, spec), a_goal):
+                return True
+            self._fail("collision")
+            return False
+
+        options: list = []
         for root in roots:
-            for spec in self.choose_loop(theta_s, a_s, root[:n1]):
-                options.append(spec)
-        if not options:
-            return self._fail("no loop")
+            options += self.choose_loop(theta_s, a_s, root[:n1], accept)
         options.sort(key=lambda s: float(self.time_estimate(
             a_s, s.base, s.base, np.array(s.radius), np.array(abs(s.turns)))))
+        if not options:
+            options = self._chains(x0, theta_s, a_s, roots)
+        if not options:
+            return self._fail("no loop")
         tried = 0
-        for spec in options[:40]:
-            segs = self.segments(x0, spec)
-            if segs[0].v0 is not None:
-                self._time(segs[0])
-            if not self.poses_valid(float(x0[0]), segs):
-                self._fail("collision")
-                continue
-            found = self._try(x0, segs, spec, rng)
+        for spec in options:
+            spec, a_end = spec if isinstance(spec, tuple) else (spec, None)
+            found = self._try(x0, self._segments_timed(x0, spec, a_end), spec, rng)
             if found is not None:
                 return found
             tried += 1
             if tried >= 4:
                 break
         return None
+
+    def _chains(self, x0: np.ndarray, theta_s: float, a_s: np.ndarray, roots: np.ndarray
+                ) -> list[list[LoopSpec]]:
+        """Chains of loops (:func:`.loop_chain.chain_loops`) to each root both ways round
+        whose whole motion from ``x0`` is valid, the straight line on to the root's joints
+        included (tracked too: the arrival then only corrects the tracking's small error);
+        (links, goal joints), at most one chain per root."""
+        n1 = self.n1
+
+        def accept_last(theta: float, a: np.ndarray, spec: LoopSpec, a_goal) -> bool:
+            rest = np.concatenate(([theta], a, np.zeros(n1)))
+            return self.poses_valid(theta, self.segments(rest, spec), a_goal)
+
+        out = []
+        for root in roots:
+            need = float(wrap_angle(root[0] - theta_s))
+            for target in (theta_s + need, theta_s + need - 2.0 * np.pi * np.sign(need)):
+                links = chain_loops(self, theta_s, a_s, target, root[1:n1], accept_last)
+                if links is not None and self.poses_valid(
+                        float(x0[0]), self._segments_timed(x0, links, root[1:n1])):
+                    out.append((links, root[1:n1]))
+                    break
+        return out
+
+    def _segments_timed(self, x0: np.ndarray, spec, a_end=None) -> list[_Segment]:
+        """:meth:`segments` with the stop (if any) timed: its path depends on its time."""
+        segs = self.segments(x0, spec, a_end)
+        if segs[0].v0 is not None:
+            self._time(segs[0])
+        return segs
 
     def _stop_rotation(self, x0: np.ndarray) -> float:
         """Base turn [rad] of the stop segment (at its timed duration)."""
@@ -451,9 +520,11 @@ class ReorientSteer:
         a = seg.eval(np.linspace(0.0, 1.0, 97))[0]
         return float(attitude_along(self.dem, 0.0, a)[-1])
 
-    def _try(self, x0: np.ndarray, segs: list[_Segment], spec: LoopSpec, rng
-             ) -> Reorientation | None:
-        """Time, execute and arrive for one loop whose poses are valid."""
+    def _try(self, x0: np.ndarray, segs: list[_Segment], spec: LoopSpec | list[LoopSpec],
+             rng) -> Reorientation | None:
+        """Time, execute and arrive for one loop (or chain) whose poses are valid."""
+        links = tuple(spec) if isinstance(spec, list) else (spec,)
+        spec = links[-1]
         if not all(self._time(seg) for seg in segs):
             return self._fail("torque")
         controls, traj, x = self.execute(x0, segs)
@@ -468,7 +539,7 @@ class ReorientSteer:
         return Reorientation(controls=controls + arrival.controls, loop=spec,
                              loop_duration=float(sum(seg.T for seg in segs)),
                              arrival_duration=arrival.duration,
-                             final_state=arrival.final_state)
+                             final_state=arrival.final_state, links=links)
 
     def _fail(self, why: str) -> None:
         self.failures[why] += 1
