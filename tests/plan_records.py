@@ -31,7 +31,10 @@ keeps no margin (the paper has none), so its record is the one before.  All eigh
 when the expansion was compiled (planners/rrt/expansion.py): the Input Sampler draws one
 integer for every joint's columns (inputs.sample_columns), another random stream:
 fly-birrt solves again, state-sampling still fails within 3,000 nodes, paper-preset (no
-margin) solves at 183 nodes.
+margin) solves at 183 nodes.  paper_task-1, paper_task-3, rrt and attitude again when the
+chains of loops and the loops both ways round arrived (planners/rrt/loop_chain.py, other
+candidate loops and their order): all four are now solved by a reorientation from the start
+within 5 nodes (one forward node, the loop, the arrival).
 """
 
 from __future__ import annotations
@@ -44,21 +47,21 @@ import sys
 #: iterations, expansions, [forward tree, backward tree]))
 RECORDS = {
     "paper_task-1": ("paper_task", False, 1, {}, "solved",
-        ("1930335ddffc7d49", 302, 191, 400, [153, 149])),
+        ("b73d0bbde0873776", 5, 0, 0, [1, 4])),
     "paper_task-3": ("paper_task", False, 3, {}, "solved",
-        ("4b7924d69ae77548", 659, 663, 845, [147, 104])),
+        ("5ea27219a695932d", 5, 0, 0, [1, 4])),
     "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
         ("a18e4bd42a1c0645", 873, 572, 1209, [433, 440])),
     "fly-birrt": ("paper_task", True, 2, {}, "solved",
         ("18d99b121085cb53", 1513, 934, 2004, [170, 143])),
     "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
-        ("173673058fcbae59", 251, 368, 398, [251, 0])),
+        ("b73d0bbde0873776", 1, 0, 0, [1, 0])),
     "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "failed",
         ("4f53cda18c2baa0c", 3001, 1735, 3651, [614, 660])),
     "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "solved",
         ("161c6eb4a54a2139", 183, 139, 267, [99, 84])),
     "attitude": ("paper_task_attitude", False, 0, {}, "solved",
-        ("3b091e60fc367173", 365, 231, 509, [202, 163])),
+        ("885a6c6a550050b2", 5, 0, 0, [1, 4])),
 }
 
 #: every record is planned with at most this many nodes (unless its options say otherwise)
