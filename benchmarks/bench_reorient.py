@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import json
 import multiprocessing as mp
 import shlex
 import statistics
@@ -48,10 +49,15 @@ from ffplanner.core.kinematics import end_effector, solve_ik  # noqa: E402
 from ffplanner.errors import InputError  # noqa: E402
 from ffplanner.planners.registry import Budget, solve  # noqa: E402
 from ffplanner.planners.rrt import plan  # noqa: E402
+from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT  # noqa: E402
+from ffplanner.planners.rrt.reorient import direct_swing  # noqa: E402
+from ffplanner.problem.options import PlannerOptions  # noqa: E402
 from ffplanner.problem.scenario import load_scenario, scenario_from_dict  # noqa: E402
 
 BEGIN, END = "<!-- bench:reorient -->", "<!-- /bench:reorient -->"
 TARGETS = ("free", "boxes", "paper")
+#: built-in scenarios as targets: task i is the scenario searched with seed i
+SCENARIOS = ("paper_task", "two_obstacles", "narrow_passage")
 REST = {"tolerance": 0.01, "max_rate": 0.01}
 FLY = ", goals flown through (no max_rate)"
 
@@ -88,6 +94,8 @@ def _goal_free(sc, world, rng) -> bool:
 
 def make_task(target: str, i: int) -> dict:
     """Scenario dict of task ``i`` of ``target`` (deterministic in i)."""
+    if target in SCENARIOS:
+        return load_scenario(target).to_dict()
     rng = np.random.default_rng(1000 * (TARGETS.index(target) + 1) + i)
     paper = load_scenario("paper_task")
     model, dem = paper.model, paper.dem
@@ -139,17 +147,43 @@ def fly_through(d: dict) -> dict:
     return {**d, "goal": goal}
 
 
-def run_task(args: tuple[str, int, float, str, bool]) -> dict:
-    target, i, cpu, planner, fly = args
+def parse_sets(items: list[str]) -> dict:
+    """``key=value`` planner options (values read as JSON when they parse, else text)."""
+    out = {}
+    for item in items:
+        key, _, text = item.partition("=")
+        try:
+            out[key] = json.loads(text)
+        except json.JSONDecodeError:
+            out[key] = text
+    return out
+
+
+def start_swing(d: dict, sets: dict) -> str:
+    """The start's direct swing onto the goal (:func:`~ffplanner.planners.rrt.reorient.
+    direct_swing`): "valid", "collides" or "no shape" ("moving" for a moving start)."""
+    sc = scenario_from_dict(d)
+    if np.any(sc.start_state[len(sc.start_q):] != 0.0):
+        return "moving"
+    opts = PlannerOptions.from_dict({**sc.planner, **sets})
+    return direct_swing(KinodynamicRRT(sc, opts, np.random.default_rng(0)).arrival,
+                        sc.start_state)
+
+
+def run_task(args: tuple) -> dict:
+    target, i, cpu, planner, fly, sets, swing = args
     d = make_task(target, i)
     if fly:
         d = fly_through(d)
+    if swing and start_swing(d, sets) != swing:
+        return {"target": target, "task": i, "status": "skipped"}
+    seed = i if target in SCENARIOS else 0
     t0 = time.process_time()
     try:
         if planner == "birrt":
-            r = plan(scenario_from_dict(d), seed=0, options={"cpu_limit": cpu})
+            r = plan(scenario_from_dict(d), seed=seed, options={"cpu_limit": cpu, **sets})
         else:
-            r = solve(scenario_from_dict(d), planner, seed=0, budget=Budget(cpu_limit=cpu))
+            r = solve(scenario_from_dict(d), planner, seed=seed, budget=Budget(cpu_limit=cpu))
     except InputError as exc:
         return {"target": target, "task": i, "status": "unreachable", "why": str(exc),
                 "cpu": time.process_time() - t0}
@@ -162,6 +196,7 @@ def run_task(args: tuple[str, int, float, str, bool]) -> dict:
             "cpu": time.process_time() - t0, "duration": r.duration,
             "reoriented": st.get("reorient_successes", 0) > 0,
             "turns": st.get("reorient_turns", 0), "nodes": st.get("nodes", 0),
+            "swing": st.get("direct_swing", ""),
             "why": ", ".join(f"{k} {v}" for k, v in why.items())}
 
 
@@ -169,7 +204,7 @@ def summary(rows: list[dict]) -> list[str]:
     lines = ["| target | solved | median CPU [s] | max CPU [s] | median motion [s] | "
              "reoriented | median loop turns | failures |",
              "|---|---|---|---|---|---|---|---|"]
-    for target in TARGETS:
+    for target in TARGETS + SCENARIOS:
         rs = [r for r in rows if r["target"] == target]
         if not rs:
             continue
@@ -198,18 +233,32 @@ def main(argv: list[str] | None = None) -> int:
                     "planner, e.g. ompl-RRT")
     ap.add_argument("--fly-through", action="store_true",
                     help="drop the goals' rest conditions (max_rate)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a planner option (ours), e.g. reorient_after=1000; repeatable")
+    ap.add_argument("--swing", default="", help="only the tasks whose start's direct "
+                    "swing is this (valid, collides, no shape): the others do not depend on "
+                    "option reorient_start")
+    ap.add_argument("--first", type=int, default=0, help="first task index")
+    ap.add_argument("--rows", type=Path, help="also write the rows here (JSON lines)")
     ap.add_argument("--write", type=Path)
     args = ap.parse_args(argv)
     targets = [t for t in args.targets.split(",") if t]
-    jobs = [(t, i, args.cpu_limit, args.planner, args.fly_through) for t in targets
-            for i in range(args.tasks)]
+    sets = parse_sets(args.set)
+    jobs = [(t, i, args.cpu_limit, args.planner, args.fly_through, sets, args.swing)
+            for t in targets for i in range(args.first, args.first + args.tasks)]
     t0 = time.perf_counter()
     with mp.get_context("fork").Pool(args.procs) as pool:
         rows = []
         for r in pool.imap_unordered(run_task, jobs):
+            if r["status"] == "skipped":
+                continue
             rows.append(r)
+            if args.rows:
+                with args.rows.open("a") as fh:
+                    fh.write(json.dumps(r) + "\n")
             print(f"{r['target']} {r['task']}: {r['status']} {r['cpu']:.1f} s CPU "
-                  f"{r.get('duration', 0):.1f} s motion turns {r.get('turns', 0)}",
+                  f"{r.get('duration', 0):.1f} s motion turns {r.get('turns', 0)} "
+                  f"nodes {r.get('nodes', 0)} {r.get('why', '')}",
                   file=sys.stderr, flush=True)
     wall = time.perf_counter() - t0
     cmd = "python benchmarks/bench_reorient.py " + shlex.join(argv or sys.argv[1:])
@@ -217,7 +266,8 @@ def main(argv: list[str] | None = None) -> int:
         BEGIN, "## Reorientation: goals anywhere, base attitudes over their range "
         "(bench:reorient)", "", f"`{cmd}` -- {_dt.date.today()}, {machine_line()}; "
         f"{args.procs} processes, {wall:.0f} s wall.", "",
-        f"Planner {args.planner}{FLY if args.fly_through else ''}. "
+        f"Planner {args.planner}{FLY if args.fly_through else ''}"
+        f"{(', options ' + ', '.join(args.set)) if args.set else ''}. "
         f"One search per task (seed 0, default options, {args.cpu_limit:g} s CPU cap; "
         "CPU time of the search process). See the script's docstring for the tasks.", "",
         *summary(rows), "", END])

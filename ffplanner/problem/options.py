@@ -41,7 +41,8 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
                 ("goal_stop", "arrive", "arrive_radius", "arrive_stop", "arrive_every",
                  "arrive_tries", "arrive_period", "arrive_gain", "arrive_torque_share",
                  "arrive_min_time", "arrive_settle", "arrive_bump", "arrive_bump_weight",
-                 "arrive_iterations", "reorient", "reorient_every")),
+                 "arrive_iterations", "reorient", "reorient_every", "reorient_start",
+                 "reorient_after")),
 }
 
 
@@ -167,6 +168,12 @@ class PlannerOptions:
     #   loops turn the base first (from the start, then from forward nodes near the goal);
     #   false: never
     reorient_every: int = 200  # forward nodes between two reorientations from tree nodes
+    reorient_start: str = "now"  # when the start's direct swing onto the goal exists but
+    #   collides: "now" (reorient from the start at once), "defer" (the search alone for
+    #   reorient_after forward nodes, then loops from the start and from nodes), "fallback"
+    #   (the loops' plan made at once, returned if the search alone has found none within
+    #   reorient_after nodes); docs/workspace.md
+    reorient_after: int = 500  # forward nodes of reorient_start "defer" and "fallback"
 
     @classmethod
     def from_dict(cls, data: dict[str, Any] | None, source: str = "planner options"
@@ -237,6 +244,8 @@ class PlannerOptions:
             bad("metric", f"unknown metric; one of {', '.join(METRICS)}")
         if self.sampling not in ("state", "workspace"):
             bad("sampling", "must be state or workspace")
+        if self.reorient_start not in ("now", "defer", "fallback"):
+            bad("reorient_start", "must be now, defer or fallback")
         if self.goal_steer not in ("none", "tail", "repair", "both"):
             bad("goal_steer", "must be none, tail, repair or both")
         if self.validity not in VALIDITY_CHECKERS:
@@ -267,7 +276,8 @@ class PlannerOptions:
         if not math.isfinite(self.cpu_limit) or self.cpu_limit < 0:
             bad("cpu_limit", "must be finite and >= 0 (0: no limit)")
         for fld, zero in (("reset_patience", "never"), ("reset_min_growth", "never"),
-                          ("goal_dive", "none"), ("connect_tries", "no limit")):
+                          ("goal_dive", "none"), ("connect_tries", "no limit"),
+                          ("reorient_after", "at once")):
             if getattr(self, fld) < 0:
                 bad(fld, f"must be >= 0 (0: {zero})")
         if self.k < 2:

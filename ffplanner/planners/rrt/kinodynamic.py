@@ -321,7 +321,7 @@ class KinodynamicRRT(ReorientingSearch):
         if arrival is None:
             # no direct swing from this node meets the goal: turn the base first
             unshaped = self.arrival.failures["shape"] > shapes
-            return self.try_reorient(fwd, k) if self.needs_reorient and unshaped else None
+            return self.reorient_unshaped(fwd, k) if unshaped else None
         controls = self.forward_controls(fwd, k) + arrival.controls
         sim = self.verify(controls)
         if sim is None:
@@ -466,7 +466,7 @@ class KinodynamicRRT(ReorientingSearch):
         while found is None and self.stats["nodes"] < opts.max_nodes and not out_of_time:
             fwd, bwd = self._new_trees(goals)
             found, out_of_time = self._attempt(fwd, bwd, goals, progress)
-        return self._result(found, out_of_time, fwd, bwd, goals)
+        return self._result(found or self.fallback(), out_of_time, fwd, bwd, goals)
 
     def _new_trees(self, goals: np.ndarray) -> tuple[Tree, Tree | None]:
         """The trees of a new attempt: the start, and (birrt) the goal roots."""

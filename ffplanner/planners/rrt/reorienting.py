@@ -1,9 +1,13 @@
 """The search's use of the reorientation (:mod:`.reorient`): from the start, and from
-forward nodes whose arrival finds no path shape onto the goal.  A mix-in of
+forward nodes whose arrival finds no path shape onto the goal (or, with no valid direct
+swing from the start, any forward node; option ``reorient_after`` delays both while the
+search alone may find a shorter motion).  A mix-in of
 :class:`~.kinodynamic.KinodynamicRRT` (it reads the planner's scenario, options, stats,
 trees, steering parts and verification)."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -39,24 +43,65 @@ class ReorientingSearch:
         return controls, sim
 
     def reorient_from_start(self):
-        """Before the search: when no direct swing from the start (at rest) reaches the
-        goal (:func:`.reorient.direct_swing`), reorient from the start; the plan
-        or None.  Then (and for goals asking a base attitude) forward nodes whose arrival
-        finds no path shape onto the goal reorient too (:meth:`try_arrive`)."""
-        x0, n1 = self.scenario.start_state, self.n1
-        if not (self.rest and self.opts.reorient and np.all(x0[n1:] == 0.0)):
+        """Before the search: when no direct swing from the start (at rest) meets the goal
+        (:func:`.reorient.direct_swing` finds no shape), reorient from the start; when the
+        swing exists but collides, option ``reorient_start``: "now" the same, "defer" not
+        before the search has grown ``reorient_after`` forward nodes, "fallback" at once but
+        the plan kept until then (:meth:`reorient_node`, :meth:`fallback`).  The plan or
+        None.  Then (and for goals asking a base attitude) forward nodes whose arrival finds
+        no path shape onto the goal reorient too (:meth:`try_arrive`)."""
+        x0, n1, opts = self.scenario.start_state, self.n1, self.opts
+        self.reorient_due, self.reorient_kept = math.inf, None
+        if not (self.rest and opts.reorient and np.all(x0[n1:] == 0.0)):
             return None
-        swing = direct_swing(self.arrival, x0)
+        swing = self.stats["direct_swing"] = direct_swing(self.arrival, x0)
         # goals that ask for an attitude, or no valid direct swing from the start: the
         # nodes' arrivals may need the base turned
         self.needs_reorient = self.scenario.goal.base_attitude is not None or swing != "valid"
         # no valid direct swing from the start: forward nodes reorient too whether or not
         # they come near the goal (other attitudes and joints sweep the arm elsewhere)
         self.loops_from_nodes = swing != "valid"
-        return self.try_reorient(None) if swing != "valid" else None
+        wait = opts.reorient_start if swing == "collides" and opts.reorient_after else "now"
+        if swing == "valid":
+            return None
+        if wait == "now":
+            return self.try_reorient(None)
+        # the search alone first, for reorient_after nodes (within the node budget)
+        self.reorient_due = min(opts.reorient_after, opts.max_nodes - 1)
+        if wait == "fallback":
+            self.reorient_kept = self.try_reorient(None)
+            if self.reorient_kept is not None:
+                self.stats["reorient_successes"] -= 1  # counted when returned
+        return None
+
+    def fallback(self):
+        """The kept plan of ``reorient_start`` "fallback" (counted as used), or None."""
+        found, self.reorient_kept = self.reorient_kept, None
+        if found is not None:
+            self.stats["reorient_successes"] += 1
+        return found
 
     def reorient_node(self, fwd: Tree, k: int):
         """A new forward node's reorientation (at most every ``reorient_every`` nodes)
-        when the start has no valid direct swing onto the goal; the plan or None."""
-        return self.try_reorient(fwd, k) if self.loops_from_nodes else None
+        when the start has no valid direct swing onto the goal; while the search alone
+        has its ``reorient_after`` nodes, none, then the kept plan ("fallback") or the
+        start's loops ("defer") first.  The plan or None."""
+        if not self.loops_from_nodes:
+            return None
+        if self.stats["nodes"] < self.reorient_due:
+            return None
+        if self.reorient_due < math.inf:
+            self.reorient_due = math.inf
+            kept = self.opts.reorient_start == "fallback"
+            found = self.fallback() if kept else self.try_reorient(None)
+            if found is not None:
+                return found
+        return self.try_reorient(fwd, k)
 
+    def reorient_unshaped(self, fwd: Tree, k: int):
+        """Forward node ``k``'s reorientation after its arrival found no path shape onto
+        the goal (goals asking an attitude, or no valid direct swing from the start; not
+        while the search alone has its ``reorient_after`` nodes); the plan or None."""
+        if not self.needs_reorient or self.stats["nodes"] < self.reorient_due:
+            return None
+        return self.try_reorient(fwd, k)
