@@ -70,8 +70,11 @@ class ReorientingSearch:
         self.reorient_due = min(opts.reorient_after, opts.max_nodes - 1)
         if wait == "fallback":
             self.reorient_kept = self.try_reorient(None)
-            if self.reorient_kept is not None:
-                self.stats["reorient_successes"] -= 1  # counted when returned
+            if self.reorient_kept is not None:  # counted when returned
+                self.stats["reorient_successes"] -= 1
+                self.kept_stats = {k: self.stats.pop(k) for k in
+                                   ("reorient_turns", "reorient_links")}
+                self.stats["reorient_turns"] = 0
         return None
 
     def fallback(self):
@@ -79,6 +82,7 @@ class ReorientingSearch:
         found, self.reorient_kept = self.reorient_kept, None
         if found is not None:
             self.stats["reorient_successes"] += 1
+            self.stats.update(self.kept_stats)
         return found
 
     def reorient_node(self, fwd: Tree, k: int):
