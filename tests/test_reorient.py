@@ -60,7 +60,7 @@ def test_free_space_goal_beyond_a_direct_swing_is_planned_by_reorienting():
     sc = scenario_from_dict(FREE)
     reo, _ = _steer(sc)
     assert direct_swing(reo.arrival, sc.start_state) == "collides"
-    r = plan(sc, seed=0, options={"cpu_limit": 30})
+    r = plan(sc, seed=0, options={"cpu_limit": 30, "reorient_start": "now"})
     assert r.solved, r.message
     assert r.stats["reorient_successes"] == 1 and r.stats["reorient_turns"] >= 1
     assert r.checks["continuous"]["ok"] and r.checks["certified_clearance_m"] > 0
@@ -203,7 +203,8 @@ def test_chain_of_loops_clears_the_box_and_predicts_the_goal_attitude():
 @pytest.mark.slow
 def test_goal_behind_a_box_is_planned_with_a_chain():
     """The whole search on BOX: solved and verified, by a reorientation of several links."""
-    r = plan(scenario_from_dict(BOX), seed=0, options={"cpu_limit": 60, "clearance": 0.0})
+    r = plan(scenario_from_dict(BOX), seed=0, options={"cpu_limit": 60, "clearance": 0.0,
+                                                           "reorient_start": "now"})
     assert r.solved, r.message
     assert r.stats["reorient_successes"] == 1 and r.stats["reorient_links"] >= 2
     assert r.checks["continuous"]["ok"] and r.checks["certified_clearance_m"] > 0

@@ -164,16 +164,16 @@ class PlannerOptions:
     arrive_bump_weight: float = 0.05  # weight of the bend in the shape's least squares
     arrive_iterations: int = 12  # Jacobian evaluations of the shape's least squares
     reorient: bool = True  # reorientation (planners/rrt/reorient.py): when no direct swing from
-    #   the start reaches the goal's position and attitude within the joint limits, joint
-    #   loops turn the base first (from the start, then from forward nodes near the goal);
-    #   false: never
+    #   the start reaches the goal's position and attitude within the joint limits, or every
+    #   such swing collides, joint loops turn the base (from the start, then from forward
+    #   nodes; see reorient_start); false: never
     reorient_every: int = 200  # forward nodes between two reorientations from tree nodes
-    reorient_start: str = "now"  # when the start's direct swing onto the goal exists but
-    #   collides: "now" (reorient from the start at once), "defer" (the search alone for
-    #   reorient_after forward nodes, then loops from the start and from nodes), "fallback"
-    #   (the loops' plan made at once, returned if the search alone has found none within
-    #   reorient_after nodes); docs/workspace.md
-    reorient_after: int = 500  # forward nodes of reorient_start "defer" and "fallback"
+    reorient_start: str = "defer"  # when the start's direct swing onto the goal exists but
+    #   collides: "defer" (the search alone for reorient_after forward nodes, then loops from
+    #   the start and from nodes: shorter motions where the search finds one), "now" (loops
+    #   from the start at once), "fallback" (the loops' plan made at once, returned if the
+    #   search alone finds none within reorient_after nodes); docs/workspace.md
+    reorient_after: int = 3000  # forward nodes of reorient_start "defer" and "fallback"
 
     @classmethod
     def from_dict(cls, data: dict[str, Any] | None, source: str = "planner options"
