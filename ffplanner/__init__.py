@@ -11,8 +11,9 @@ The public API (docs/api.md), named as on the command line::
     refined = ffplanner.refine(plan)               # Crocoddyl (ffplanner refine)
     trial = ffplanner.track(plan, None, "pd")      # a controller flies it (ffplanner track)
 
-Everything but the model loader is imported on first use (PEP 562), so ``import ffplanner``
-stays light.  The layers below (docs/architecture.md): :mod:`ffplanner.model`,
+Every name is imported on first use (PEP 562), so ``import ffplanner`` imports nothing
+heavy (not even numpy) and the command line can install its signal handlers first.
+The layers below (docs/architecture.md): :mod:`ffplanner.model`,
 :mod:`ffplanner.core`, :mod:`ffplanner.collision`, :mod:`ffplanner.problem`,
 :mod:`ffplanner.plans`, :mod:`ffplanner.planners`, :mod:`ffplanner.trajopt`,
 :mod:`ffplanner.tracking`, :mod:`ffplanner.tasks`, :mod:`ffplanner.viz`,
@@ -26,11 +27,14 @@ from typing import Any
 
 from ffplanner._version import __version__
 from ffplanner.errors import InputError
-from ffplanner.model.dem import DEMParameters, compute_dem
-from ffplanner.model.loading import ArmModel, Body, load_model
 
 #: name -> the module that defines it (imported on first use)
 _LAZY = {
+    "ArmModel": "ffplanner.model.loading",
+    "Body": "ffplanner.model.loading",
+    "load_model": "ffplanner.model.loading",
+    "DEMParameters": "ffplanner.model.dem",
+    "compute_dem": "ffplanner.model.dem",
     "load_scenario": "ffplanner.problem.scenario",
     "Scenario": "ffplanner.problem.scenario",
     "PlannerOptions": "ffplanner.problem.options",
@@ -56,6 +60,11 @@ def __getattr__(name: str) -> Any:
     if name in _LAZY:
         return getattr(importlib.import_module(_LAZY[name]), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    """The module's names with the lazy ones (tab completion in notebooks)."""
+    return sorted(set(globals()) | set(__all__))
 
 
 def plan(scenario: Any = None, planner: str = "birrt", seed: int = 0, budget: Any = None,

@@ -1,5 +1,18 @@
-"""``python -m ffplanner``: the command line."""
+"""The ``ffplanner`` program (``python -m ffplanner``; the installed ``ffplanner`` script
+calls :func:`run`): the command line, quiet on Ctrl-C from its first moment
+(:mod:`ffplanner.output.startup`)."""
 
-from ffplanner.cli import main
+from ffplanner.output.startup import exit_quietly_on_signals
 
-raise SystemExit(main())
+exit_quietly_on_signals()  # before the heavy imports: a Ctrl-C now is one line, exit 130
+
+from ffplanner.cli import main  # noqa: E402 - after the signal handler, on purpose
+
+
+def run() -> int:
+    """The ``ffplanner`` program's entry point: :func:`ffplanner.cli.main` on ``sys.argv``."""
+    return main()
+
+
+if __name__ == "__main__":
+    raise SystemExit(run())

@@ -103,6 +103,59 @@ def test_plan_stops_on_a_signal_and_writes_nothing(running, tmp_path, sig, statu
     assert_interrupted(run, status, took, out)
 
 
+#: runs a program's entry module and sends itself SIGINT (or SIGTERM) the moment a heavy
+#: module starts to import: a Ctrl-C during the program's start-up, exactly there
+_DURING_IMPORT = """
+import importlib.abc, os, runpy, signal, sys
+
+module, sig = sys.argv[1], getattr(signal, sys.argv[2])
+
+class Interrupt(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name == module:
+            sys.meta_path.remove(self)
+            os.kill(os.getpid(), sig)
+        return None
+
+sys.meta_path.insert(0, Interrupt())
+entry = sys.argv[3]
+sys.argv = [entry] + sys.argv[4:]
+runpy.run_module(entry, run_name="__main__", alter_sys=True)
+"""
+
+
+@pytest.mark.parametrize("entry,module,sig,status", [
+    ("ffplanner", "numpy", "SIGINT", 130), ("ffplanner", "ffplanner.cli", "SIGINT", 130),
+    ("ffplanner", "numpy", "SIGTERM", 143), ("ffplanner.cli", "numpy", "SIGINT", 130)])
+def test_a_signal_during_start_up_is_one_line(tmp_path, entry, module, sig, status):
+    """Ctrl-C while the program is still importing (before its command's handler runs):
+    one line, exit 130 (143), no traceback, nothing written.  (``python -m ffplanner.cli``
+    imports the light ``ffplanner.cli`` package before its ``__main__`` can guard.)"""
+    out = tmp_path / "plan.json"
+    proc = subprocess.run([sys.executable, "-c", _DURING_IMPORT, module, sig, entry,
+                           "plan", "--out", str(out)], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == status, proc.stderr
+    assert proc.stderr.splitlines() == [
+        f"ffplanner: interrupted ({'Ctrl-C' if sig == 'SIGINT' else sig}); stopped, no "
+        "partial file written"], proc.stderr
+    assert not list(tmp_path.iterdir())
+
+
+def test_the_installed_program_guards_its_start_up():
+    """The ``ffplanner`` script runs ``ffplanner.__main__:run``, whose module installs the
+    start-up handler before importing the command line; ``import ffplanner`` itself
+    imports nothing heavy (numpy comes with the first command)."""
+    from importlib.metadata import entry_points
+
+    (ep,) = [e for e in entry_points(group="console_scripts") if e.name == "ffplanner"]
+    assert ep.value == "ffplanner.__main__:run"
+    code = ("import sys, ffplanner; assert 'numpy' not in sys.modules, 'numpy'; "
+            "ffplanner.load_model; assert 'numpy' in sys.modules")
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True,
+                          text=True).returncode == 0
+
+
 @pytest.fixture(scope="module")
 def free_plan(tmp_path_factory) -> Path:
     from ffplanner.cli import main

@@ -392,7 +392,8 @@ def test_cli_view_no_block_serves_on_the_port(plan_file):
 
 @pytest.mark.parametrize("signame", ["SIGINT", "SIGTERM"])
 def test_cli_view_blocks_until_ctrl_c_then_stops_the_server(plan_file, signame):
-    """``ffplanner view plan.json`` serves until Ctrl-C (or kill), then ends its server."""
+    """``ffplanner view plan.json`` serves until Ctrl-C (or kill), then ends its server
+    and exits as every interrupted command does: one line, 130 (143), no traceback."""
     import os
     import select
     import signal
@@ -401,11 +402,8 @@ def test_cli_view_blocks_until_ctrl_c_then_stops_the_server(plan_file, signame):
     import time
 
     port = _free_port()
-    code = ("import argparse, logging, sys; from ffplanner.cli.view import cli_view; "
-            "logging.basicConfig(level=logging.INFO); "
-            f"sys.exit(cli_view(argparse.Namespace(plan={str(plan_file)!r}, html=None, "
-            f"no_block=False, port={port})))")
-    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.DEVNULL,
+    proc = subprocess.Popen([sys.executable, "-m", "ffplanner", "view", str(plan_file),
+                             "--port", str(port)], stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE)
     url = f"http://127.0.0.1:{port}/static/"
     try:
@@ -421,7 +419,12 @@ def test_cli_view_blocks_until_ctrl_c_then_stops_the_server(plan_file, signame):
         time.sleep(0.5)
         assert proc.poll() is None  # still serving: it blocks
         proc.send_signal(getattr(signal, signame))
-        assert proc.wait(30) == 1, proc.stderr.read()  # served; INVALID: exit 1
+        status = proc.wait(30)
+        err += proc.stderr.read()
+        assert status == 128 + getattr(signal, signame), err.decode()
+        said = err.decode()
+        assert "Traceback" not in said, said
+        assert said.count("ffplanner: interrupted (") == 1, said
     finally:
         if proc.poll() is None:  # SIGTERM first: the viewer then stops its server too
             proc.terminate()

@@ -17,6 +17,7 @@ import sys
 from collections.abc import Iterator
 
 from ffplanner.output.interrupts import defer, deferring
+from ffplanner.output.startup import interrupted_line, signal_name
 
 __all__ = ["Interrupt", "interrupts", "exit_status", "report"]
 
@@ -29,8 +30,7 @@ class Interrupt:
 
     @property
     def name(self) -> str:
-        return "Ctrl-C" if self.signum in (None, signal.SIGINT) else signal.Signals(
-            self.signum).name
+        return signal_name(self.signum)
 
 
 def exit_status(state: Interrupt) -> int:
@@ -70,6 +70,5 @@ def report(state: Interrupt, stream=None) -> None:
     """The one line an interrupted command prints (on a fresh line)."""
     stream = sys.stderr if stream is None else stream
     fresh = "\r\x1b[K" if stream.isatty() else ""  # over a progress line drawn in place
-    stream.write(f"{fresh}ffplanner: interrupted ({state.name}); stopped, no partial file "
-                 "written\n")
+    stream.write(f"{fresh}{interrupted_line(state.signum)}\n")
     stream.flush()

@@ -203,7 +203,9 @@ def serve(plan: PlanLike, open_browser: bool = False, block: bool = True,
     Starts a meshcat server process (web ``port``, or the first free one from 7000),
     sends it the scene and the animation (which plays whenever a browser connects) and,
     with ``block``, serves until Ctrl-C (or SIGTERM / SIGHUP), then stops the server and
-    returns.  Without ``block`` it returns at once; the server runs until
+    raises the :class:`KeyboardInterrupt` on (the command line says so in one line and
+    exits 130, as every command does); if the server process ends by itself it returns
+    the URL.  Without ``block`` it returns at once; the server runs until
     :func:`stop_server` or the end of this Python process (or, with ``detach``, until it is
     killed: its pid is logged).
     """
@@ -232,6 +234,7 @@ def serve(plan: PlanLike, open_browser: bool = False, block: bool = True,
         log.warning("the meshcat server exited (status %s)", server.process.returncode)
     except KeyboardInterrupt:
         log.info("viewer stopped")
+        raise
     finally:
         if url:
             stop_server(url)
@@ -248,6 +251,9 @@ def _interrupt_on_termination() -> dict[int, Any]:
     previous handlers.
     """
     def interrupt(signum, frame):
+        handler = previous.get(signum)
+        if callable(handler):  # the command line's own (it records which signal): chained
+            handler(signum, frame)
         raise KeyboardInterrupt
 
     previous: dict[int, Any] = {}
