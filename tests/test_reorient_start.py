@@ -20,29 +20,36 @@ def test_reorient_start_must_be_a_known_rule():
         PlannerOptions.from_dict({"reorient_after": -1})
 
 
-def _paper(rule: str, max_nodes: int):
+def _paper(rule: str):
     return plan(load_scenario("paper_task"), seed=0,
-                options={"reorient_start": rule, "reorient_after": 10_000,
-                         "max_nodes": max_nodes, "cpu_limit": 60})
+                options={"reorient_start": rule, "reorient_after": 40, "max_nodes": 200,
+                         "cpu_limit": 60})
 
 
 def test_defer_and_fallback_wait_for_the_search_then_reorient():
     """The paper task's direct swing from the start collides.  "now" reorients before the
     search (a handful of nodes); "fallback" makes the same loops' plan at once but keeps
-    it until the search alone has had its nodes (here capped by the node budget), so it
-    returns the same controls after more nodes; "defer" makes its loops only then."""
-    now = _paper("now", 40)
+    it until the search alone has had its 40 nodes (seed 0 needs more), so it returns the
+    same controls after more nodes; "defer" makes its loops only then."""
+    now = _paper("now")
     assert now.solved and now.stats["direct_swing"] == "collides"
     assert now.stats["nodes"] < 10 and now.stats["reorient_successes"] == 1
-    kept = _paper("fallback", 40)
+    kept = _paper("fallback")
     assert kept.solved and kept.stats["reorient_successes"] == 1
-    assert kept.stats["nodes"] >= 39
+    assert kept.stats["nodes"] >= 40
+    assert kept.stats["reorient_turns"] == now.stats["reorient_turns"] >= 1
     assert len(kept.controls) == len(now.controls)
     assert all(a.steps == b.steps and np.array_equal(a.tau, b.tau)
                for a, b in zip(kept.controls, now.controls))
-    late = _paper("defer", 40)
-    assert late.stats["reorient_attempts"] >= 1 and late.stats["nodes"] >= 39
+    late = _paper("defer")
+    assert late.stats["reorient_attempts"] >= 1 and late.stats["nodes"] >= 40
     assert late.solved and late.checks["continuous"]["ok"]
+
+
+def test_defer_leaves_a_small_node_budget_to_the_search_alone():
+    """With fewer nodes than reorient_after the search never loops (and fails here)."""
+    r = plan("paper_task", seed=0, options={"max_nodes": 30})
+    assert r.status == "failed" and r.stats["reorient_attempts"] == 0
 
 
 def _random_free_task(rng: np.random.Generator) -> dict:

@@ -66,8 +66,9 @@ class ReorientingSearch:
             return None
         if wait == "now":
             return self.try_reorient(None)
-        # the search alone first, for reorient_after nodes (within the node budget)
-        self.reorient_due = min(opts.reorient_after, opts.max_nodes - 1)
+        # the search alone first, for reorient_after nodes (a smaller node budget ends the
+        # search before: "defer" then never loops, "fallback" returns its kept plan)
+        self.reorient_due = opts.reorient_after
         if wait == "fallback":
             self.reorient_kept = self.try_reorient(None)
             if self.reorient_kept is not None:  # counted when returned
