@@ -47,6 +47,7 @@ from bench_propagation import cpu_model  # noqa: E402
 from ffplanner.collision import SATWorld  # noqa: E402
 from ffplanner.core.kinematics import end_effector, solve_ik  # noqa: E402
 from ffplanner.errors import InputError  # noqa: E402
+from ffplanner.planners.parts import planning_worlds  # noqa: E402
 from ffplanner.planners.registry import Budget, solve  # noqa: E402
 from ffplanner.planners.rrt import plan  # noqa: E402
 from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT  # noqa: E402
@@ -80,6 +81,16 @@ def _boxes(rng) -> list[dict]:
     return out
 
 
+def margin_world(sc):
+    """The validity checker of the default margins (clearance from obstacles and between
+    the arm's bodies, joints inside their limits by limit_margin): starts and goal
+    configurations that keep them.  (Until reorient3's last commits the tasks were checked
+    without the margins, and the planner refused a few as unreachable; the tasks that keep
+    the margins are the same as then.)"""
+    opts = PlannerOptions()
+    return planning_worlds(sc, opts.clearance, limit_margin=opts.limit_margin)[0]
+
+
 def _goal_free(sc, world, rng) -> bool:
     """A collision-free IK solution of the scenario's goal exists."""
     g = sc.goal
@@ -105,14 +116,13 @@ def make_task(target: str, i: int) -> dict:
             d["goal"] = {**d["goal"], "base_attitude": float(rng.uniform(-np.pi, np.pi)),
                          "attitude_tolerance": 0.05}
             sc = scenario_from_dict(d)
-            if _goal_free(sc, SATWorld(model, dem, sc.obstacle_polygons), rng):
+            if _goal_free(sc, margin_world(sc), rng):
                 return d
             continue
         obstacles = _boxes(rng) if target == "boxes" else []
         d = {"model": "uarm-e", "obstacles": obstacles}
-        world = SATWorld(model, dem, scenario_from_dict({**d, "start": {"q": [0, 1, 1]},
-                                                          "goal": {"q": [0, 1, 1]}}
-                                                         ).obstacle_polygons)
+        world = margin_world(scenario_from_dict({**d, "start": {"q": [0, 1, 1]},
+                                                 "goal": {"q": [0, 1, 1]}}))
         start = _random_q(model, world, rng)
         goal_q = _random_q(model, SATWorld(model, dem, []), rng)
         ee = end_effector(dem, goal_q)
