@@ -8,14 +8,14 @@ Three targets (issue 20), each ``--tasks`` tasks made from seed i (task i), one 
 each (seed 0, ``--cpu-limit`` s of CPU, the default options), ``--procs`` processes:
 
 * **free**: UARM-E in free space, a random rest start (base attitude uniform, joints
-  uniform within the limits, collision-free) and a rest goal (tolerance 0.01 m, rates
+  uniform within the limits, keeping the default margins) and a rest goal (tolerance 0.01 m, rates
   <= 0.01 rad/s) at the end-effector of another random collision-free configuration;
 * **boxes**: the same with 1-3 random boxes (sides 0.03-0.10 m, centres 0.15-0.55 m from
-  the CoM, any angle) kept when the start is collision-free and the goal has a
-  collision-free IK solution (goals a user would pick, not a witness's);
+  the CoM, any angle) kept when the start keeps the default margins and the goal has an
+  IK solution that keeps them (goals a user would pick, not a witness's);
 * **paper**: the paper task with a final base attitude (tolerance 0.05 rad) drawn
-  uniformly over the circle and kept when the goal has a collision-free IK solution
-  with it (the feasible range at the goal).
+  uniformly over the circle and kept when the goal has an IK solution with it that keeps
+  the default margins (the feasible range at the goal).
 
 A failure says ``unreachable`` (no collision-free goal configuration: the planner's
 set-up error) or ``gave up`` (the budget ran out; with the reorientation's failed loops

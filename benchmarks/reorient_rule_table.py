@@ -8,6 +8,13 @@ Reads the rows (JSON lines, ``bench_reorient.py --rows``) of one run per rule an
 Markdown table: per target and rule, the tasks every run has finished (so the columns
 compare the same tasks), solved, median CPU time of the search [s], median motion duration
 of the solved plans [s], and how many of the solved plans reoriented.
+
+    python benchmarks/reorient_rule_table.py --combine OTHER.jsonl COLLIDES.jsonl
+
+prints bench_reorient's summary of one rule from two runs: the rows of ``COLLIDES`` (a run
+with ``--swing collides`` under that rule) and those of ``OTHER`` (any rule) whose start's
+direct swing does not collide, which the rule does not touch; only the tasks both runs
+have got to (``OTHER``'s tasks up to the last one ``COLLIDES`` has finished).
 """
 
 from __future__ import annotations
@@ -43,7 +50,24 @@ def table(runs: dict[str, dict[tuple[str, int], dict]]) -> list[str]:
     return lines
 
 
+def combine(other: dict, collides: dict) -> list[dict]:
+    """One rule's rows: ``collides``' and ``other``'s not-colliding ones, on the tasks of
+    ``other`` up to the last finished task of ``collides`` per target."""
+    last = {}
+    for t, i in collides:
+        last[t] = max(last.get(t, -1), i)
+    rows = [r for (t, i), r in other.items() if i <= last.get(t, -1)
+            and (r.get("swing") != "collides" or (t, i) in collides)]
+    return [collides.get((r["target"], r["task"]), r) for r in rows]
+
+
 def main(argv: list[str]) -> int:
+    if argv[:1] == ["--combine"]:
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from bench_reorient import summary
+
+        print("\n".join(summary(combine(load(Path(argv[1])), load(Path(argv[2]))))))
+        return 0
     runs = {}
     for arg in argv:
         path = Path(arg)
