@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ffplanner.core import detmath as dm
 from ffplanner.core.curvature import circle_loop
 from ffplanner.core.momentum import attitude_along
 
@@ -47,7 +48,7 @@ def _entry(c: np.ndarray, u: np.ndarray, v: np.ndarray, r: float, a: np.ndarray)
     """The circle's point nearest ``a`` and the in-plane frame (u', v') that starts the
     circle there (same sense as (u, v))."""
     d = a - c
-    du = np.array([d @ u, d @ v])
+    du = np.array([dm.dot(d, u), dm.dot(d, v)])
     nd = float(np.hypot(*du))
     e = du / nd if nd > 1e-9 else np.array([1.0, 0.0])
     uu, vv = e[0] * u + e[1] * v, -e[1] * u + e[0] * v

@@ -203,8 +203,10 @@ class ReorientSteer:
                     score = np.where(ok, rho, 0.0) / math.sqrt(r)
                     # the fastest, then the most compact among those at least a third
                     # as fast (a folded arm sweeps past obstacles as the base turns)
-                    reach = np.linalg.norm(dem_joint_positions(self.dem, np.concatenate(
-                        [np.zeros(L.shape[:2] + (1,)), L], axis=-1)), axis=-1).max(axis=(1, 2))
+                    # (squared distances [m^2]: the same order, no CPU-dependent sqrt)
+                    P = dem_joint_positions(self.dem, np.concatenate(
+                        [np.zeros(L.shape[:2] + (1,)), L], axis=-1))
+                    reach = (P[..., 0] * P[..., 0] + P[..., 1] * P[..., 1]).max(axis=(1, 2))
                     compact = np.where(score >= score.max() / 3.0, reach, np.inf)
                     chosen: list[np.ndarray] = []
                     for order in (np.argsort(-score, kind="stable"),
