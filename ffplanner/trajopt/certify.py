@@ -53,6 +53,8 @@ def _step_failure(scenario: Scenario, world: SATWorld, x: np.ndarray, max_speed:
     n1 = scenario.model.n_bodies
     if not world.within_limits(x[:n1]):
         return "limits", "joint limit exceeded"
+    if hasattr(world, "in_band") and not world.in_band(x[:n1]):
+        return "limits", f"base attitude {x[0]:.4f} rad outside the path band"
     if np.abs(x[n1:]).max() > max_speed:
         return "limits", f"joint rate {np.abs(x[n1:]).max():.3g} rad/s > {max_speed:g}"
     return "collision", "collision"
@@ -82,5 +84,10 @@ def certify(scenario: Scenario, controls: list[Control], dt: float, integrator: 
         checks["continuous"] = v.continuous
         if "certified_clearance_m" in v.continuous:
             checks["certified_clearance_m"] = v.continuous["certified_clearance_m"]
+        if "base_attitude_range" in v.continuous:  # the path band, proven between samples
+            checks["base_attitude_range"] = v.continuous["base_attitude_range"]
+            lo, hi = v.continuous["base_attitude_range"]
+            if lo < scenario.path_attitude[0] or hi > scenario.path_attitude[1]:
+                kinds.add("limits")  # tightened as a state bound (the band on theta_1)
     return Certificate(ok=not kinds, checks=checks, reasons=reasons, kinds=kinds,
                        states=sim.states, trajectory=sim.trajectory)

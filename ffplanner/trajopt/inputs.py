@@ -101,9 +101,6 @@ def read_plan(plan: PlanLike, scenario: Scenario | str | Path | None = None) -> 
     if status != "solved":
         raise InputError(f"is {status!r}: only a solved plan can be refined", source=src,
                          field="status")
-    if view.model.is_tree:
-        raise InputError("refinement supports serial chains only, not a tree (two arms)",
-                         source=src, field="scenario.model")
     if scenario is None:
         sc = view.scenario
     else:

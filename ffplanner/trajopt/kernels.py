@@ -29,7 +29,7 @@ import numpy as np
 from ffplanner.core.integrators import _propagate
 from ffplanner.trajopt.clearance import _clearance_kernel
 
-__all__ = ["step_calc", "step_calc_diff", "hermite", "FD_EPS"]
+__all__ = ["step_calc", "step_calc_diff", "running_value", "hermite", "FD_EPS"]
 
 #: forward-difference step, relative to each variable's scale (1 for states, the torque
 #: limit for torques); central differences were tried: twice the cost, the same iterations
@@ -95,6 +95,19 @@ def _integrate(X0, TAU, dyn):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
+def running_value(x, u, cost):  # pragma: no cover - compiled
+    """The step's effort and state-bound cost (see the module), integrated over h."""
+    lim, w_u, h, lo, hi, w_b = cost[0], cost[1], cost[2], cost[3], cost[4], cost[5]
+    c = 0.0
+    for j in range(u.shape[0]):
+        c += 0.5 * w_u * (u[j] / lim[j]) ** 2
+    for i in range(x.shape[0]):
+        e = x[i] - min(max(x[i], lo[i]), hi[i])
+        c += 0.5 * w_b * e * e
+    return h * c
+
+
+@numba.njit(cache=True, nogil=True)
 def step_calc(x, u, dyn, cost, ct, xnext):  # pragma: no cover - compiled
     """Next state into ``xnext`` and the step's running cost (see the module)."""
     lim, w_u, h, lo, hi, w_b, lb, w_c, band, samples, soft = cost
@@ -106,13 +119,7 @@ def step_calc(x, u, dyn, cost, ct, xnext):  # pragma: no cover - compiled
     TAU[0, 1:] = u
     out = _integrate(X0, TAU, dyn)
     xnext[:] = out[0, out.shape[1] - 1]
-    c = 0.0
-    for j in range(u.shape[0]):
-        c += 0.5 * w_u * (u[j] / lim[j]) ** 2
-    for i in range(nx):
-        e = x[i] - min(max(x[i], lo[i]), hi[i])
-        c += 0.5 * w_b * e * e
-    total = h * c
+    total = running_value(x, u, cost)
     P = lb.shape[0]
     if P == 0:
         return total

@@ -36,12 +36,16 @@ import crocoddyl
 import numpy as np
 
 from ffplanner.core.integrators import METHODS
+from ffplanner.collision.tree_world import TreeSATWorld
 from ffplanner.core.kinematics import end_effector, end_effector_jacobian
+from ffplanner.core.treekin import tree_end_effector_jacobians
+from ffplanner.problem.tree_goal import leaf_errors, leaf_rows
 from ffplanner.problem.scenario import Scenario
 from ffplanner.trajopt.clearance import ClearanceTerms
 from ffplanner.trajopt.kernels import step_calc, step_calc_diff
+from ffplanner.trajopt.tree_step import TreeStepModel
 
-__all__ = ["ProblemSpec", "Problem", "build_problem", "terminal_residuals"]
+__all__ = ["ProblemSpec", "Problem", "build_problem", "terminal_residuals", "step_cost"]
 
 
 @dataclass(frozen=True)
@@ -89,7 +93,7 @@ class Problem:
     problem: crocoddyl.ShootingProblem
     running: crocoddyl.ActionModelAbstract
     terminal: crocoddyl.ActionModelAbstract
-    terms: ClearanceTerms = field(repr=False)
+    terms: ClearanceTerms | None = field(repr=False)  # None on a tree (its world's pairs)
 
 
 class _StepData(crocoddyl.ActionDataAbstract):
@@ -99,6 +103,30 @@ class _StepData(crocoddyl.ActionDataAbstract):
         crocoddyl.ActionDataAbstract.__init__(self, model)
         self.views = (self.Fx, self.Fu, self.Lx, self.Lu, self.Lxx, self.Luu, self.Lxu)
         self.next = self.xnext
+
+
+def step_cost(spec: ProblemSpec, n_obstacle_pairs: int, n_terms: int) -> tuple:
+    """The running cost's parameters (the kernels' ``cost`` tuple): torque limits [N m],
+    weights, the step h [s], state bounds (joint limits less ``limit_margin``, the rate
+    bound, and a path band on theta_1 shrunk by ``limit_margin``), the pair margins [m]
+    (``n_obstacle_pairs`` obstacle pairs first, then self pairs), band, samples, softness."""
+    sc = spec.scenario
+    n1 = sc.model.n_bodies
+    lo = np.full(2 * n1, -np.inf)
+    hi = np.full(2 * n1, np.inf)
+    lo[1:n1] = sc.model.joint_lower + spec.limit_margin
+    hi[1:n1] = sc.model.joint_upper - spec.limit_margin
+    if sc.path_attitude is not None:  # path: {base_attitude: [lo, hi]}
+        lo[0] = sc.path_attitude[0] + spec.limit_margin
+        hi[0] = sc.path_attitude[1] - spec.limit_margin
+    if math.isfinite(spec.max_speed):
+        lo[n1:] = -spec.speed_margin * spec.max_speed
+        hi[n1:] = spec.speed_margin * spec.max_speed
+    lb = np.full(n_terms, spec.self_margin)
+    lb[:n_obstacle_pairs] = spec.margin
+    lim = np.ascontiguousarray(sc.model.torque_limits, np.float64)
+    return (lim, float(spec.w_effort), float(spec.step), lo, hi, float(spec.w_bounds), lb,
+            float(spec.w_clearance), float(spec.band), int(spec.samples), float(spec.softness))
 
 
 class StepModel(crocoddyl.ActionModelAbstract):
@@ -114,23 +142,11 @@ class StepModel(crocoddyl.ActionModelAbstract):
         self.dyn = (np.ascontiguousarray(dem.W, f64), np.ascontiguousarray(dem.lc, f64),
                     np.ascontiguousarray(dem.mass, f64), np.ascontiguousarray(dem.inertia, f64),
                     float(spec.dt), int(spec.substeps), int(METHODS[spec.integrator]))
-        lo = np.full(2 * n1, -np.inf)
-        hi = np.full(2 * n1, np.inf)
-        lo[1:n1] = sc.model.joint_lower + spec.limit_margin
-        hi[1:n1] = sc.model.joint_upper - spec.limit_margin
-        if math.isfinite(spec.max_speed):
-            lo[n1:] = -spec.speed_margin * spec.max_speed
-            hi[n1:] = spec.speed_margin * spec.max_speed
-        lb = np.full(terms.n_terms, spec.self_margin)
-        lb[: terms.n_obstacle_pairs] = spec.margin
-        lim = np.ascontiguousarray(sc.model.torque_limits, f64)
-        self.cost = (lim, float(spec.w_effort), float(spec.step), lo, hi,
-                     float(spec.w_bounds), lb, float(spec.w_clearance), float(spec.band),
-                     int(spec.samples), float(spec.softness))
+        self.cost = step_cost(spec, terms.n_obstacle_pairs, terms.n_terms)
         self.ct = (terms.W, terms.lengths, terms.shapes, terms.shape_n, terms.obst,
                    terms.obst_n, terms.pairs, terms.self_pairs)
-        self.u_lb = -lim
-        self.u_ub = lim
+        self.u_lb = -self.cost[0]
+        self.u_ub = self.cost[0]
 
     def calc(self, data, x, u=None):
         if u is None:  # pragma: no cover - running models always get a control
@@ -159,7 +175,13 @@ def terminal_residuals(spec: ProblemSpec, x: np.ndarray) -> tuple[np.ndarray, np
     q = np.asarray(x[:n1], dtype=float)
     rows: list[np.ndarray] = []
     jac: list[np.ndarray] = []
-    if g.end_effector is not None:
+    if g.points is not None:  # a tree: every named leaf on its point
+        k = leaf_rows(sc)
+        rows.append(leaf_errors(sc, q).ravel() / g.tolerance)
+        J = np.zeros((2 * len(k), nx))
+        J[:, :n1] = tree_end_effector_jacobians(sc.dem, q)[k].reshape(-1, n1)
+        jac.append(J / g.tolerance)
+    elif g.end_effector is not None:
         rows.append((end_effector(sc.dem, q) - g.end_effector) / g.tolerance)
         J = np.zeros((2, nx))
         J[:, :n1] = end_effector_jacobian(sc.dem, q)
@@ -204,6 +226,16 @@ class GoalModel(crocoddyl.ActionModelAbstract):
 def build_problem(spec: ProblemSpec, x0: np.ndarray) -> Problem:
     """The shooting problem of ``spec`` from the DEM state ``x0`` = [q, dq]."""
     sc = spec.scenario
+    if sc.model.is_tree:  # two arms: the tree's kernels (ffplanner.trajopt.tree_step)
+        world = TreeSATWorld(sc.model, sc.dem, sc.obstacle_polygons)
+        n_obs = sc.model.n_bodies * len(sc.obstacle_polygons)
+        running = TreeStepModel(spec, world, step_cost(spec, n_obs,
+                                                       n_obs + len(world.self_pairs)))
+        terminal = GoalModel(spec)
+        problem = crocoddyl.ShootingProblem(np.asarray(x0, dtype=float),
+                                            [running] * spec.nodes, terminal)
+        return Problem(spec=spec, problem=problem, running=running, terminal=terminal,
+                       terms=None)
     terms = ClearanceTerms(sc.model, sc.dem, sc.obstacle_polygons)
     running = StepModel(spec, terms)
     terminal = GoalModel(spec)
