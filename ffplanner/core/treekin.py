@@ -180,7 +180,13 @@ class TreeDynamics:
         """Joint accelerations [rad/s^2], base attitude first."""
         full = np.zeros(self.n_joints)
         full[1:] = tau
+        return self.accelerations(q, dq, full)
+
+    def accelerations(self, q: np.ndarray, dq: np.ndarray, tau_full: np.ndarray
+                      ) -> np.ndarray:
+        """Joint accelerations [rad/s^2] under generalized torques ``tau_full`` (n+1,)
+        [N m], the base's (passive) first: the compiled kernel."""
         out = np.empty(self.n_joints)
-        tree_fd(np.asarray(q, dtype=float), np.asarray(dq, dtype=float), full,
-                *self._a.args(), out, self._work)
+        tree_fd(np.asarray(q, dtype=float), np.asarray(dq, dtype=float),
+                np.asarray(tau_full, dtype=float), *self._a.args(), out, self._work)
         return out

@@ -83,9 +83,9 @@ class PlannerEntry:
         baselines' package and problem (one-line :class:`InputError`)."""
         from ffplanner.planners.rrt import PlannerOptions
 
-        if self.family != "ffplanner" and scenario.model.is_tree:
+        if self.family == "fixed-base" and scenario.model.is_tree:
             raise InputError(f"{self.name}: serial chains only, not a tree (two arms); use "
-                             "birrt or rrt", field="--planner")
+                             "birrt, rrt or an ompl-* planner", field="--planner")
 
         ours = {k: v for k, v in options.items() if k not in BASELINE_KEYS}
         PlannerOptions.from_dict({**scenario.planner, **ours},

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ffplanner.core.dynamics import DEMDynamics, fd_kernel, fd_work
+from ffplanner.core.treekin import TreeDynamics
 from ffplanner.tracking.reference import Reference
 
 __all__ = ["Controller", "OpenLoop", "ComputedTorquePD", "CONTROLLERS",
@@ -43,6 +44,8 @@ def inverse_inertia(dyn: DEMDynamics, q: np.ndarray) -> np.ndarray:
 
 
 def _fd(dyn: DEMDynamics, q: np.ndarray, dq: np.ndarray, tau_full: np.ndarray) -> np.ndarray:
+    if isinstance(dyn, TreeDynamics):  # a tree (two arms): the tree's compiled kernel
+        return dyn.accelerations(q, dq, tau_full)
     out = np.empty(dyn.n_joints)
     fd_kernel(q, dq, tau_full, dyn.W, dyn.lc, dyn.m, dyn.I, out, fd_work(dyn.n_joints))
     return out

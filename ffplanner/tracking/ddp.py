@@ -34,6 +34,7 @@ from ffplanner.output.interrupts import native_section
 from ffplanner.tracking.controllers import Controller
 from ffplanner.tracking.jacobians import end_effector_jacobian
 from ffplanner.tracking.reference import Reference
+from ffplanner.tracking.tree_ddp import tree_ddp_gains
 
 __all__ = ["DDPWeights", "DDPController", "ddp_gains", "EndEffectorResidual"]
 
@@ -91,15 +92,17 @@ def ddp_gains(reference: Reference, weights: DDPWeights = DDPWeights()) -> np.nd
 
     sc = reference.scenario
     n1 = sc.model.n_bodies
+    w = weights
+    run_w = _state_weights(n1, (w.base, w.joint), (w.base_rate, w.joint_rate))
+    end_w = _state_weights(n1, (w.attitude if sc.goal.base_attitude is not None else np.inf,
+                                np.inf), (w.rate, w.rate))
+    if sc.model.is_tree:  # two arms: the same costs on the tree's own dynamics
+        return tree_ddp_gains(reference, run_w, end_w, weights)
     pm = dem_pin_model(sc.model, sc.dem)
     pm.names[1] = "root_joint"  # ActuationModelFloatingBase: this joint is passive
     state = crocoddyl.StateMultibody(pm)
     actuation = crocoddyl.ActuationModelFloatingBase(state)
     nu = actuation.nu
-    w = weights
-    run_w = _state_weights(n1, (w.base, w.joint), (w.base_rate, w.joint_rate))
-    end_w = _state_weights(n1, (w.attitude if sc.goal.base_attitude is not None else np.inf,
-                                np.inf), (w.rate, w.rate))
     xr = reference.x[reference.tick_starts]
     ur = reference.u[reference.tick_starts]
     bounds = list(reference.tick_starts[1:]) + [reference.steps]

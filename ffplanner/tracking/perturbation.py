@@ -156,6 +156,8 @@ def true_scenario(nominal: Scenario, start_state: np.ndarray, p: Perturbation
     goal = nominal.goal
     if goal.end_effector is not None:
         goal = dataclasses.replace(goal, end_effector=goal.end_effector + offset)
+    if goal.points is not None:  # a tree: every named leaf's point
+        goal = dataclasses.replace(goal, points=goal.points + offset)
     obstacles = tuple(dataclasses.replace(o, polygon=o.polygon + offset, spec={})
                       for o in nominal.obstacles)
     dq0 = x0[n1:]

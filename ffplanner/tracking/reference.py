@@ -116,9 +116,6 @@ def make_reference(plan: PlanLike, settle: float | None = None,
     if pf.total_steps == 0:
         raise InputError("the plan has no motion", source=pf.source, field="controls")
     scenario = pf.scenario
-    if scenario.model.is_tree:
-        raise InputError("tracking supports serial chains only, not a tree (two arms)",
-                         source=pf.source, field="scenario.model")
     n1 = scenario.model.n_bodies
     sim_dt = min(DEFAULT_DT, pf.dt) if dt is None else float(dt)
     ratio = _multiple(pf.dt, sim_dt, "the plan's step", "dt")

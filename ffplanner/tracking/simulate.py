@@ -7,7 +7,8 @@ correction; the command ``u_ff + correction + noise`` is saturated at the torque
 and held over the tick (split where the plan's feed-forward changes inside a tick).
 
 A trial **succeeds** when the motion is collision-free (obstacles, self-collision, joint
-limits) at every simulation step up to the judgement time and every goal condition holds
+limits; theta_1 inside the path band when the scenario has one) at every simulation step up
+to the judgement time and every goal condition holds
 then (:func:`ffplanner.plans.checks.goal_report`): the end-effector within the
 tolerance, and for goals at rest every DEM rate within ``max_rate`` (and the base attitude
 if asked).  Goals at rest are judged at the end of the settle window, fly-through goals
@@ -22,10 +23,12 @@ from typing import Any
 
 import numpy as np
 
-from ffplanner.collision.world import SATWorld, min_clearance
+from ffplanner.collision.tree_world import make_sat_world
+from ffplanner.collision.world import min_clearance
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import end_effector
 from ffplanner.output import finite_or_none
+from ffplanner.plans.band import BandWorld
 from ffplanner.plans.checks import GoalReport, goal_report
 from ffplanner.plans.plan import Control, Plan, PlanLike
 from ffplanner.problem.scenario import Scenario
@@ -101,8 +104,18 @@ class Trial:
         return d
 
     def _missed(self) -> list[str]:
-        out = [] if self.collision_free else [f"collision at {self.first_collision_s:.3f} s"]
+        out = [] if self.collision_free else [f"{self._what_failed()} at "
+                                              f"{self.first_collision_s:.3f} s"]
         return out + self.report.missed()
+
+    def _what_failed(self) -> str:
+        """"collision", or the path band left (theta_1 outside it at the first bad step)."""
+        band = self.scenario.path_attitude
+        if band is not None:
+            th = self.trajectory[round(self.first_collision_s / self.dt), 0]
+            if not band[0] <= th <= band[1]:
+                return f"base attitude {th:.4f} rad outside the band [{band[0]:g}, {band[1]:g}]"
+        return "collision"
 
 
 def trial_outcome(scenario: Scenario, trajectory: np.ndarray, judged_step: int, dt: float
@@ -110,7 +123,9 @@ def trial_outcome(scenario: Scenario, trajectory: np.ndarray, judged_step: int, 
     """Goal report at ``judged_step``, collision-freedom and clearance [m] up to it, with
     every simulation step checked (obstacles, self-collision, joint limits)."""
     n1 = scenario.model.n_bodies
-    world = SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons)
+    world = make_sat_world(scenario.model, scenario.dem, scenario.obstacle_polygons)
+    if scenario.path_attitude is not None:  # path: {base_attitude: [lo, hi]} at every step
+        world = BandWorld(world, scenario.path_attitude, margin=0.0)
     Q = trajectory[: judged_step + 1, :n1]
     ok = world.valid(Q)
     bad = np.flatnonzero(~ok)

@@ -35,12 +35,12 @@ from dataclasses import dataclass, field
 import crocoddyl
 import numpy as np
 
-from ffplanner.core.integrators import METHODS
 from ffplanner.collision.tree_world import TreeSATWorld
+from ffplanner.core.integrators import METHODS
 from ffplanner.core.kinematics import end_effector, end_effector_jacobian
 from ffplanner.core.treekin import tree_end_effector_jacobians
-from ffplanner.problem.tree_goal import leaf_errors, leaf_rows
 from ffplanner.problem.scenario import Scenario
+from ffplanner.problem.tree_goal import leaf_errors, leaf_rows
 from ffplanner.trajopt.clearance import ClearanceTerms
 from ffplanner.trajopt.kernels import step_calc, step_calc_diff
 from ffplanner.trajopt.tree_step import TreeStepModel

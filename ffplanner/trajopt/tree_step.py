@@ -130,7 +130,7 @@ class TreeStepModel(crocoddyl.ActionModelAbstract):
     def calcDiff(self, data, x, u=None):
         x = np.asarray(x, dtype=float)
         u = np.asarray(u, dtype=float)
-        n1, nx, nu = self.n1, 2 * self.n1, u.shape[0]
+        nx, nu = 2 * self.n1, u.shape[0]
         nz = nx + nu
         lim = self.cost[0]
         eps = np.concatenate([np.full(nx, FD_EPS), FD_EPS * lim])

@@ -19,7 +19,8 @@ Both: controls are continuous torques within the limits (``quantize`` snaps them
 levels); the state propagator is our DEM integrated by
 :class:`~ffplanner.core.integrators.BatchPropagator` (same integrator and ``dt`` as ours), one
 OMPL control = one of our edges (``steps * dt`` seconds); it checks every intermediate step
-with :class:`~ffplanner.collision.world.SATWorld` and the rate bound and returns a state
+with the SAT world (a tree's for two arms: :func:`~ffplanner.collision.tree_world.make_sat_world`;
+theta_1 kept in a path band when the scenario has one) and the rate bound and returns a state
 flagged invalid (rates far out of bounds) when one fails; the goal region holds exactly
 when every goal condition does.  OMPL's directed control sampler draws ONE random control
 per expansion (our planner integrates 9 and keeps the best): the 2.0.x bindings have no
@@ -47,7 +48,7 @@ from typing import Any
 
 import numpy as np
 
-from ffplanner.collision.world import SATWorld
+from ffplanner.collision.tree_world import make_sat_world
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.errors import InputError
 from ffplanner.planners.ompl.spaces import (
@@ -57,6 +58,7 @@ from ffplanner.planners.ompl.spaces import (
     goal_class,
     scaled_goal_distance,
 )
+from ffplanner.plans.band import BandWorld
 from ffplanner.plans.checks import goal_error, goal_met_steps
 from ffplanner.plans.plan import Control, Plan
 from ffplanner.plans.verify import verify_plan
@@ -123,7 +125,11 @@ class OmplProblem:
         model = scenario.model
         self.n1, self.n = model.n_bodies, model.n_actuated
         self.limits = np.asarray(model.torque_limits, dtype=float)
-        self.world = SATWorld(model, scenario.dem, scenario.obstacle_polygons)
+        # a tree's SAT world for two arms; a path band kept at every step (the proof
+        # between the samples is the verification's, as for our planner)
+        self.world = make_sat_world(model, scenario.dem, scenario.obstacle_polygons)
+        if scenario.path_attitude is not None:
+            self.world = BandWorld(self.world, scenario.path_attitude)
         self.prop = BatchPropagator(scenario.dem, dt=self.dt, method=integrator)
         self.goal_tol = float(scenario.goal.position_tolerance)
         self.callback_time = 0.0
@@ -441,6 +447,8 @@ def _verify(problem: OmplProblem, result: Plan) -> bool:
     if v.continuous is not None:
         result.checks["continuous"] = v.continuous
         result.checks["certified_clearance_m"] = v.continuous.get("certified_clearance_m")
+        if "base_attitude_range" in v.continuous:
+            result.checks["base_attitude_range"] = v.continuous["base_attitude_range"]
     if v.ok:
         result.status = "solved"
         return True
