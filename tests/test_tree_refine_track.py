@@ -63,10 +63,9 @@ def test_the_tree_step_on_a_chain_is_the_chains_step():
         assert dt_.cost == pytest.approx(dc.cost, rel=1e-9, abs=1e-12)
         np.testing.assert_allclose(dt_.Fx, dc.Fx, atol=1e-6)
         np.testing.assert_allclose(dt_.Fu, dc.Fu, atol=1e-6)
-        scale = max(1.0, np.abs(dc.Lxx).max())
         for a, b in ((dt_.Lx, dc.Lx), (dt_.Lu, dc.Lu), (dt_.Lxx, dc.Lxx), (dt_.Luu, dc.Luu),
-                     (dt_.Lxu, dc.Lxu)):
-            np.testing.assert_allclose(a, b, atol=1e-4 * scale)
+                     (dt_.Lxu, dc.Lxu)):  # the distance gradients: forward differences
+            np.testing.assert_allclose(a, b, atol=1e-6 * max(1.0, np.abs(b).max()))
         live += tree._clearance_cost(x, np.asarray(dt_.xnext)) > 0
     assert live >= 1  # the clearance terms were compared where they are not zero
 

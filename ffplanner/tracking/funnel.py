@@ -23,8 +23,10 @@ import math
 import numpy as np
 
 from ffplanner.collision.distance import pair_distances
-from ffplanner.collision.world import SATWorld
+from ffplanner.collision.tree_certificate import tree_pair_distances
+from ffplanner.collision.tree_world import make_sat_world
 from ffplanner.core.kinematics import sm_body_polygons
+from ffplanner.core.treekin import tree_absolute_angles
 from ffplanner.tracking.reference import Reference
 from ffplanner.tracking.simulate import Trial
 
@@ -55,6 +57,15 @@ def max_body_deviation(reference: Reference, trial: Trial) -> float:
     return float(body_deviation(reference, trial).max())
 
 
+def _distances(sc, Q: np.ndarray, cutoff: float) -> np.ndarray:
+    """Every checked pair's signed distance [m] (K, P) at configurations Q (K, n+1): the
+    SAT world's pairs (a tree's: every pair not joined by a joint, inter-arm included)."""
+    world = make_sat_world(sc.model, sc.dem, sc.obstacle_polygons)
+    if sc.model.is_tree:
+        return tree_pair_distances(world, tree_absolute_angles(sc.dem, Q), cutoff)
+    return pair_distances(world, np.cumsum(Q, axis=1), cutoff)
+
+
 def clearance_loss(reference: Reference, trial: Trial, near: float = NEAR
                    ) -> dict[str, float]:
     """The largest loss of distance [m] of a checked pair between the plan and the trial,
@@ -62,17 +73,13 @@ def clearance_loss(reference: Reference, trial: Trial, near: float = NEAR
     ``near`` [m]: ``max (d_plan - d_trial)``, for the body-obstacle pairs (``"obstacles"``)
     and the non-adjacent body pairs (``"self"``); -inf where no pair comes that close.  A
     margin larger than this keeps the trial clear wherever the plan came near
-    (:class:`SATWorld` geometry, signed distances)."""
+    (the SAT world's geometry, signed distances)."""
     n1 = reference.scenario.model.n_bodies
     J = trial.judged_step + 1
-    plan_world = SATWorld(reference.scenario.model, reference.scenario.dem,
-                          reference.scenario.obstacle_polygons)
-    real_world = SATWorld(trial.scenario.model, trial.scenario.dem,
-                          trial.scenario.obstacle_polygons)
     cutoff = 2.0 * near
-    d_plan = pair_distances(plan_world, np.cumsum(reference.x[:J, :n1], axis=1), cutoff)
-    d_real = pair_distances(real_world, np.cumsum(trial.trajectory[:J, :n1], axis=1), cutoff)
-    n_obs = n1 * len(plan_world.obstacles)
+    d_plan = _distances(reference.scenario, reference.x[:J, :n1], cutoff)
+    d_real = _distances(trial.scenario, trial.trajectory[:J, :n1], cutoff)
+    n_obs = n1 * len(reference.scenario.obstacle_polygons)
     out = {}
     for name, cols in (("obstacles", slice(0, n_obs)), ("self", slice(n_obs, None))):
         dp, dr = d_plan[:, cols], d_real[:, cols]
