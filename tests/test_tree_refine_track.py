@@ -184,13 +184,45 @@ def test_a_tracked_motion_that_leaves_the_band_fails_and_says_so(hold_plan):
     from ffplanner.tracking.perturbation import Perturbation
     from ffplanner.tracking.simulate import track
 
-    # the base starts turned to the band's edge: the open loop leaves it
+    # the base starts turned to near the band's upper edge; the plan turns it further up
     err = np.zeros(10)
     err[0] = 0.049
     p = dataclasses.replace(Perturbation.none(5), start_error=err)
     trial = track(hold_plan, p, "open-loop")
     lo, hi = trial.scenario.path_attitude
     th = trial.trajectory[: trial.judged_step + 1, 0]
-    assert (th.min() < lo or th.max() > hi) == (not trial.collision_free)
-    if not trial.collision_free:
-        assert "outside the band" in trial.to_plan()["message"]
+    assert hold_plan.checks["base_attitude_range"][1] > 0.001  # the plan turns it up
+    assert th.max() > hi and not trial.collision_free and not trial.success
+    first = round(trial.first_collision_s / trial.dt)
+    assert th[first] > hi and th[:first].max() <= hi  # the first step outside is named
+    assert "outside the band" in trial.to_plan()["message"]
+
+
+def test_refine_and_track_a_two_arm_plan_file_from_the_command_line(hold_plan, tmp_path):
+    from ffplanner import cli
+    from ffplanner.plans.plan import Plan
+
+    path = tmp_path / "p.json"
+    hold_plan.save(path)
+    assert cli.main(["refine", str(path), "--out", str(tmp_path / "r.json")]) == 0
+    refined = Plan.load(tmp_path / "r.json")
+    assert refined.solved and refined.verify().ok
+    assert cli.main(["track", str(path), "--model-error", "0.05", "--trials", "2",
+                     "--controller", "pd", "--out-dir", str(tmp_path / "t")]) == 0
+    assert len(list((tmp_path / "t").glob("*.json"))) >= 2
+
+
+def test_an_ompl_planner_plans_two_arms_in_a_band():
+    """OMPL's RRT on the tree: its plan passes our verification (the tree certificate, the
+    band proven between the samples)."""
+    import ffplanner
+
+    sc = scenario_from_dict({"model": "uarm-e-2arm", "start": {"q": START},
+                             "goal": {"end_effector": {"a3": [0.40, 0.30]}, "tolerance": 0.03},
+                             "path": {"base_attitude": [-0.3, 0.3]}}, source="ompl tree test")
+    r = ffplanner.plan(sc, planner="ompl-RRT", seed=0, budget=ffplanner.Budget(cpu_limit=30))
+    assert r.solved, r.message
+    assert r.checks["certified_clearance_m"] > 0
+    lo, hi = r.checks["base_attitude_range"]
+    assert -0.3 <= lo <= hi <= 0.3
+    assert r.verify().ok

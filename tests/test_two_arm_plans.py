@@ -206,19 +206,12 @@ def test_random_two_arm_tasks_come_with_a_witness_that_meets_both_goals(tmp_path
     assert np.hypot(*(ee - sc.goal.points).T).max() <= sc.goal.tolerance
 
 
-def test_what_trees_do_not_support_yet_is_a_one_line_error(tmp_path, capsys):
-    result = plan(_scenario({"a3": [0.30, 0.30]}), seed=0)
-    path = tmp_path / "p.json"
-    path.write_text(result.to_json())
-    for args, words in ((["refine", str(path), "--out", str(tmp_path / "r.json")],
-                         "refinement supports serial chains only"),
-                        (["track", str(path), "--model-error", "0.1", "--trials", "1",
-                          "--out-dir", str(tmp_path / "t")], "tracking supports serial chains"),
-                        (["plan", "two_arm_task", "--planner", "fixed-base", "-q"],
+def test_what_trees_do_not_support_yet_is_a_one_line_error(capsys):
+    # refinement, tracking and the OMPL planners on trees: tests/test_tree_refine_track.py
+    for args, words in ((["plan", "two_arm_task", "--planner", "fixed-base", "-q"],
                          "serial chains only"),
                         (["plan", "two_arm_task", "--set", "metric=paper", "-q"],
                          "the paper's metric needs")):
         assert cli.main(args) == 2, args
         out, err = capsys.readouterr()
         assert words in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
-    assert not (tmp_path / "r.json").exists()
