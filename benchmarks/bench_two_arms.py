@@ -76,6 +76,7 @@ def report(paths: list[str]) -> None:
     print("| task | solved | CPU s median (max) | nodes median | cert mm median (min) | "
           "base attitude range rad | worst rate rad/s | worst goal mm |")
     print("|---|---:|---:|---:|---:|---|---:|---:|")
+    failed: list[dict] = []
     for key, rs in rows.items():
         ok = [r for r in rs if r["status"] == "solved"]
         cpu = [r["cpu_s"] for r in rs]
@@ -92,10 +93,11 @@ def report(paths: list[str]) -> None:
             cell = "— | — | — | — | —"
         print(f"| `{key}` | {len(ok)} / {len(rs)} | {statistics.median(cpu):.1f} "
               f"({max(cpu):.1f}) | {cell} |")
-        for r in rs:
-            if r["status"] != "solved":
-                print(f"|  | failed: {Path(r['scenario']).stem} seed {r['seed']}: "
-                      f"{r['status']} {r['reason']} |")
+        failed += [r for r in rs if r["status"] != "solved"]
+    print()
+    for r in failed:  # the reason up to the closest node's goal error
+        why = "; ".join(r["reason"].split("; ")[:2])
+        print(f"* {Path(r['scenario']).stem} seed {r['seed']}: {why} ({r['nodes']} nodes)")
 
 
 def main(argv: list[str]) -> int:
