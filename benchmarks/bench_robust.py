@@ -133,6 +133,7 @@ def fly_plan(result, sc, job: dict, args: argparse.Namespace, variant: str, rec:
                     "variant": variant, "controller": name, "error": level,
                     "success": t.success, "collision_free": t.collision_free,
                     "min_clearance_m": t.min_clearance, "goal_error_m": t.final_error,
+                    "trial": i, "missed": t._missed(),
                     "deviation_m": max_body_deviation(ref, t) if funnel else None,
                     "loss_m": clearance_loss(ref, t) if funnel else None})
         if variant == "plan":
