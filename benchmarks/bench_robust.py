@@ -63,7 +63,8 @@ def parse_set(items: list[str]) -> dict:
 
 def jobs(args: argparse.Namespace) -> list[dict]:
     """One job per plan: (label, scenario, seed)."""
-    out = [{"map": m, "scenario": m, "seed": s} for m in args.maps for s in range(args.seeds)]
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    out = [{"map": m, "scenario": m, "seed": s} for m in args.maps for s in seeds]
     tasks = sorted(TASKS.glob("task_*.yaml"))[: args.tasks]
     out += [{"map": "random tasks", "scenario": str(t), "seed": 0} for t in tasks]
     return out
@@ -269,6 +270,38 @@ def targets_table(records: list[dict], args: argparse.Namespace) -> str:
     return "\n".join(rows)
 
 
+def _reason(trial: dict) -> str:
+    """The class of a failed execution: collision, or the goal conditions it missed."""
+    missed = trial.get("missed") or []
+    if not trial["collision_free"]:
+        return "collision"
+    kinds = [m.split()[0] + (" attitude" if m.startswith("base") else "") for m in missed]
+    return " + ".join({"goal": "position", "final": "rate", "base attitude": "attitude"}
+                      .get(k, k) for k in kinds) or "?"
+
+
+def failure_table(records: list[dict]) -> str:
+    """Per map and controller, why plans and executions failed (every level together)."""
+    rows = ["| map | plans not solved (why) | controller | failed executions by reason |",
+            "|---|---|---|---|"]
+    for m in dict.fromkeys(r["map"] for r in records):
+        recs = [r for r in records if r["map"] == m]
+        unsolved = [r for r in recs if not r["solved"]]
+        why = ", ".join(f"seed {r['seed']}: " + r.get("message", "").split(";")[0]
+                        for r in unsolved) or "—"
+        for name in dict.fromkeys(t["controller"] for r in recs for t in r["trials"]):
+            counts: dict[str, int] = {}
+            for r in recs:
+                for t in r["trials"]:
+                    if t["controller"] == name and not t["success"]:
+                        key = f"{_reason(t)} at {100 * t['error']:g} % (seed {r['seed']})"
+                        counts[key] = counts.get(key, 0) + 1
+            fails = ", ".join(f"{k}: {v}" for k, v in counts.items()) or "none"
+            rows.append(f"| {m} | {len(unsolved)} ({why}) | {name} | {fails} |")
+            why = ""
+    return "\n".join(rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("mode", nargs="?", choices=("targets", "funnel", "refine"),
@@ -277,6 +310,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="mode refine: the refinement objectives compared")
     ap.add_argument("--maps", nargs="*", default=list(MAPS))
     ap.add_argument("--seeds", type=int, default=20, help="plan seeds per built-in map")
+    ap.add_argument("--first-seed", type=int, default=0, help="the first plan seed")
     ap.add_argument("--tasks", type=int, default=20, help="random tasks (one seed each)")
     ap.add_argument("--trials", type=int, default=20, help="robots per plan and level")
     ap.add_argument("--errors", type=float, nargs="+", default=[0.1])
@@ -289,9 +323,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--json", type=Path, default=None, help="write every record here")
     ap.add_argument("--write", type=Path, default=None, help="replace the section in FILE")
+    ap.add_argument("--from", dest="sources", type=Path, nargs="+", default=None,
+                    metavar="JSONL", help="no new runs: the table of these runs' records "
+                    "(their --json FILE.jsonl), merged")
     args = ap.parse_args(argv)
     t0, c0 = time.perf_counter(), time.process_time()
-    records = run_all(args)
+    if args.sources:
+        records = [json.loads(line) for f in args.sources
+                   for line in f.read_text().splitlines() if line.strip()]
+    else:
+        records = run_all(args)
     wall = time.perf_counter() - t0
     cpu = sum(r["plan_cpu_s"] + sum(r.get("fly_cpu_s", {}).values()) for r in records)
     if args.json is not None:
@@ -304,10 +345,14 @@ def main(argv: list[str] | None = None) -> int:
              refine_table(records, args) if args.mode == "refine"
              else targets_table(records, args))
     plan_cpu = [r["plan_cpu_s"] for r in records]
-    fly_cpu = [v / (len(args.errors) * args.trials) for r in records
-               for v in r.get("fly_cpu_s", {}).values()]
+    fly_cpu = [v / max(1, sum(t["controller"] == c and t["variant"] == "plan"
+                              for t in r["trials"]))
+               for r in records for c, v in r.get("fly_cpu_s", {}).items()]
+    if args.mode == "targets":
+        table += "\n\n" + failure_table(records)
+    took = "" if args.sources else f"{wall:.0f} s wall, "
     text = (f"{begin}\n`{cmd}` on {platform.node()} ({platform.machine()}), "
-            f"{_dt.date.today()}: {len(records)} plans, {wall:.0f} s wall, {cpu:.0f} s CPU "
+            f"{_dt.date.today()}: {len(records)} plans, {took}{cpu:.0f} s CPU "
             f"(planning median {_q(plan_cpu, .5):.2f} s CPU per plan; flying median "
             f"{_q(fly_cpu, .5):.2f} s CPU per execution, controller set-up included)."
             f"\n\n{table}\n{end}\n")
