@@ -280,6 +280,12 @@ def _reason(trial: dict) -> str:
                       .get(k, k) for k in kinds) or "?"
 
 
+def _label(rec: dict) -> str:
+    """``seed 3`` (a built-in map) or the task file's name (a random task)."""
+    return (f"seed {rec['seed']}" if rec["map"] != "random tasks"
+            else Path(rec["scenario"]).stem)
+
+
 def failure_table(records: list[dict]) -> str:
     """Per map and controller, why plans and executions failed (every level together)."""
     rows = ["| map | plans not solved (why) | controller | failed executions by reason |",
@@ -287,14 +293,14 @@ def failure_table(records: list[dict]) -> str:
     for m in dict.fromkeys(r["map"] for r in records):
         recs = [r for r in records if r["map"] == m]
         unsolved = [r for r in recs if not r["solved"]]
-        why = ", ".join(f"seed {r['seed']}: " + r.get("message", "").split(";")[0]
+        why = ", ".join(f"{_label(r)}: " + r.get("message", "").split(";")[0]
                         for r in unsolved) or "—"
         for name in dict.fromkeys(t["controller"] for r in recs for t in r["trials"]):
             counts: dict[str, int] = {}
             for r in recs:
                 for t in r["trials"]:
                     if t["controller"] == name and not t["success"]:
-                        key = f"{_reason(t)} at {100 * t['error']:g} % (seed {r['seed']})"
+                        key = f"{_reason(t)} at {100 * t['error']:g} % ({_label(r)})"
                         counts[key] = counts.get(key, 0) + 1
             fails = ", ".join(f"{k}: {v}" for k, v in counts.items()) or "none"
             rows.append(f"| {m} | {len(unsolved)} ({why}) | {name} | {fails} |")
