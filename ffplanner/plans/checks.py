@@ -4,9 +4,10 @@ Two re-simulations from the start state, forward in time, under piecewise-consta
 
 * :func:`resimulate` — the planner's own integrator and step (the Model Integration block),
   every step checked for collision, joint limits and the joint-rate bound;
-* :func:`continuous_check` — the real, continuous-time arm: scipy's DOP853 with tight
-  tolerances, sampled on the same time grid for the collision check, and the proven
-  continuous-time clearance certificate of that motion.
+* :func:`continuous_check` — the real, continuous-time arm: DOP853 (scipy's algorithm,
+  compiled for chains: :mod:`ffplanner.core.dop853`) with tight tolerances, sampled on
+  the same time grid for the collision check, and the proven continuous-time clearance
+  certificate of that motion.
 """
 
 from __future__ import annotations
@@ -19,7 +20,9 @@ import numpy as np
 from ffplanner.collision.tree_world import TreeSATWorld, make_sat_world
 from ffplanner.collision.world import SATWorld, collision_report, min_clearance
 from ffplanner.core.angles import wrap_angle
+from ffplanner.core.dop853 import dop853_controls
 from ffplanner.core.integrators import BatchPropagator
+from ffplanner.model.treedem import TreeDEM
 from ffplanner.plans.band import band_report
 from ffplanner.plans.controls import Control, as_arrays, propagate_controls
 from ffplanner.problem.conditions import (
@@ -109,6 +112,39 @@ def resimulate(scenario: Scenario, world, controls: list[Control], dt: float,
                         goal_error=report.goal_error, reached=report.met, report=report)
 
 
+def _dop853(scenario: Scenario, x: np.ndarray, controls: list[Control], dt: float,
+            rtol: float, atol: float) -> np.ndarray | str:
+    """The DOP853 motion sampled every ``dt`` (``x`` first), or scipy's failure message:
+    compiled for a chain (:mod:`ffplanner.core.dop853`, scipy's algorithm), through
+    ``scipy.integrate.solve_ivp`` for a tree's dynamics."""
+    if not isinstance(scenario.dem, TreeDEM):
+        taus, steps = as_arrays(controls, scenario.model.n_actuated)
+        traj = dop853_controls(scenario.dem, x, taus, steps, dt, rtol, atol)
+        return "Required step size is less than spacing between numbers." if traj is None \
+            else traj
+    from scipy.integrate import solve_ivp
+
+    from ffplanner.core.dynamics import DEMDynamics
+
+    dyn = DEMDynamics(scenario.dem)
+    n1 = scenario.model.n_bodies
+    samples = [x[None]]
+    for c in controls:
+        tau = np.asarray(c.tau, dtype=float)
+
+        def rhs(_t, s, tau=tau):
+            return np.concatenate([s[n1:], dyn.forward_dynamics(s[:n1], s[n1:], tau)])
+
+        T = c.steps * dt
+        sol = solve_ivp(rhs, (0.0, T), x, method="DOP853", rtol=rtol, atol=atol,
+                        t_eval=np.linspace(dt, T, int(c.steps)))
+        if not sol.success:  # pragma: no cover - DOP853 on a smooth ODE
+            return sol.message
+        samples.append(sol.y.T)
+        x = sol.y[:, -1]
+    return np.concatenate(samples, axis=0)
+
+
 def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control], dt: float,
                      rtol: float = 1e-10, atol: float = 1e-12, certify: bool = True,
                      margin: float = 0.0, *, goal=None,
@@ -124,30 +160,12 @@ def continuous_check(scenario: Scenario, world: SATWorld, controls: list[Control
     least ``margin`` [m] (the planner's ``clearance``: obstacles and self pairs alike).
     ``goal`` (a :class:`~ffplanner.planners.protocols.GoalRegion`; default the scenario's)
     judges the end, ``start_state`` (default the scenario's) is where the motion starts."""
-    from scipy.integrate import solve_ivp
-
-    from ffplanner.core.dynamics import DEMDynamics
-
-    dyn = DEMDynamics(scenario.dem)
     n1 = scenario.model.n_bodies
     x = (scenario.start_state if start_state is None
          else np.asarray(start_state, dtype=float)).copy()
-    samples = [x[None]]
-    for c in controls:
-        tau = np.asarray(c.tau, dtype=float)
-
-        def rhs(_t, s, tau=tau):
-            return np.concatenate([s[n1:], dyn.forward_dynamics(s[:n1], s[n1:], tau)])
-
-        T = c.steps * dt
-        t_eval = np.linspace(dt, T, int(c.steps))
-        sol = solve_ivp(rhs, (0.0, T), x, method="DOP853", rtol=rtol, atol=atol,
-                        t_eval=t_eval)
-        if not sol.success:  # pragma: no cover - DOP853 on a smooth ODE
-            return {"ok": False, "message": sol.message}
-        samples.append(sol.y.T)
-        x = sol.y[:, -1]
-    traj = np.concatenate(samples, axis=0)
+    traj = _dop853(scenario, x, controls, dt, rtol, atol)
+    if isinstance(traj, str):  # pragma: no cover - DOP853 on a smooth ODE
+        return {"ok": False, "message": traj}
     valid = bool(np.all(world.valid(traj[:, :n1])))
     report = goal_report(scenario, traj[-1]) if goal is None else goal.report(traj[-1])
     out = {

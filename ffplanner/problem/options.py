@@ -32,7 +32,7 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
     "reset": ("when an attempt restarts (the Reset block)",
               ("reset_iterations", "reset_distance", "reset_patience", "reset_min_growth")),
     "connection": ("joining the trees, and steering onto the goal",
-                   ("connect_delta", "connect_tries", "goal_roots", "bridge",
+                   ("connect_delta", "connect_tries", "connect_ends_search", "goal_roots", "bridge",
                     "bridge_segments", "bridge_iterations", "bridge_attitude", "repair",
                     "repair_controls", "repair_iterations", "goal_steer", "goal_steer_radius",
                     "goal_tail_controls", "goal_rate_weight", "steer_knots")),
@@ -113,6 +113,9 @@ class PlannerOptions:
     connect_delta: float = 0.1  # delta: try a connection when rho < delta
     connect_tries: int = 3  # connection attempts per node as the other tree's target (0: no
     #                         limit, the paper's)
+    connect_ends_search: bool = False  # the paper's count: the first pair with rho < delta
+    #   ends the search (a plan only if its joined, re-simulated motion verifies); the state
+    #   jump at the joint is in stats.paper_connection either way
     goal_roots: int = 4  # IK goal states (at rest) rooting the backward tree
     bridge: bool = True  # a connection first bridges the actuated-joint gap exactly (false:
     #                      the halves are joined as they are, the paper's Build Path)

@@ -2,28 +2,25 @@
 
 Blocks of Fig. 5 and where they live:
 
-* Init Parameters / Init Map — :class:`PlannerOptions`,
-:class:`~ffplanner.problem.scenario.Scenario`;
+* Init Parameters / Init Map — :class:`PlannerOptions`, :class:`~.scenario.Scenario`;
 * IK Solver — :func:`ffplanner.core.kinematics.solve_ik` (goal roots, at rest, collision-free);
 * Random Sampler — the injected sampler part (:mod:`~ffplanner.planners.rrt.samplers`);
 * Closest Neighbor — :meth:`KinodynamicRRT.nearest` (CVF rejection, dead nodes skipped);
 * Input Sampler — :func:`~ffplanner.planners.rrt.inputs.sample_columns` over Table 1
   (all m**n sets, or ``max_input_sets`` of them drawn at random);
 * Model Integration — :class:`~ffplanner.core.integrators.BatchPropagator` (all sets at once);
-* Build SM / Collision Detection — :class:`~ffplanner.collision.world.SATWorld` (with the
-  integration and the rate check in one compiled call per expansion for the built-in parts:
-  :mod:`~ffplanner.planners.rrt.expansion`);
+* Build SM / Collision Detection — :class:`~ffplanner.collision.world.SATWorld` (one
+  compiled call with the integration per expansion: :mod:`~ffplanner.planners.rrt.expansion`);
 * Update Info — :meth:`Tree.add_cvf` and the tried inputs (:meth:`Tree.mark_tried`);
 * Select Best Set / Add to Tree — :meth:`KinodynamicRRT.extend`;
 * Check Connection — :meth:`KinodynamicRRT.try_connect` (rho < delta, re-simulate, repair);
 * Build Path — :func:`~ffplanner.planners.rrt.tree.build_controls`;
 * Reset — the restart in :meth:`KinodynamicRRT.solve`.
 
-The backward tree is integrated with dt' = -dt: a child c of node p satisfies
-"c under tau_c for T seconds forward reaches p".  A connection closes the remaining state
-gap is not closed exactly: the joined torque sequence is re-simulated forward from the start
-and, if it misses the goal region, its last controls are repaired by Levenberg-Marquardt
-shooting onto the goal; only a sequence whose re-simulation passes is returned.
+The backward tree is integrated with dt' = -dt (child c under tau_c for T s forward
+reaches its parent).  A connection's joined torques are re-simulated from the start (the
+last controls repaired onto the goal if they miss it, the state jump at the joint recorded
+once: :mod:`.paper_count`); only a sequence whose re-simulation passes is returned.
 """
 
 from __future__ import annotations
@@ -45,6 +42,7 @@ from ffplanner.planners.rrt.expansion import Expander
 from ffplanner.planners.rrt.inputs import input_scale
 from ffplanner.planners.rrt.metric import Metric
 from ffplanner.planners.rrt.nearest import nearest_euclidean
+from ffplanner.planners.rrt.paper_count import SearchEnded, note_connection
 from ffplanner.planners.rrt.reorient import ReorientSteer
 from ffplanner.planners.rrt.reorienting import ReorientingSearch
 from ffplanner.planners.rrt.samplers import configuration_bounds
@@ -127,13 +125,12 @@ class KinodynamicRRT(ReorientingSearch):
         self.reorient, self.needs_reorient = ReorientSteer(self.arrival), False
         self.loops_from_nodes = False
         self._reorient_rng = rng.spawn(1)[0]
-        self.stats = {"nodes": 0, "iterations": 0, "restarts": 0, "expansions": 0,
-                      "connection_attempts": 0, "connection_failures": 0, "goal_steer_attempts": 0,
-                      "goal_steer_successes": 0,
-                      "repairs": 0, "arrive_attempts": 0, "arrive_successes": 0, "demoted": 0,
-                      "margin_demoted": 0,
-                      "tree_nodes": [0, 0], "steps_propagated": 0, "reorient_attempts": 0,
-                      "reorient_successes": 0, "reorient_turns": 0}
+        self.stats = {k: 0 for k in (
+            "nodes", "iterations", "restarts", "expansions", "connection_attempts",
+            "connection_failures", "goal_steer_attempts", "goal_steer_successes", "repairs",
+            "arrive_attempts", "arrive_successes", "demoted", "margin_demoted",
+            "steps_propagated", "reorient_attempts", "reorient_successes", "reorient_turns")}
+        self.stats["tree_nodes"] = [0, 0]
 
     # ------------------------------------------------------------------ set-up checks
     def _why(self, q: np.ndarray) -> str:
@@ -419,7 +416,11 @@ class KinodynamicRRT(ReorientingSearch):
                                          or other.connect_tries[j] < opts.connect_tries):
             other.connect_tries[j] += 1  # a node that keeps failing as a target is skipped
             a, b = (k, j) if tree is fwd else (j, k)
-            return self.try_connect(fwd, a, bwd, b)
+            note_connection(self.stats, self.dem, fwd.states[a], bwd.states[b], rho)
+            found = self.try_connect(fwd, a, bwd, b)
+            if found is None and opts.connect_ends_search:
+                raise SearchEnded  # the paper's count: this pair ends the search
+            return found
         return None
 
     def dive(self, fwd: Tree, k: int, bwd: Tree | None, target):
@@ -465,7 +466,10 @@ class KinodynamicRRT(ReorientingSearch):
             fwd, bwd = self._new_trees(goals)
         while found is None and self.stats["nodes"] < opts.max_nodes and not out_of_time:
             fwd, bwd = self._new_trees(goals)
-            found, out_of_time = self._attempt(fwd, bwd, goals, progress)
+            try:
+                found, out_of_time = self._attempt(fwd, bwd, goals, progress)
+            except SearchEnded:
+                break
         return self._result(found, out_of_time, fwd, bwd, goals)
 
     def _new_trees(self, goals: np.ndarray) -> tuple[Tree, Tree | None]:
@@ -567,31 +571,30 @@ class KinodynamicRRT(ReorientingSearch):
             if self.needs_reorient:
                 self.stats["reorient_failures"] = dict(sorted(self.reorient.failures.items()))
         stats = {**self.stats, "time_s": time.perf_counter() - self._t0}
-        trees = {"forward": fwd.ee[: fwd.size].copy()}
-        if bwd is not None:
-            trees["backward"] = bwd.ee[: bwd.size].copy()
+        trees = {"forward": fwd.ee[: fwd.size].copy()} | (
+            {} if bwd is None else {"backward": bwd.ee[: bwd.size].copy()})
         common = dict(scenario=self.scenario, integrator=opts.integrator, dt=opts.dt,
                       start_state=self.scenario.start_state.copy(), stats=stats,
                       options=opts.to_dict(), trees=trees)
         if found is None:
-            budget = (f"the budget of {opts.max_nodes} nodes" + (
+            budget = ("the paper's first connection (rho < delta; connect_ends_search)"
+                      if opts.connect_ends_search and "paper_connection" in self.stats
+                      else f"the budget of {opts.max_nodes} nodes" + (
                           f" (the last iteration ended at {self.stats['nodes']})"
                           if self.stats["nodes"] > opts.max_nodes else "")
                       if not out_of_time
                       else f"the time limit of {opts.time_limit:g} s"
                       if time.perf_counter() > self._deadline
                       else f"the CPU limit of {opts.cpu_limit:g} s")
-            missed = "; ".join(self.closest.missed()) or "all goal conditions met"
-            return Plan(status="failed",
-                              message=f"no path within {budget}; closest forward node: "
-                                      f"{missed}; the goal is reachable ({len(goals)} "
-                                      "collision-free goal configurations, at rest, root "
-                                      "the backward tree)" + search_note(
-                                          opts.clearance, self.stats["margin_demoted"],
-                                          self.best_short), **common)
+            return Plan(status="failed", message=f"no path within {budget}; closest "
+                        "forward node: " + ("; ".join(self.closest.missed()) or "all goal "
+                        "conditions met") + f"; the goal is reachable ({len(goals)} "
+                        "collision-free goal configurations, at rest, root the backward "
+                        "tree)" + search_note(opts.clearance, self.stats["margin_demoted"],
+                                              self.best_short), **common)
         controls, sim = found
         checks = sim.checks(self.true_world)
         checks["certified_clearance_m"] = sim.continuous["certified_clearance_m"]
         checks["clearance_margin_m"] = opts.clearance  # what the certificate proved it keeps
         return Plan(status="solved", controls=controls, states=sim.states, checks=checks,
-                          message="solved", **common)
+                    message="solved", **common)
