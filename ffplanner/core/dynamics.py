@@ -39,14 +39,9 @@ def fd_work(n_joints: int) -> np.ndarray:
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _fd_core(qa, qo, da, do, tau, W, lc, m, I, out, work):  # pragma: no cover - compiled
-    """ddq into ``out`` with ``q = qa[qo:qo+n]``, ``dq = da[do:do+n]``.
-
-    ``work`` is (n + 6, n), C-contiguous: rows 0..n-1 the mass matrix (then its Cholesky
-    factor), rows n.. cos, sin, absolute rates, Jacobian x, Jacobian y, bias; every access
-    is unit-stride.  The CoM Jacobians are those of :mod:`ffplanner.core.kincore`.  The
-    arithmetic (and its order) is fixed: results are bitwise deterministic.
-    """
+def mass_bias_core(qa, qo, da, do, W, lc, m, I, work):  # pragma: no cover - compiled
+    """The mass matrix (lower triangle, rows 0..n-1 of ``work``) and the bias h (row
+    n + 5) at ``q = qa[qo:qo+n]``, ``dq = da[do:do+n]``; ``work`` as :func:`_fd_core`'s."""
     n = W.shape[0]
     c = work[n]
     s = work[n + 1]
@@ -81,6 +76,20 @@ def _fd_core(qa, qo, da, do, tau, W, lc, m, I, out, work):  # pragma: no cover -
             h[j] += mi * (jxj * ax + jyj * ay)
             for k in range(j + 1):
                 work[j, k] += mi * (jxj * jx[k] + jyj * jy[k]) + Ii
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _fd_core(qa, qo, da, do, tau, W, lc, m, I, out, work):  # pragma: no cover - compiled
+    """ddq into ``out`` with ``q = qa[qo:qo+n]``, ``dq = da[do:do+n]``.
+
+    ``work`` is (n + 6, n), C-contiguous: rows 0..n-1 the mass matrix (then its Cholesky
+    factor), rows n.. cos, sin, absolute rates, Jacobian x, Jacobian y, bias; every access
+    is unit-stride.  The CoM Jacobians are those of :mod:`ffplanner.core.kincore`.  The
+    arithmetic (and its order) is fixed: results are bitwise deterministic.
+    """
+    n = W.shape[0]
+    mass_bias_core(qa, qo, da, do, W, lc, m, I, work)
+    h = work[n + 5]
     # Cholesky M = L L^T in the lower triangle of M, then solve
     for j in range(n):
         d = work[j, j]

@@ -42,6 +42,7 @@ from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.kinematics import ik_last_two
 from ffplanner.core.momentum import attitude_along, attitude_gradient
 from ffplanner.core.tree_ik import tree_ik_from
+from ffplanner.planners.rrt.arrive_kernels import compiled_tracking, track_chain
 from ffplanner.planners.rrt.lsq import levenberg_marquardt_batched
 from ffplanner.plans.controls import Control
 from ffplanner.problem.goal import ScenarioGoal
@@ -85,7 +86,8 @@ _QUINTIC_INV = np.array([[10.0, -4.0, 0.5], [-15.0, 7.0, -1.0], [6.0, -3.0, 0.5]
 
 
 def track_reference(dem, prop, x0: np.ndarray, reference, n_track: int, n_hold: int,
-                    steps: int, h: float, limits: np.ndarray, gain: float, settled
+                    steps: int, h: float, limits: np.ndarray, gain: float, settled,
+                    references=None, rate_settled: float | None = None
                     ) -> tuple[list[Control], np.ndarray, np.ndarray]:
     """Computed-torque tracking of a joint reference through the DEM dynamics.
 
@@ -95,7 +97,15 @@ def track_reference(dem, prop, x0: np.ndarray, reference, n_track: int, n_hold: 
     (natural frequency ``gain`` [rad/s], critically damped), clipped to ``limits`` [N m],
     is held through ``prop``; ``n_track`` controls follow the reference, then up to
     ``n_hold`` more hold its end until ``settled(x)``.  Returns the controls, the
-    trajectory (every step, ``x0`` first) and the final state."""
+    trajectory (every step, ``x0`` first) and the final state.
+
+    ``references(ts)`` (the same values at times ``ts`` (K,) [s], each (K, n)) and
+    ``rate_settled`` (``settled(x)`` implies every rate <= it [rad/s]) let a chain with
+    the built-in propagator run the loop compiled (:mod:`.arrive_kernels`, the same
+    states to rounding)."""
+    if references is not None and rate_settled is not None and compiled_tracking(prop, dem):
+        return _track_compiled(prop, x0, references, n_track, n_hold, steps, h, limits,
+                               gain, settled, rate_settled)
     n1 = len(limits) + 1
     kp, kd = gain * gain, 2.0 * gain
     x = np.asarray(x0, dtype=float)
@@ -112,6 +122,30 @@ def track_reference(dem, prop, x0: np.ndarray, reference, n_track: int, n_hold: 
         if k >= n_track and settled(x):
             break
     return controls, np.concatenate(pieces), x
+
+
+def _track_compiled(prop, x0, references, n_track, n_hold, steps, h, limits, gain, settled,
+                    rate_settled) -> tuple[list[Control], np.ndarray, np.ndarray]:
+    """:func:`track_reference` through :func:`.arrive_kernels.track_chain`."""
+    K = n_track + n_hold
+    a, da, dda = references(np.arange(K) * h)
+    ref = np.ascontiguousarray(np.stack([a, da, dda], axis=1), dtype=np.float64)
+    x = np.array(x0, dtype=np.float64)
+    n = len(limits)
+    taus = np.empty((K, n))
+    traj = np.empty((1 + K * steps, len(x)))
+    traj[0] = x
+    k = 0
+    while k < K:
+        k = track_chain(x, ref, k, n_track, steps, float(prop.dt), prop._code,
+                        np.ascontiguousarray(limits, dtype=np.float64), gain * gain,
+                        2.0 * gain, float(rate_settled), prop._W, prop._lc, prop._m, prop._I,
+                        taus, traj)
+        if k > n_track and settled(x):
+            break
+    prop.steps_propagated += k * steps
+    controls = [Control(tau=taus[i].copy(), steps=steps) for i in range(k)]
+    return controls, traj[: 1 + k * steps], traj[k * steps].copy()
 
 
 @dataclass(frozen=True)
@@ -265,17 +299,21 @@ class ArrivalSteer:
         g = self.goal.spec
         rate_goal = 0.3 * g.max_rate if g.max_rate is not None else math.inf
 
+        def references(ts: np.ndarray):
+            a_d, da_d, dda_d = self.path(a0, v0, a1, w, s=np.minimum(ts / T, 1.0))
+            return a_d, da_d / T, dda_d / T**2
+
         def reference(t: float):
-            s = min(t / T, 1.0)
-            a_d, da_d, dda_d = self.path(a0, v0, a1, w, s=np.array([s]))
-            return a_d[0], da_d[0] / T, dda_d[0] / T**2
+            a_d, da_d, dda_d = references(np.array([t]))
+            return a_d[0], da_d[0], dda_d[0]
 
         def settled(x: np.ndarray) -> bool:
             return bool(np.abs(x[n1:]).max() <= rate_goal and self.goal.report(x).met)
 
         return track_reference(self.dem, self.prop, x0, reference, int(math.ceil(T / self.h)),
                                int(math.ceil(opts.arrive_settle / self.h)), self.steps,
-                               self.h, self.limits, opts.arrive_gain, settled)
+                               self.h, self.limits, opts.arrive_gain, settled,
+                               references=references, rate_settled=rate_goal)
 
     def steer(self, x0: np.ndarray, rng: np.random.Generator | None = None,
               tries: int = 1) -> Arrival | None:

@@ -427,12 +427,20 @@ class ReorientSteer:
         h = steps * opts.dt
         starts = np.cumsum([0.0] + [seg.T for seg in segs])
 
+        def references(ts: np.ndarray):
+            """The reference at times ``ts`` (K,): each segment evaluated at its own."""
+            idx = np.minimum(np.searchsorted(starts, ts, side="right") - 1, len(segs) - 1)
+            out = [np.empty((len(ts), self.n)) for _ in range(3)]
+            for i in np.unique(idx):
+                seg, sel = segs[i], idx == i
+                s = np.minimum(np.maximum((ts[sel] - starts[i]) / seg.T, 0.0), 1.0)
+                for o, v, p in zip(out, seg.eval(s), (0, 1, 2)):
+                    o[sel] = v / seg.T**p if p else v
+            return tuple(out)
+
         def reference(t: float):
-            i = int(min(np.searchsorted(starts, t, side="right") - 1, len(segs) - 1))
-            seg = segs[i]
-            s = min(max((t - starts[i]) / seg.T, 0.0), 1.0)
-            a, da, dda = seg.eval(np.array([s]))
-            return a[0], da[0] / seg.T, dda[0] / seg.T**2
+            a, da, dda = references(np.array([t]))
+            return a[0], da[0], dda[0]
 
         rest = 0.05 * (self.sc.goal.max_rate or 0.2) + 0.01
 
@@ -442,7 +450,7 @@ class ReorientSteer:
         controls, traj, x = track_reference(
             self.dem, self.arrival.prop, x0, reference, int(math.ceil(starts[-1] / h)),
             int(math.ceil(opts.arrive_settle / h)), steps, h, self.limits, opts.arrive_gain,
-            settled)
+            settled, references=references, rate_settled=rest)
         return controls, traj, x
 
     # ------------------------------------------------------------------ steering
