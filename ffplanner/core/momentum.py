@@ -70,15 +70,43 @@ def attitude_gradient(dem: DEMParameters, Qa: np.ndarray) -> np.ndarray:
     return out.reshape(Qa.shape)
 
 
+@numba.njit(cache=True)
+def _along_kernel(Qa, W, lc, m, I, th0, out):  # pragma: no cover - compiled
+    """:func:`attitude_along` for paths Qa (B, N, n) from attitudes th0 (B,) into out
+    (B, N): the gradient of :func:`_gradient_kernel`, the trapezoid and the running sum in
+    numpy's order (``0.5 * sum_j (g_k+1 + g_k)_j dQ_kj``, then the cumulative sum)."""
+    B, N, n = Qa.shape
+    g = np.empty((N, n))
+    for b in range(B):
+        _gradient_kernel(Qa[b], W, lc, m, I, g)
+        acc = 0.0
+        out[b, 0] = th0[b] + 0.0
+        for k in range(N - 1):
+            s = 0.0
+            for j in range(n):
+                s += (g[k + 1, j] + g[k, j]) * (Qa[b, k + 1, j] - Qa[b, k, j])
+            acc += 0.5 * s
+            out[b, k + 1] = th0[b] + acc
+
+
 def attitude_along(dem: DEMParameters, theta1_0: float | np.ndarray, Qa: np.ndarray
                    ) -> np.ndarray:
     """Base attitude [rad] along joint paths ``Qa`` (..., N, n) under zero momentum.
 
     Trapezoidal quadrature of ``-(M_1a / M_11) . dq_a`` between the N samples (sample
     finely: the error is second order in the spacing); returns (..., N) attitudes
-    starting at ``theta1_0``.
+    starting at ``theta1_0`` (one compiled call for a chain).
     """
     Qa = np.asarray(Qa, dtype=float)
+    if not isinstance(dem, TreeDEM) and Qa.ndim >= 2 and Qa.shape[-2] > 0:
+        lead, (N, n) = Qa.shape[:-2], Qa.shape[-2:]
+        flat = np.ascontiguousarray(Qa.reshape((-1, N, n)))
+        th0 = np.ascontiguousarray(np.broadcast_to(np.asarray(theta1_0, dtype=float),
+                                                   lead).reshape(-1))
+        out = np.empty(flat.shape[:2])
+        _along_kernel(flat, np.asarray(dem.W, float), np.asarray(dem.lc, float),
+                      np.asarray(dem.mass, float), np.asarray(dem.inertia, float), th0, out)
+        return out.reshape(lead + (N,))
     g = attitude_gradient(dem, Qa)  # (..., N, n)
     dQ = np.diff(Qa, axis=-2)
     inc = 0.5 * np.einsum("...j,...j->...", g[..., 1:, :] + g[..., :-1, :], dQ)
