@@ -34,7 +34,11 @@ fly-birrt solves again, state-sampling still fails within 3,000 nodes, paper-pre
 margin) solves at 183 nodes.  paper_task-1, paper_task-3, rrt and attitude again when the
 chains of loops and the loops both ways round arrived (planners/rrt/loop_chain.py, other
 candidate loops and their order): all four are now solved by a reorientation from the start
-within 5 nodes (one forward node, the loop, the arrival).
+within 5 nodes (one forward node, the loop, the arrival).  The same four again when the
+computed-torque tracking of the loops and the arrival was compiled
+(planners/rrt/arrive_kernels.py): the passive inverse dynamics sums in another order, so the
+torques differ in their last bits (about 3e-16 N m) and the hashes of the torques rounded to
+1e-12 changed; the counts and trees are the same.
 """
 
 from __future__ import annotations
@@ -47,21 +51,21 @@ import sys
 #: iterations, expansions, [forward tree, backward tree]))
 RECORDS = {
     "paper_task-1": ("paper_task", False, 1, {}, "solved",
-        ("b73d0bbde0873776", 5, 0, 0, [1, 4])),
+        ("e0aa0f067b7f82d4", 5, 0, 0, [1, 4])),
     "paper_task-3": ("paper_task", False, 3, {}, "solved",
-        ("5ea27219a695932d", 5, 0, 0, [1, 4])),
+        ("9770094a41aa120f", 5, 0, 0, [1, 4])),
     "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
         ("a18e4bd42a1c0645", 873, 572, 1209, [433, 440])),
     "fly-birrt": ("paper_task", True, 2, {}, "solved",
         ("18d99b121085cb53", 1513, 934, 2004, [170, 143])),
     "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",
-        ("b73d0bbde0873776", 1, 0, 0, [1, 0])),
+        ("e0aa0f067b7f82d4", 1, 0, 0, [1, 0])),
     "state-sampling": ("two_obstacles", True, 4, {"sampling": "state"}, "failed",
         ("4f53cda18c2baa0c", 3001, 1735, 3651, [614, 660])),
     "paper-preset": ("paper_task", True, 1, {"preset": "paper", "max_nodes": 1500}, "solved",
         ("161c6eb4a54a2139", 183, 139, 267, [99, 84])),
     "attitude": ("paper_task_attitude", False, 0, {}, "solved",
-        ("885a6c6a550050b2", 5, 0, 0, [1, 4])),
+        ("91cd4c56fed4cdd1", 5, 0, 0, [1, 4])),
 }
 
 #: every record is planned with at most this many nodes (unless its options say otherwise)
