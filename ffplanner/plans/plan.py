@@ -15,6 +15,8 @@ The file is JSON and never holds ``inf`` or ``NaN``: a non-finite number is writ
 
 from __future__ import annotations
 
+import copy
+import hashlib
 import json
 import logging
 import math
@@ -28,15 +30,20 @@ import numpy as np
 
 from ffplanner.errors import InputError
 from ffplanner.model.loading import finite_number
+from ffplanner.output import dumps
 from ffplanner.plans.controls import Control, as_arrays, from_arrays
 from ffplanner.plans.rollout import Rollout, rollout
 from ffplanner.plans.verify import Verdict, outside_joint_limits, start_failures, verify_plan
 from ffplanner.problem.scenario import Scenario, scenario_from_dict
 
-__all__ = ["Plan", "PlanLike", "PLAN_FORMAT", "TIMING_FIELDS", "Control", "finite_json",
+__all__ = ["Plan", "PlanLike", "PLAN_FORMAT", "TIMING_FIELDS", "Control",
            "as_rollout", "read_json"]
 
 log = logging.getLogger(__name__)
+
+#: verdicts of :meth:`Plan.verify` by plan content (bounded, oldest dropped first)
+_VERDICTS: dict[str, Verdict] = {}
+_VERDICT_CACHE_SIZE = 64
 
 PLAN_FORMAT = "ffplanner.plan/1"
 
@@ -138,7 +145,35 @@ class Plan:
         own).  The step, integrator, rate bound and margin are the plan's (its
         ``options``, when a planner made it: ``clearance`` grows the obstacles of the step
         check, ``max_speed`` bounds the rates; none without), the torque limits the
-        model's.  Returns a :class:`Verdict`."""
+        model's.  Returns a :class:`Verdict` (a copy of the cached one when a plan of the
+        same file content was verified against its own scenario before in this process:
+        the viewer and the figures read a plan file many times, DOP853 runs once)."""
+        key = self._verdict_key(continuous) if scenario is None else None
+        hit = _VERDICTS.get(key) if key is not None else None
+        if hit is not None:
+            return copy.deepcopy(hit)
+        v = self._verify(scenario, continuous)
+        if key is not None:
+            if len(_VERDICTS) >= _VERDICT_CACHE_SIZE:
+                _VERDICTS.pop(next(iter(_VERDICTS)))
+            _VERDICTS[key] = copy.deepcopy(v)
+        return v
+
+    def _verdict_key(self, continuous: bool) -> str | None:
+        """The cache key of :meth:`verify` against the plan's own scenario: a digest of the
+        plan file's text (everything the verdict depends on), or None for a plan whose
+        scenario was not read from a document (it may hold what a file cannot say)."""
+        if self._scenario_doc is None:
+            return None
+        try:
+            text = self.to_json(include_trees=False, indent=None)
+        except (TypeError, ValueError):
+            return None
+        return hashlib.sha256(f"{continuous}\0{text}".encode()).hexdigest()
+
+    def _verify(self, scenario: Scenario | str | os.PathLike | None,
+                continuous: bool) -> Verdict:
+        """:meth:`verify`, uncached."""
         from ffplanner.collision.tree_world import make_sat_world
         from ffplanner.collision.world import inflate_polygon
         from ffplanner.problem.scenario import load_scenario
@@ -204,8 +239,7 @@ class Plan:
 
     def to_json(self, include_trees: bool = True, indent: int | None = 1) -> str:
         """The plan file's text: valid JSON (non-finite numbers written as null)."""
-        return json.dumps(finite_json(self.to_dict(include_trees)), indent=indent,
-                          allow_nan=False)
+        return dumps(self.to_dict(include_trees), indent=indent)
 
     def save(self, path: str | os.PathLike, include_trees: bool = True) -> Path:
         """Write the plan file ``path`` (``ffplanner.plan/1``); returns the path."""
@@ -248,22 +282,6 @@ PlanLike = Plan | Rollout | Mapping[str, Any] | str | os.PathLike
 
 
 # ----------------------------------------------------------------------------- JSON
-
-def finite_json(value: Any) -> Any:
-    """``value`` with every non-finite float (inf, -inf, NaN) replaced by None, numpy
-    scalars and arrays as plain numbers and lists: valid JSON for :func:`json.dumps`."""
-    if isinstance(value, Mapping):
-        return {k: finite_json(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [finite_json(v) for v in value]
-    if isinstance(value, (float, np.floating)):
-        return float(value) if math.isfinite(value) else None
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
-
 
 def read_json(path: str | os.PathLike) -> dict[str, Any]:
     """The document of the plan file ``path`` (its format tag checked)."""
