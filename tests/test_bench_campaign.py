@@ -78,11 +78,12 @@ def check_sane(doc: dict, trials: int, budget: float, planners=ALL,
 
 
 def test_small_campaign_all_planners(capsys, tmp_path):
-    trials, budget = 5, 2.0
+    trials, budget = 3, 1.5  # OMPL's planners spend their whole budget when they fail
     (doc,) = run_bench(capsys, tmp_path, trials, budget, planners=SMALL)
     assert doc["scenario"] == "paper_task"
     stats = check_sane(doc, trials, budget, planners=SMALL)
     # ours: 40/40 seeds solved in the tuning runs (BENCHMARKS.md); allow one miss here
+    # (node budgets: the same seeds solve on any machine, loaded or not)
     assert stats["birrt"]["solved"] >= trials - 1
     assert stats["rrt"]["solved"] >= trials - 1
     # the fixed-base plan never survives the base's reaction on this task

@@ -377,10 +377,29 @@ any_polygon = st.one_of(hull_polygons(), circle_polygons(), boxes(), slivers())
 
 HYP = dict(deadline=None, derandomize=True, database=None, suppress_health_check=list(HealthCheck))
 
+#: the default suite runs each property on this share of its full count of examples; the
+#: ``slow`` suite (``pytest -m slow``) on all of them (the same property, the same draws first)
+DEFAULT_SHARE = 10
 
-@settings(max_examples=2500, **HYP)
-@given(a=any_polygon, b=any_polygon)
-def test_random_pairs(a, b):
+
+def properties(n_full: int, *examples, **strategies):
+    """``f`` as two tests of the same property: the default one on ``n_full //
+    DEFAULT_SHARE`` examples and the ``slow`` one on ``n_full``; ``examples`` (explicit
+    :func:`hypothesis.example` cases) run in both."""
+
+    def make(f):
+        def build(n: int):
+            test = settings(max_examples=n, **HYP)(given(**strategies)(f))
+            for ex in examples:
+                test = ex(test)
+            return test
+
+        return build(max(n_full // DEFAULT_SHARE, 50)), pytest.mark.slow(build(n_full))
+
+    return make
+
+
+def _random_pairs(a, b):
     """Unrelated random polygons (mostly far apart)."""
     s, _ = check_pair(a, b)
     d = signed_distance(a, b)
@@ -390,19 +409,15 @@ def test_random_pairs(a, b):
         assert brute_force_intersect(a, b) == s
 
 
+test_random_pairs, test_random_pairs_full = properties(
+    2500, a=any_polygon, b=any_polygon)(_random_pairs)
+
+
 # Regression: found when the whole suite ran (Hypothesis draws constants from every loaded
 # local module, so the examples depend on which modules are imported). After the shift, b's
 # vertices (5e-83, 0) and (0, 0) round to the same point: a zero-length edge whose NaN normal
 # made the reference ``signed_distance`` drop all of b's axes and report a false overlap.
-@settings(max_examples=2500, **HYP)
-@given(a=any_polygon, b=any_polygon, dx=st.floats(-1.5, 1.5), dy=st.floats(-1.5, 1.5))
-@example(
-    a=np.array([[-1.0, 0.0], [0.0, 0.0], [0.0, 0.5]]),
-    b=np.array([[-1.0, -1.0], [0.0, -1.0], [5.04157542e-83, 0.0], [0.0, 0.0]]),
-    dx=1.0,
-    dy=0.0,
-)
-def test_close_pairs(a, b, dx, dy):
+def _close_pairs(a, b, dx, dy):
     """b moved next to a (centroids within ~1.5 size units): lots of overlaps and misses."""
     size = max(np.ptp(a, axis=0).max(), np.ptp(b, axis=0).max())
     b = b - b.mean(axis=0) + a.mean(axis=0) + size * np.array([dx, dy])
@@ -414,16 +429,19 @@ def test_close_pairs(a, b, dx, dy):
         assert brute_force_intersect(a, b) == s
 
 
-@settings(max_examples=3000, **HYP)
-@given(
-    a=any_polygon,
-    b=any_polygon,
-    edge=st.integers(0, 15),
-    t=st.floats(0.2, 0.8),
-    log_eps=st.floats(-9.0, -3.0),
-    sign=st.sampled_from([-1.0, 1.0]),
-)
-def test_near_touching_pairs(a, b, edge, t, log_eps, sign):
+test_close_pairs, test_close_pairs_full = properties(
+    2500,
+    example(
+        a=np.array([[-1.0, 0.0], [0.0, 0.0], [0.0, 0.5]]),
+        b=np.array([[-1.0, -1.0], [0.0, -1.0], [5.04157542e-83, 0.0], [0.0, 0.0]]),
+        dx=1.0,
+        dy=0.0,
+    ),
+    a=any_polygon, b=any_polygon, dx=st.floats(-1.5, 1.5), dy=st.floats(-1.5, 1.5),
+)(_close_pairs)
+
+
+def _near_touching_pairs(a, b, edge, t, log_eps, sign):
     """b's extreme vertex placed exactly eps (1e-9..1e-3) outside / inside an edge of a."""
     eps = 10.0**log_eps
     b = near_touch(a, b, edge, t, sign * eps)
@@ -445,9 +463,13 @@ def test_near_touching_pairs(a, b, edge, t, log_eps, sign):
                 assert -eps - 1e-8 <= coal_distance(a, b) <= COAL_TOUCH_BAND
 
 
-@settings(max_examples=1000, **HYP)
-@given(a=any_polygon, scale=st.floats(0.01, 0.99))
-def test_nested(a, scale):
+test_near_touching_pairs, test_near_touching_pairs_full = properties(
+    3000, a=any_polygon, b=any_polygon, edge=st.integers(0, 15), t=st.floats(0.2, 0.8),
+    log_eps=st.floats(-9.0, -3.0), sign=st.sampled_from([-1.0, 1.0]),
+)(_near_touching_pairs)
+
+
+def _nested(a, scale):
     """A shrunken copy of a (about its vertex centroid) lies inside a: collision."""
     c = a.mean(axis=0)
     inner = (a - c) * scale + c
@@ -457,9 +479,11 @@ def test_nested(a, scale):
     assert coal_collide(a, inner) and coal_collide(inner, a)
 
 
-@settings(max_examples=1000, **HYP)
-@given(a=any_polygon, b=any_polygon, theta=angle, tx=coord, ty=coord, dx=st.floats(-1, 1))
-def test_symmetry_and_rigid_invariance(a, b, theta, tx, ty, dx):
+test_nested, test_nested_full = properties(
+    1000, a=any_polygon, scale=st.floats(0.01, 0.99))(_nested)
+
+
+def _symmetry_and_rigid_invariance(a, b, theta, tx, ty, dx):
     size = max(np.ptp(a, axis=0).max(), np.ptp(b, axis=0).max())
     b = b - b.mean(axis=0) + a.mean(axis=0) + [size * dx, 0.0]
     s = sat_collide(a, b)
@@ -478,6 +502,11 @@ def test_symmetry_and_rigid_invariance(a, b, theta, tx, ty, dx):
     assert not sat_collide(a, b_far)
     assert not sat_collide(b_far, a)
     assert not coal_collide(a, b_far)
+
+
+test_symmetry_and_rigid_invariance, test_symmetry_and_rigid_invariance_full = properties(
+    1000, a=any_polygon, b=any_polygon, theta=angle, tx=coord, ty=coord, dx=st.floats(-1, 1),
+)(_symmetry_and_rigid_invariance)
 
 
 # --------------------------------------------------------------------------------------------
@@ -506,9 +535,19 @@ def _random_convex(rng: np.random.Generator) -> np.ndarray:
     return p @ rot(rng.uniform(0, 2 * math.pi)).T + center
 
 
+@pytest.mark.slow
 def test_seeded_10000_pairs_sat_batch_coal():
+    seeded_pairs_sat_batch_coal(10_000)
+
+
+def test_seeded_1000_pairs_sat_batch_coal():
+    """The default suite's share of the 10,000 pairs (the same draws first)."""
+    seeded_pairs_sat_batch_coal(1_000)
+
+
+def seeded_pairs_sat_batch_coal(n_pairs: int) -> None:
+    """``n_pairs`` seeded pairs: the reference SAT, the numba batch and Coal agree."""
     rng = np.random.default_rng(20240611)
-    n_pairs = 10_000
     a_list, b_list, plus_gap = [], [], []
     for _ in range(n_pairs):
         a, b = _random_convex(rng), _random_convex(rng)

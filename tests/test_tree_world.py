@@ -106,7 +106,7 @@ def test_ik_per_arm_reaches_one_or_both_goals_collision_free(two_arm):
 
 def test_coal_agrees_with_sat_on_two_arms_away_from_touching(two_arm):
     from ffplanner.collision import COAL_TOUCH_BAND, CoalWorld
-    from ffplanner.collision.tree_certificate import tree_pair_distances
+    from ffplanner.collision.distance import pair_distances
     from ffplanner.core.treekin import tree_absolute_angles
 
     model, dem = two_arm
@@ -116,8 +116,36 @@ def test_coal_agrees_with_sat_on_two_arms_away_from_touching(two_arm):
     rng = np.random.default_rng(11)
     Q = np.column_stack([rng.uniform(-3, 3, 400),
                          rng.uniform(model.joint_lower, model.joint_upper, (400, 4))])
-    margin = tree_pair_distances(sat, tree_absolute_angles(dem, Q)).min(axis=1)
+    margin = pair_distances(sat, tree_absolute_angles(dem, Q)).min(axis=1)
     clear = np.abs(margin) > COAL_TOUCH_BAND
     assert clear.sum() > 300 and (margin[clear] < 0).any() and (margin[clear] > 0).any()
     np.testing.assert_array_equal(coal.valid(Q)[clear], sat.valid(Q)[clear])
     np.testing.assert_array_equal(sat.valid(Q)[clear], margin[clear] > 0)
+
+
+def test_a_tree_keeps_the_self_margin_as_a_chain_does(two_arm):
+    """make_sat_world's ``self_margin`` holds for a tree while planning: self pairs closer
+    than it are invalid, pairs well beyond it valid, obstacles and limits unchanged."""
+    from ffplanner.collision.distance import pair_distances
+    from ffplanner.collision.tree_world import make_sat_world
+    from ffplanner.core.treekin import tree_absolute_angles
+
+    model, dem = two_arm
+    margin = 0.02
+    plain = make_sat_world(model, dem, [])
+    kept = make_sat_world(model, dem, [], self_margin=margin, limit_margin=0.05)
+    assert isinstance(kept, TreeSATWorld) and kept.self_margin == margin
+    rng = np.random.default_rng(4)
+    Q = np.column_stack([rng.uniform(-3, 3, 3000),
+                         rng.uniform(model.joint_lower + 0.05, model.joint_upper - 0.05,
+                                     (3000, model.n_actuated))])
+    d = pair_distances(plain, tree_absolute_angles(dem, Q)).min(axis=1)
+    near = (d > 0) & (d < margin)  # apart, but closer than the margin
+    far = d > 2 * margin  # (the grown bodies' mitred corners reach beyond margin / 2)
+    assert near.sum() >= 5 and far.sum() >= 100
+    np.testing.assert_array_equal(plain.valid(Q), d > 0)
+    assert not kept.valid(Q[near]).any()
+    assert kept.valid(Q[far]).all()
+    q = Q[far][0].copy()
+    q[1] = model.joint_upper[0] - 0.01  # inside the limit, not by the limit margin
+    assert plain.within_limits(q) and not kept.within_limits(q) and not kept.is_valid(q)

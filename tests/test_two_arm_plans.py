@@ -10,7 +10,7 @@ import pytest
 
 from ffplanner import cli
 from ffplanner.collision.certificate import ANGLE_ERROR, certify_clearance
-from ffplanner.collision.tree_certificate import tree_pair_distances
+from ffplanner.collision.distance import pair_distances
 from ffplanner.collision.tree_world import TreeSATWorld
 from ffplanner.core.dynamics import DEMDynamics
 from ffplanner.core.integrators import BatchPropagator
@@ -145,7 +145,7 @@ def test_the_tree_certificate_bounds_the_dense_motion(seed):
         t = np.linspace(0, dt, 21)
         sol = solve_ivp(rhs, (0, dt), X[k], method="DOP853", rtol=1e-11, atol=1e-12, t_eval=t)
         phi = tree_absolute_angles(dem, sol.y.T[:, :5])
-        d = tree_pair_distances(world, phi).min()
+        d = pair_distances(world, phi).min()
         worst_gap = min(worst_gap, d - cert.bounds[k])
         assert cert.bounds[k] <= d + 1e-12
         acc = np.array([rhs(0, s)[5:] for s in sol.y.T])

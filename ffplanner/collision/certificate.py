@@ -65,7 +65,6 @@ from ffplanner.collision.enclosure import accel_enclosure, generalized_forces
 from ffplanner.collision.tree_certificate import (
     tree_accel_enclosure,
     tree_generalized_forces,
-    tree_pair_distances,
     tree_pair_seminorms,
 )
 from ffplanner.collision.tree_world import TreeSATWorld
@@ -269,10 +268,7 @@ def certify_clearance(world: SATWorld, trajectory: np.ndarray, dt: float,
 
 
 def _distances(world, phi: np.ndarray, cutoff: float = math.inf) -> np.ndarray:
-    """:func:`~.distance.pair_distances`, or the tree's
-    (:func:`~.tree_certificate.tree_pair_distances`) for a tree's world."""
-    if isinstance(world, TreeSATWorld):
-        return tree_pair_distances(world, phi, cutoff)
+    """:func:`~.distance.pair_distances` (a chain's or a tree's world)."""
     return pair_distances(world, phi, cutoff)
 
 

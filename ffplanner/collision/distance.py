@@ -29,8 +29,10 @@ import numba
 import numpy as np
 
 from ffplanner.collision.sat import edge_normal, ordered_pair
+from ffplanner.collision.tree_world import TreeSATWorld
 from ffplanner.collision.world import SATWorld
 from ffplanner.core.kincore import cos_sin_absolute, place_bodies, placement_scratch, sm_origins
+from ffplanner.core.treecore import tree_origins
 
 __all__ = ["pair_distances", "pair_labels", "pair_bodies", "signed_distance"]
 
@@ -133,32 +135,55 @@ def _pair_value(A, na, amin, amax, B, nb, bmin, bmax, cutoff, wit):  # pragma: n
     return signed_distance(A, na, B, nb, wit)
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _placed_pair_values(shapes, shape_n, obst, obst_n, omin, omax, self_pairs, cutoff, world,
+                        bmin, bmax, ox, oy, c, s, wit, out):  # pragma: no cover - compiled
+    """out[p]: the value of every checked pair (module order) of the bodies placed at
+    origins ``(ox, oy)`` [m] with absolute-angle cos / sin ``(c, s)``."""
+    n = shape_n.shape[0]
+    n_obs = obst.shape[0]
+    place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
+    p = 0
+    for i in range(n):
+        for o in range(n_obs):
+            out[p] = _pair_value(world[i], shape_n[i], bmin[i], bmax[i], obst[o], obst_n[o],
+                                 omin[o], omax[o], cutoff, wit)
+            p += 1
+    for k in range(self_pairs.shape[0]):
+        a = self_pairs[k, 0]
+        b = self_pairs[k, 1]
+        out[p] = _pair_value(world[a], shape_n[a], bmin[a], bmax[a], world[b], shape_n[b],
+                             bmin[b], bmax[b], cutoff, wit)
+        p += 1
+
+
 @numba.njit(cache=True, nogil=True)
 def _pair_kernel(PHI, W, lengths, shapes, shape_n, obst, obst_n, omin, omax, self_pairs,
                  cutoff, out):  # pragma: no cover - compiled
     """out[r, p]: signed distance of pair p at absolute angles PHI[r] (module order), or
-    the bounding-box gap (a lower bound) where that gap exceeds ``cutoff``."""
-    R = PHI.shape[0]
-    n = W.shape[0]
-    n_obs = obst.shape[0]
-    world, bmin, bmax, ox, oy, c, s = placement_scratch(n, shapes.shape[1])
+    the bounding-box gap (a lower bound) where that gap exceeds ``cutoff``; a chain's
+    bodies placed by Build SM."""
+    world, bmin, bmax, ox, oy, c, s = placement_scratch(W.shape[0], shapes.shape[1])
     wit = np.empty(6)
-    for r in range(R):
+    for r in range(PHI.shape[0]):
         cos_sin_absolute(PHI[r], c, s)
         sm_origins(W, lengths, c, s, ox, oy)
-        place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
-        p = 0
-        for i in range(n):
-            for o in range(n_obs):
-                out[r, p] = _pair_value(world[i], shape_n[i], bmin[i], bmax[i], obst[o],
-                                        obst_n[o], omin[o], omax[o], cutoff, wit)
-                p += 1
-        for k in range(self_pairs.shape[0]):
-            a = self_pairs[k, 0]
-            b = self_pairs[k, 1]
-            out[r, p] = _pair_value(world[a], shape_n[a], bmin[a], bmax[a], world[b],
-                                    shape_n[b], bmin[b], bmax[b], cutoff, wit)
-            p += 1
+        _placed_pair_values(shapes, shape_n, obst, obst_n, omin, omax, self_pairs, cutoff,
+                            world, bmin, bmax, ox, oy, c, s, wit, out[r])
+
+
+@numba.njit(cache=True, nogil=True)
+def _tree_pair_kernel(PHI, O, shapes, shape_n, obst, obst_n, omin, omax, self_pairs, cutoff,
+                      out):  # pragma: no cover - compiled
+    """:func:`_pair_kernel` of a tree: its bodies placed by the tree core
+    (:func:`~ffplanner.core.treecore.tree_origins`) at absolute angles PHI[r]."""
+    world, bmin, bmax, ox, oy, c, s = placement_scratch(O.shape[0], shapes.shape[1])
+    wit = np.empty(6)
+    for r in range(PHI.shape[0]):
+        cos_sin_absolute(PHI[r], c, s)
+        tree_origins(O, c, s, ox, oy)
+        _placed_pair_values(shapes, shape_n, obst, obst_n, omin, omax, self_pairs, cutoff,
+                            world, bmin, bmax, ox, oy, c, s, wit, out[r])
 
 
 def pair_bodies(world: SATWorld) -> np.ndarray:
@@ -192,5 +217,9 @@ def pair_distances(world: SATWorld, phi: np.ndarray, cutoff: float = math.inf) -
         raise ValueError(f"phi must have shape (K, {n1}), got {phi.shape}")
     P = n1 * len(world.obstacles) + len(world.self_pairs)
     out = np.empty((phi.shape[0], P))
-    _pair_kernel(phi, *world.geometry_arrays(), world.self_pairs, float(cutoff), out)
+    if isinstance(world, TreeSATWorld):  # the absolute angles of tree_absolute_angles
+        _tree_pair_kernel(phi, world.tree_arrays.O, *world.shape_arrays(), world.self_pairs,
+                          float(cutoff), out)
+    else:
+        _pair_kernel(phi, *world.geometry_arrays(), world.self_pairs, float(cutoff), out)
     return out

@@ -27,18 +27,13 @@ in its absolute angles ``phi_k = phi_p(k) + a_k + q_k`` and rates ``w``
 
 from __future__ import annotations
 
-import math
-
-import numba
 import numpy as np
 
-from ffplanner.collision.distance import _pair_value
 from ffplanner.collision.enclosure import FLOAT_SAFETY, _iterate
 from ffplanner.collision.tree_world import TreeSATWorld
-from ffplanner.core.kincore import place_bodies, placement_scratch
 from ffplanner.model.treedem import TreeDEM
 
-__all__ = ["tree_pair_seminorms", "tree_pair_distances", "tree_accel_enclosure",
+__all__ = ["tree_pair_seminorms", "tree_accel_enclosure",
            "tree_generalized_forces", "tree_mu_theta"]
 
 
@@ -62,56 +57,6 @@ def tree_pair_seminorms(world: TreeSATWorld, pairs: np.ndarray
         rows.append(c)
         selfmask.append(b >= 0)
     return np.array(rows).reshape(-1, n1), np.array(selfmask, dtype=bool)
-
-
-@numba.njit(cache=True, nogil=True)
-def _tree_pair_kernel(PHI, O, shapes, shape_n, obst, obst_n, omin, omax, self_pairs, cutoff,
-                      out):  # pragma: no cover - compiled
-    """out[r, p]: the signed distance (or box gap above ``cutoff``) of pair p at absolute
-    angles PHI[r], pairs in :func:`ffplanner.collision.distance.pair_bodies` order."""
-    n = O.shape[0]
-    n_obs = obst.shape[0]
-    world, bmin, bmax, ox, oy, c, s = placement_scratch(n, shapes.shape[1])
-    wit = np.empty(6)
-    for r in range(PHI.shape[0]):
-        for j in range(n):
-            c[j] = math.cos(PHI[r, j])
-            s[j] = math.sin(PHI[r, j])
-        for k in range(n):
-            x = 0.0
-            y = 0.0
-            for j in range(n):
-                x += c[j] * O[k, j, 0] - s[j] * O[k, j, 1]
-                y += s[j] * O[k, j, 0] + c[j] * O[k, j, 1]
-            ox[k] = x
-            oy[k] = y
-        place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
-        p = 0
-        for i in range(n):
-            for o in range(n_obs):
-                out[r, p] = _pair_value(world[i], shape_n[i], bmin[i], bmax[i], obst[o],
-                                        obst_n[o], omin[o], omax[o], cutoff, wit)
-                p += 1
-        for k in range(self_pairs.shape[0]):
-            a = self_pairs[k, 0]
-            b = self_pairs[k, 1]
-            out[r, p] = _pair_value(world[a], shape_n[a], bmin[a], bmax[a], world[b],
-                                    shape_n[b], bmin[b], bmax[b], cutoff, wit)
-            p += 1
-
-
-def tree_pair_distances(world: TreeSATWorld, phi: np.ndarray,
-                        cutoff: float = math.inf) -> np.ndarray:
-    """Signed distance [m] (K, P) of every checked pair at the tree's absolute angles
-    ``phi`` (K, n+1) (:func:`ffplanner.core.treekin.tree_absolute_angles`)."""
-    phi = np.ascontiguousarray(np.atleast_2d(np.asarray(phi, dtype=np.float64)))
-    n1 = world.model.n_bodies
-    P = n1 * len(world.obstacles) + len(world.self_pairs)
-    out = np.empty((phi.shape[0], P))
-    _tree_pair_kernel(phi, world._a.O, world._shapes, world._shape_n, world._obst,
-                      world._obst_n, world._omin, world._omax, world.self_pairs,
-                      float(cutoff), out)
-    return out
 
 
 def tree_mu_theta(dem: TreeDEM) -> tuple[np.ndarray, np.ndarray]:

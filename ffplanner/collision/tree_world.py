@@ -2,21 +2,20 @@
 every pair of bodies not joined by a joint (siblings and links of different arms included;
 siblings mounted at the same point are exempt).  The same protocol and SAT as
 :class:`ffplanner.collision.world.SATWorld`; the bodies are placed by the tree core
-(:func:`ffplanner.core.treecore.tree_frames`).  Touching counts as collision.
+(:func:`ffplanner.core.treecore.tree_frames`), the checks are the chain world's
+(:func:`ffplanner.collision.world.placed_valid`, margins included).  Touching counts as
+collision.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numba
 import numpy as np
 
-from ffplanner.collision.sat import _sat_pair_nb, pack_polygons
-from ffplanner.collision.world import SATWorld, polygon_distance
-from ffplanner.core.kincore import place_bodies, placement_scratch
+from ffplanner.collision.world import SATWorld, check_scratch, placed_valid, within_bounds
 from ffplanner.core.treecore import TreeArrays, tree_frames
 from ffplanner.core.treekin import tree_body_polygons
 from ffplanner.model.arm import ArmModel
@@ -43,125 +42,74 @@ def tree_self_pairs(model: ArmModel) -> np.ndarray:
 
 @numba.njit(cache=True, nogil=True)
 def _tree_world_kernel(Q, parent, moff, O, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
-                       self_pairs, group, out):  # pragma: no cover - compiled
-    """out[g] = True if all ``group`` consecutive configurations of group g are valid."""
+                       self_pairs, self_shapes, grow_self, group,
+                       out):  # pragma: no cover - compiled
+    """out[g] = True if all ``group`` consecutive configurations of group g are valid: the
+    chain world's check (:func:`~ffplanner.collision.world.placed_valid`) on the bodies
+    placed by the tree core."""
     K = Q.shape[0]
     n = parent.shape[0]
-    V = shapes.shape[1]
-    world, bmin, bmax, ox, oy, c, s = placement_scratch(n, V)
+    (world, bmin, bmax, ox, oy, c, s, grown, gmin, gmax,
+     scratch) = check_scratch(n, shapes.shape[1], obst.shape[1], grow_self)
     phi = np.empty(n)
-    scratch = np.empty((V + obst.shape[1] + V, 2))
     for g in range(K // group):
         ok = True
         for r in range(g * group, (g + 1) * group):
             q = Q[r]
-            for j in range(1, n):
-                if q[j] < lo[j - 1] or q[j] > hi[j - 1]:
-                    ok = False
-            if not ok:
+            if not within_bounds(q, lo, hi):
+                ok = False
                 break
             tree_frames(q, parent, moff, O, ox, oy, c, s, phi)
-            place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
-            for i in range(n):
-                for o in range(obst.shape[0]):
-                    if (bmax[i, 0] < omin[o, 0] or omax[o, 0] < bmin[i, 0]
-                            or bmax[i, 1] < omin[o, 1] or omax[o, 1] < bmin[i, 1]):
-                        continue
-                    if _sat_pair_nb(world[i], shape_n[i], obst[o], obst_n[o], scratch, False):
-                        ok = False
-                        break
-                if not ok:
-                    break
-            if not ok:
-                break
-            for p in range(self_pairs.shape[0]):
-                a = self_pairs[p, 0]
-                b = self_pairs[p, 1]
-                if _sat_pair_nb(world[a], shape_n[a], world[b], shape_n[b], scratch, True):
-                    ok = False
-                    break
-            if not ok:
+            if not placed_valid(shapes, shape_n, obst, obst_n, omin, omax, self_pairs,
+                                self_shapes, grow_self, world, bmin, bmax, grown, gmin, gmax,
+                                ox, oy, c, s, scratch):
+                ok = False
                 break
         out[g] = ok
 
 
 @dataclass
-class TreeSATWorld:
-    """Validity checker of a tree (the :class:`~ffplanner.collision.world.SATWorld`
-    interface: ``valid``, ``valid_paths``, ``is_valid``, ``within_limits``,
-    ``body_polygons``, ``clearance``); ``obstacles`` convex CCW polygons [m]."""
+class TreeSATWorld(SATWorld):
+    """Validity checker of a tree: :class:`~ffplanner.collision.world.SATWorld` (the same
+    fields, margins, checks and interface) with the tree's self pairs
+    (:func:`tree_self_pairs`) and its bodies placed by the tree core."""
 
-    model: ArmModel
     dem: TreeDEM
-    obstacles: Sequence[np.ndarray] = ()
-    limit_margin: float = 0.0  # rad: the actuated joints stay this far inside their limits
 
-    def __post_init__(self) -> None:
-        m = self.model
+    def _checked_self_pairs(self) -> np.ndarray:
+        return tree_self_pairs(self.model)
+
+    def _setup_kinematics(self) -> None:
         self._a = TreeArrays(self.dem)
-        self._lo = np.ascontiguousarray(m.joint_lower, dtype=np.float64) + self.limit_margin
-        self._hi = np.ascontiguousarray(m.joint_upper, dtype=np.float64) - self.limit_margin
-        self._shapes, self._shape_n = pack_polygons([b.shape for b in m.bodies])
-        obs = [np.asarray(o, dtype=float) for o in self.obstacles]
-        self._obst, self._obst_n = pack_polygons(obs)
-        self._omin = np.array([o.min(axis=0) for o in obs]).reshape(-1, 2)
-        self._omax = np.array([o.max(axis=0) for o in obs]).reshape(-1, 2)
-        self.self_pairs = tree_self_pairs(m)
-
-    def valid(self, Q: np.ndarray) -> np.ndarray:
-        """Validity of each configuration in ``Q`` (..., n+1) -> bool (...)."""
-        Q = np.asarray(Q, dtype=np.float64)
-        flat = np.ascontiguousarray(Q.reshape(-1, Q.shape[-1]))
-        out = np.empty(flat.shape[0], dtype=np.bool_)
-        self._run(flat, 1, out)
-        return out.reshape(Q.shape[:-1])
-
-    def valid_paths(self, Q: np.ndarray) -> np.ndarray:
-        """For (B, S, n+1) configurations: True where all S steps of row b are valid."""
-        Q = np.asarray(Q, dtype=np.float64)
-        B, S, n1 = Q.shape
-        out = np.empty(B, dtype=np.bool_)
-        self._run(np.ascontiguousarray(Q.reshape(B * S, n1)), S, out)
-        return out
-
-    def is_valid(self, q: np.ndarray) -> bool:
-        return bool(self.valid(np.asarray(q)[None])[0])
 
     @property
-    def joint_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """The actuated joints' lower and upper limits (n,) [rad, relative angles]."""
-        return self._lo, self._hi
+    def tree_arrays(self) -> TreeArrays:
+        """The tree core's arrays of :attr:`dem` (read-only use)."""
+        return self._a
 
-    def within_limits(self, Q: np.ndarray) -> np.ndarray:
-        Q = np.asarray(Q)
-        return np.all((Q[..., 1:] >= self._lo) & (Q[..., 1:] <= self._hi), axis=-1)
+    @property
+    def lengths(self) -> np.ndarray:
+        raise AttributeError("a tree has no SM chain lengths (see tree_arrays)")
+
+    def geometry_arrays(self) -> tuple[np.ndarray, ...]:
+        raise AttributeError("a tree's bodies are placed by tree_arrays, not Build SM")
+
+    def kernel_args(self) -> tuple:
+        raise AttributeError("the compiled expansion takes chains only")
 
     def _run(self, flat: np.ndarray, group: int, out: np.ndarray) -> None:
         a = self._a
-        _tree_world_kernel(flat, a.parent, a.moff, a.O, self._lo, self._hi, self._shapes,
-                           self._shape_n, self._obst, self._obst_n, self._omin, self._omax,
-                           self.self_pairs, group, out)
+        _tree_world_kernel(flat, a.parent, a.moff, a.O, *self.check_arrays(), group, out)
 
     def body_polygons(self, q: np.ndarray) -> list[np.ndarray]:
         """The bodies' polygons [m, inertial frame] at ``q``."""
         return tree_body_polygons(self.model, self.dem, np.asarray(q, dtype=float))
 
-    def clearance(self, q: np.ndarray) -> float:
-        """Smallest distance [m] from any body to any obstacle (inf with no obstacles)."""
-        best = math.inf
-        for o in self.obstacles:
-            for p in self.body_polygons(q):
-                best = min(best, polygon_distance(p, np.asarray(o)))
-        return best
-
 
 def make_sat_world(model: ArmModel, dem, obstacles: Sequence[np.ndarray] = (),
-                   self_margin: float = 0.0, limit_margin: float = 0.0):
+                   self_margin: float = 0.0, limit_margin: float = 0.0) -> SATWorld:
     """The SAT world of a model: :class:`TreeSATWorld` for a tree, else
     :class:`~ffplanner.collision.world.SATWorld`; ``self_margin`` [m] and ``limit_margin``
-    [rad] as :class:`~ffplanner.collision.world.SATWorld`'s (a tree keeps the joint-limit
-    margin; its self pairs are checked for touching, the certificate still holds every
-    plan to the clearance margin)."""
-    if isinstance(dem, TreeDEM):
-        return TreeSATWorld(model, dem, obstacles, limit_margin=limit_margin)
-    return SATWorld(model, dem, obstacles, self_margin=self_margin, limit_margin=limit_margin)
+    [rad] as :class:`~ffplanner.collision.world.SATWorld`'s, for both."""
+    cls = TreeSATWorld if isinstance(dem, TreeDEM) else SATWorld
+    return cls(model, dem, obstacles, self_margin=self_margin, limit_margin=limit_margin)

@@ -81,20 +81,23 @@ def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def config_valid(q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
-                 self_pairs, self_shapes, grow_self, world, bmin, bmax, grown, gmin, gmax,
-                 ox, oy, c, s, scratch):  # pragma: no cover - compiled
-    """Validity of one configuration ``q`` (n+1,): the joint limits, then SAT against every
-    obstacle (AABB prefilter) and between non-adjacent bodies (on ``self_shapes``, the
-    bodies grown by half the self margin, when ``grow_self``).  Scratch: that of
-    :func:`~ffplanner.core.kincore.placement_scratch`, ``grown`` / ``gmin`` / ``gmax``
-    like ``world`` / ``bmin`` / ``bmax`` (``grown`` may be ``world`` when not
-    ``grow_self``) and ``scratch`` (2V + V_obst, 2)."""
-    n = W.shape[0]
-    for j in range(1, n):
+def within_bounds(q, lo, hi):  # pragma: no cover - compiled
+    """The actuated joints ``q[1:n+1]`` within ``[lo, hi]`` (n,) [rad]."""
+    for j in range(1, lo.shape[0] + 1):
         if q[j] < lo[j - 1] or q[j] > hi[j - 1]:
             return False
-    sm_frames(q, W, lengths, ox, oy, c, s)
+    return True
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def placed_valid(shapes, shape_n, obst, obst_n, omin, omax, self_pairs, self_shapes,
+                 grow_self, world, bmin, bmax, grown, gmin, gmax, ox, oy, c, s,
+                 scratch):  # pragma: no cover - compiled
+    """Validity of the bodies placed at origins ``(ox, oy)`` [m] with absolute-angle
+    cos / sin ``(c, s)`` (a chain's or a tree's frames): SAT against every obstacle (AABB
+    prefilter) and between the ``self_pairs`` (on ``self_shapes``, the bodies grown by half
+    the self margin, when ``grow_self``).  Scratch as :func:`config_valid`'s."""
+    n = shape_n.shape[0]
     place_bodies(shapes, shape_n, ox, oy, c, s, world, bmin, bmax)
     for i in range(n):
         for o in range(obst.shape[0]):
@@ -113,6 +116,36 @@ def config_valid(q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, oma
     return True
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def check_scratch(n, V, V_obst, grow_self):  # pragma: no cover - compiled
+    """The scratch of :func:`placed_valid` for n bodies of at most V vertices and obstacles
+    of at most V_obst: ``(world, bmin, bmax, ox, oy, c, s, grown, gmin, gmax, scratch)``
+    (``grown`` is ``world`` unless ``grow_self``)."""
+    world, bmin, bmax, ox, oy, c, s = placement_scratch(n, V)
+    grown = np.empty_like(world) if grow_self else world
+    gmin = np.empty_like(bmin)
+    gmax = np.empty_like(bmax)
+    scratch = np.empty((V + V_obst + V, 2))
+    return world, bmin, bmax, ox, oy, c, s, grown, gmin, gmax, scratch
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def config_valid(q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
+                 self_pairs, self_shapes, grow_self, world, bmin, bmax, grown, gmin, gmax,
+                 ox, oy, c, s, scratch):  # pragma: no cover - compiled
+    """Validity of one configuration ``q`` (n+1,): the joint limits, then the bodies placed
+    by Build SM (:func:`placed_valid`).  Scratch: that of
+    :func:`~ffplanner.core.kincore.placement_scratch`, ``grown`` / ``gmin`` / ``gmax``
+    like ``world`` / ``bmin`` / ``bmax`` (``grown`` may be ``world`` when not
+    ``grow_self``) and ``scratch`` (2V + V_obst, 2)."""
+    if not within_bounds(q, lo, hi):
+        return False
+    sm_frames(q, W, lengths, ox, oy, c, s)
+    return placed_valid(shapes, shape_n, obst, obst_n, omin, omax, self_pairs, self_shapes,
+                        grow_self, world, bmin, bmax, grown, gmin, gmax, ox, oy, c, s,
+                        scratch)
+
+
 @numba.njit(cache=True, nogil=True)
 def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, omax,
                   self_pairs, self_shapes, grow_self, group, out):  # pragma: no cover
@@ -121,14 +154,8 @@ def _world_kernel(Q, W, lengths, lo, hi, shapes, shape_n, obst, obst_n, omin, om
     Self pairs are tested on ``self_shapes`` (the bodies grown by half the self margin)
     when ``grow_self``, else on ``shapes``."""
     K = Q.shape[0]
-    n = W.shape[0]
-    V = shapes.shape[1]
-    # body polygons and their AABBs (for the obstacle prefilter)
-    world, bmin, bmax, ox, oy, c, s = placement_scratch(n, V)
-    grown = np.empty_like(world) if grow_self else world
-    gmin = np.empty_like(bmin)
-    gmax = np.empty_like(bmax)
-    scratch = np.empty((V + obst.shape[1] + V, 2))
+    (world, bmin, bmax, ox, oy, c, s, grown, gmin, gmax,
+     scratch) = check_scratch(W.shape[0], shapes.shape[1], obst.shape[1], grow_self)
     G = K // group
     for g in range(G):
         ok = True
@@ -161,8 +188,6 @@ class SATWorld:
 
     def __post_init__(self) -> None:
         m = self.model
-        self._W = np.ascontiguousarray(self.dem.W, dtype=np.float64)
-        self._lengths = sm_lengths(m)
         if not (math.isfinite(self.limit_margin) and self.limit_margin >= 0):
             raise ValueError(f"limit_margin must be finite and >= 0 (got {self.limit_margin})")
         self._lo = np.ascontiguousarray(m.joint_lower, dtype=np.float64) + self.limit_margin
@@ -177,9 +202,19 @@ class SATWorld:
         self._obst, self._obst_n = pack_polygons(obs)
         self._omin = np.array([o.min(axis=0) for o in obs]).reshape(-1, 2)
         self._omax = np.array([o.max(axis=0) for o in obs]).reshape(-1, 2)
-        n = m.n_bodies
+        self.self_pairs = self._checked_self_pairs()
+        self._setup_kinematics()
+
+    def _checked_self_pairs(self) -> np.ndarray:
+        """(P, 2) int64: the non-adjacent bodies of the chain."""
+        n = self.model.n_bodies
         pairs = [(i, j) for i in range(n) for j in range(i + 2, n)]
-        self.self_pairs = np.array(pairs, dtype=np.int64).reshape(-1, 2)
+        return np.array(pairs, dtype=np.int64).reshape(-1, 2)
+
+    def _setup_kinematics(self) -> None:
+        """The chain's arrays of Build SM."""
+        self._W = np.ascontiguousarray(self.dem.W, dtype=np.float64)
+        self._lengths = sm_lengths(self.model)
 
     @property
     def lengths(self) -> np.ndarray:
@@ -191,11 +226,22 @@ class SATWorld:
         """The actuated joints' lower and upper limits (n,) [rad, relative angles]."""
         return self._lo, self._hi
 
+    def shape_arrays(self) -> tuple[np.ndarray, ...]:
+        """The packed polygons of the compiled kernels: ``(shapes, shape_n, obstacles,
+        obstacle_n, obstacle_min, obstacle_max)`` (read-only use)."""
+        return (self._shapes, self._shape_n, self._obst, self._obst_n, self._omin,
+                self._omax)
+
     def geometry_arrays(self) -> tuple[np.ndarray, ...]:
-        """The packed arrays of the compiled kernels: ``(W, lengths, shapes, shape_n,
-        obstacles, obstacle_n, obstacle_min, obstacle_max)`` (read-only use)."""
-        return (self._W, self._lengths, self._shapes, self._shape_n, self._obst,
-                self._obst_n, self._omin, self._omax)
+        """``(W, lengths)`` of Build SM, then :meth:`shape_arrays` (read-only use)."""
+        return (self._W, self._lengths, *self.shape_arrays())
+
+    def check_arrays(self) -> tuple:
+        """The arrays of :func:`placed_valid` after the frames, with the joint bounds first:
+        ``(lo, hi, shapes, shape_n, obstacles, obstacle_n, obstacle_min, obstacle_max,
+        self_pairs, self_shapes, grow_self)``."""
+        return (self._lo, self._hi, *self.shape_arrays(), self.self_pairs,
+                self._self_shapes, self.self_margin > 0)
 
     def valid(self, Q: np.ndarray) -> np.ndarray:
         """Validity of each configuration in ``Q`` (..., n+1) -> bool (...)."""
@@ -224,9 +270,7 @@ class SATWorld:
 
     def kernel_args(self) -> tuple:
         """The arrays of :func:`config_valid` after ``q`` (the compiled expansion's)."""
-        return (self._W, self._lengths, self._lo, self._hi, self._shapes, self._shape_n,
-                self._obst, self._obst_n, self._omin, self._omax, self.self_pairs,
-                self._self_shapes, self.self_margin > 0)
+        return (self._W, self._lengths, *self.check_arrays())
 
     def _run(self, flat: np.ndarray, group: int, out: np.ndarray) -> None:
         _world_kernel(flat, *self.kernel_args(), group, out)

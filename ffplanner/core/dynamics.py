@@ -13,13 +13,12 @@ only (length n), the passive joint's zero is added here.
 
 from __future__ import annotations
 
-import math
-
 import numba
 import numpy as np
 
 from ffplanner.core import dem_unrolled as _u
 from ffplanner.core.kincore import cos_sin_relative, dem_com_jacobian, dem_com_jacobians_batch
+from ffplanner.core.spd import cholesky_solve
 from ffplanner.core.treekin import TreeDynamics, tree_bias_forces, tree_mass_matrix
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.loading import ArmModel
@@ -81,28 +80,9 @@ def _fd_core(qa, qo, da, do, tau, W, lc, m, I, out, work):  # pragma: no cover -
             h[j] += mi * (jxj * ax + jyj * ay)
             for k in range(j + 1):
                 work[j, k] += mi * (jxj * jx[k] + jyj * jy[k]) + Ii
-    # Cholesky M = L L^T in the lower triangle of M, then solve
-    for j in range(n):
-        d = work[j, j]
-        for k in range(j):
-            d -= work[j, k] * work[j, k]
-        d = math.sqrt(d)
-        work[j, j] = d
-        for i in range(j + 1, n):
-            v = work[i, j]
-            for k in range(j):
-                v -= work[i, k] * work[j, k]
-            work[i, j] = v / d
     for i in range(n):
-        v = tau[i] - h[i]
-        for k in range(i):
-            v -= work[i, k] * out[k]
-        out[i] = v / work[i, i]
-    for i in range(n - 1, -1, -1):
-        v = out[i]
-        for k in range(i + 1, n):
-            v -= work[k, i] * out[k]
-        out[i] = v / work[i, i]
+        out[i] = tau[i] - h[i]
+    cholesky_solve(work, out)  # M = L L^T in the lower triangle of M, then solve
 
 
 @numba.njit(cache=True, nogil=True)

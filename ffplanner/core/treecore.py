@@ -23,9 +23,11 @@ import math
 import numba
 import numpy as np
 
+from ffplanner.core.spd import cholesky_solve
+from ffplanner.core.stepcore import euler_update, rk4_update, stage_state, store_stage
 from ffplanner.model.treedem import TreeDEM
 
-__all__ = ["TreeArrays", "tree_arrays", "tree_angles", "tree_frames", "tree_fd",
+__all__ = ["TreeArrays", "tree_arrays", "tree_angles", "tree_frames", "tree_origins", "tree_fd",
            "tree_mass_matrix_kernel", "tree_fd_work", "tree_propagate", "tree_frames_batch",
            "tree_points_batch", "tree_point_jacobians_batch"]
 
@@ -72,7 +74,14 @@ def tree_frames(q, parent, moff, O, ox, oy, c, s, phi):  # pragma: no cover - co
     """Body origins ``(ox[k], oy[k])`` [m] (base: its CoM; a link: its joint) and the cos /
     sin of the absolute angles, from ``q`` (n+1,)."""
     tree_angles(q, 0, parent, moff, c, s, phi)
-    n = parent.shape[0]
+    tree_origins(O, c, s, ox, oy)
+
+
+@_jit
+def tree_origins(O, c, s, ox, oy):  # pragma: no cover - compiled
+    """Body origins ``ox[k] = sum_j Rot(phi_j) O[k, j]`` [m] from the cos / sin ``(c, s)``
+    of the absolute angles."""
+    n = O.shape[0]
     for k in range(n):
         x = 0.0
         y = 0.0
@@ -149,28 +158,7 @@ def _tree_fd_core(qa, qo, da, do, tau, parent, moff, O, anc, K, Mt, out,
             if anc[i, a] != 0.0:
                 v -= hb[i]
         out[a] = v
-    # Cholesky in the lower triangle, then the two triangular solves
-    for j in range(n):
-        d = work[j, j]
-        for k in range(j):
-            d -= work[j, k] * work[j, k]
-        d = math.sqrt(d)
-        work[j, j] = d
-        for i in range(j + 1, n):
-            v = work[i, j]
-            for k in range(j):
-                v -= work[i, k] * work[j, k]
-            work[i, j] = v / d
-    for i in range(n):
-        v = out[i]
-        for k in range(i):
-            v -= work[i, k] * out[k]
-        out[i] = v / work[i, i]
-    for i in range(n - 1, -1, -1):
-        v = out[i]
-        for k in range(i + 1, n):
-            v -= work[k, i] * out[k]
-        out[i] = v / work[i, i]
+    cholesky_solve(work, out)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -194,8 +182,9 @@ def tree_mass_matrix_kernel(Q, parent, moff, O, anc, K, Mt, out):  # pragma: no 
 @numba.njit(cache=True, nogil=True)
 def tree_propagate(X0, TAU, parent, moff, O, anc, K, Mt, dt, steps, method,
                    out):  # pragma: no cover - compiled
-    """As :func:`ffplanner.core.integrators._propagate` (Euler 0 / RK4 1, same arithmetic
-    order) with the tree's dynamics: out[b, step] for each start X0[b] under TAU[b]."""
+    """As :func:`ffplanner.core.integrators._propagate` (Euler 0 / RK4 1, the same step
+    arithmetic: :mod:`ffplanner.core.stepcore`) with the tree's dynamics: out[b, step]
+    for each start X0[b] under TAU[b]."""
     B = X0.shape[0]
     n = parent.shape[0]
     n2 = 2 * n
@@ -204,8 +193,6 @@ def tree_propagate(X0, TAU, parent, moff, O, anc, K, Mt, dt, steps, method,
     xt = np.empty(n2)
     k = np.empty((4, n2))
     acc = np.empty(n)
-    half = 0.5 * dt
-    sixth = dt / 6.0
     for b in range(B):
         tau = TAU[b]
         for i in range(n2):
@@ -213,26 +200,13 @@ def tree_propagate(X0, TAU, parent, moff, O, anc, K, Mt, dt, steps, method,
         for st in range(steps):
             if method == 0:
                 _tree_fd_core(x, 0, x, n, tau, parent, moff, O, anc, K, Mt, acc, work)
-                for i in range(n):
-                    x[i] += dt * x[n + i]
-                    x[n + i] += dt * acc[i]
+                euler_update(x, acc, dt)
             else:
                 for stage in range(4):
-                    if stage == 0:
-                        for i in range(n2):
-                            xt[i] = x[i]
-                    elif stage == 3:
-                        for i in range(n2):
-                            xt[i] = x[i] + dt * k[2, i]
-                    else:
-                        for i in range(n2):
-                            xt[i] = x[i] + half * k[stage - 1, i]
+                    stage_state(x, k, stage, dt, xt)
                     _tree_fd_core(xt, 0, xt, n, tau, parent, moff, O, anc, K, Mt, acc, work)
-                    for i in range(n):
-                        k[stage, i] = xt[n + i]
-                        k[stage, n + i] = acc[i]
-                for i in range(n2):
-                    x[i] += sixth * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
+                    store_stage(xt, acc, stage, k)
+                rk4_update(x, k, dt)
             for i in range(n2):
                 out[b, st, i] = x[i]
 
