@@ -27,13 +27,16 @@ in its absolute angles ``phi_k = phi_p(k) + a_k + q_k`` and rates ``w``
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from ffplanner.collision.distance import pair_distances
 from ffplanner.collision.enclosure import FLOAT_SAFETY, _iterate
 from ffplanner.collision.tree_world import TreeSATWorld
 from ffplanner.model.treedem import TreeDEM
 
-__all__ = ["tree_pair_seminorms", "tree_accel_enclosure",
+__all__ = ["tree_pair_seminorms", "tree_pair_distances", "tree_accel_enclosure",
            "tree_generalized_forces", "tree_mu_theta"]
 
 
@@ -57,6 +60,14 @@ def tree_pair_seminorms(world: TreeSATWorld, pairs: np.ndarray
         rows.append(c)
         selfmask.append(b >= 0)
     return np.array(rows).reshape(-1, n1), np.array(selfmask, dtype=bool)
+
+
+def tree_pair_distances(world: TreeSATWorld, phi: np.ndarray,
+                        cutoff: float = math.inf) -> np.ndarray:
+    """:func:`ffplanner.collision.distance.pair_distances` of a tree's world at its absolute
+    angles ``phi`` (K, n+1) (:func:`ffplanner.core.treekin.tree_absolute_angles`): the one
+    pair-distance kernel, named for the tree's callers."""
+    return pair_distances(world, phi, cutoff)
 
 
 def tree_mu_theta(dem: TreeDEM) -> tuple[np.ndarray, np.ndarray]:
