@@ -37,9 +37,10 @@ candidate loops and their order): all four are now solved by a reorientation fro
 within 5 nodes (one forward node, the loop, the arrival).  The same four again when the
 start's loops were deferred by default (option reorient_start "defer": the search alone grows
 3000 forward nodes before it reorients when the start's direct swing collides,
-docs/workspace.md): all four are solved by the search alone again (251-1,150 nodes).  The arrival's and the loops' computed-torque tracking was compiled
-(planners/rrt/arrive_kernels.py): the passive inverse dynamics sums in another order, so
-torques differ in their last bits (about 3e-16 N m) and the hashes of plans that track changed.
+docs/workspace.md): all four are solved by the search alone again (251-1,150 nodes).
+The arrival's and the loops' computed-torque tracking was compiled (planners/rrt/
+arrive_kernels.py): its passive inverse dynamics sums in another order, so a loop plan's
+torques differ in their last bits (about 3e-16 N m); the eight records held.
 """
 
 from __future__ import annotations

@@ -99,15 +99,16 @@ def test_paper_preset_runs_none_of_our_extras(paper, monkeypatch, fly):
 def test_default_counts_steps_of_every_propagation(paper):
     """steps_propagated = the rows times the steps of every propagation of the planner and
     of its arrival steering (an injected counting propagator: the arrival integrates with
-    a copy of it, which counts on its own).  Seed 0: its arrivals reach the tracking stage
-    within the budget (on other seeds every arrival may fail at its shape solve)."""
+    a copy of it, which counts on its own).  Seed 1: its arrivals reach the tracking stage
+    within the budget (on seeds 0 and 2-7 every arrival fails at its shape solve within
+    400 nodes since the start's loops are deferred)."""
     import copy
 
     from test_parts import CountingPropagator, with_parts
 
     opts = PlannerOptions(max_nodes=400)
     prop = CountingPropagator(paper.dem, opts.dt, opts.integrator)
-    p = KinodynamicRRT(paper, opts, np.random.default_rng(0),
+    p = KinodynamicRRT(paper, opts, np.random.default_rng(1),
                        parts=with_parts(paper, opts, propagator=prop))
     assert p.prop is prop and p.arrival.prop is not prop
     calls_before = copy.copy(p.arrival.prop.calls)

@@ -437,7 +437,7 @@ class ReorientSteer:
                 seg, sel = segs[i], idx == i
                 s = np.minimum(np.maximum((ts[sel] - starts[i]) / seg.T, 0.0), 1.0)
                 for o, v, p in zip(out, seg.eval(s), (0, 1, 2)):
-                    o[sel] = v / seg.T**p if p else v
+                    o[sel] = v if p == 0 else v / (seg.T if p == 1 else seg.T * seg.T)
             return tuple(out)
 
         def reference(t: float):
