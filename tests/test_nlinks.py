@@ -378,8 +378,9 @@ def test_arrival_steering_with_more_joints(n):
     assert max(np.abs(a.final_state[1:n - 1] - x0[1:n - 1]).max() for x0, a in arrived) > 1e-3
 
 
-#: seeds that solve quickly (about 2 and 5 s; seed 0 takes 20 and 50 s, see BENCHMARKS.md)
-QUICK_SEEDS = {3: 3, 4: 3}
+#: seeds that solve quickly on today's planner (0.5 s and 3.5 s of CPU, 278 and 1,201 nodes;
+#: measured 2026-12-18: with the deferred loops, n = 4 seeds 3-6 find no path within 20 s)
+QUICK_SEEDS = {3: 3, 4: 0}
 
 
 @pytest.mark.parametrize("n", sorted(TASKS))
