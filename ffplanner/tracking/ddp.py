@@ -30,10 +30,10 @@ import numpy as np
 from ffplanner.core.kinematics import end_effector
 from ffplanner.core.momentum import attitude_gradient
 from ffplanner.model.dem import DEMParameters
-from ffplanner.output.interrupts import native_section
 from ffplanner.tracking.controllers import Controller
 from ffplanner.tracking.jacobians import end_effector_jacobian
 from ffplanner.tracking.reference import Reference
+from ffplanner.tracking.riccati import riccati_gains
 from ffplanner.tracking.tree_ddp import tree_ddp_gains
 
 __all__ = ["DDPWeights", "DDPController", "ddp_gains", "EndEffectorResidual"]
@@ -132,12 +132,7 @@ def ddp_gains(reference: Reference, weights: DDPWeights = DDPWeights()) -> np.nd
     terminal = crocoddyl.IntegratedActionModelEuler(
         crocoddyl.DifferentialActionModelFreeFwdDynamics(state, actuation, costs), 0.0)
     problem = crocoddyl.ShootingProblem(xr[0].copy(), models, terminal)
-    solver = crocoddyl.SolverDDP(problem)
-    with native_section():  # Ctrl-C: raised after, never inside C++
-        solver.setCandidate([*xr, x_end], list(ur), False)
-        problem.calc(solver.xs, solver.us)  # the derivatives need the model data
-        solver.computeDirection(True)
-    return np.array(solver.K)
+    return riccati_gains(problem, [*xr, x_end], list(ur))
 
 
 class DDPController(Controller):

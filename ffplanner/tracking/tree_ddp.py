@@ -24,8 +24,8 @@ import numpy as np
 
 from ffplanner.core.integrators import BatchPropagator
 from ffplanner.core.treekin import tree_end_effector_jacobians, tree_end_effectors
-from ffplanner.output.interrupts import native_section
 from ffplanner.tracking.reference import Reference
+from ffplanner.tracking.riccati import riccati_gains
 
 __all__ = ["tree_ddp_gains", "TreeTrackingModel"]
 
@@ -128,9 +128,4 @@ def tree_ddp_gains(reference: Reference, run_w: np.ndarray, end_w: np.ndarray,
     terminal = TreeTrackingModel(sc.dem, x_end, np.zeros(len(lim)), 0.0, end_w, 0.0,
                                  1.0 / weights.end_effector**2, lim)
     problem = crocoddyl.ShootingProblem(xr[0].copy(), models, terminal)
-    solver = crocoddyl.SolverDDP(problem)
-    with native_section():  # Ctrl-C: raised after, never inside C++
-        solver.setCandidate([*xr, x_end], list(ur), False)
-        problem.calc(solver.xs, solver.us)  # the derivatives need the model data
-        solver.computeDirection(True)
-    return np.array(solver.K)
+    return riccati_gains(problem, [*xr, x_end], list(ur))
