@@ -232,16 +232,23 @@ def plot_path(plan: PlanLike, ax: Axes | None = None, n_poses: int = 9) -> Axes:
     for k, (i, J) in enumerate(zip(idx, joints)):
         g = pose_grey(k, len(idx))
         z = 7 + 2 * k / len(idx)
-        for b, poly in enumerate(body_polygons(sc.model, sc.dem, Q[i])):
-            ax.add_patch(Polygon(poly, closed=True, facecolor=(g, g, g, 0.2 if k == last else 0.04),
-                                 edgecolor=(g, g, g), lw=0.9, zorder=z,
-                                 label="space manipulator (darker towards the goal)"
-                                 if k == last and b == 0 else None, gid=f"sm-pose-{k}-{b}"))
+        _draw_bodies(ax, sc, Q[i], k, last, g, z)
         alpha = 0.35 + 0.65 * k / last if last else 1.0
         ax.plot(J[:, 0], J[:, 1], color=DEM_COLOR, alpha=alpha, lw=1.2, marker="o", ms=2.5,
                 zorder=z + 0.5,
                 label="its DEM" if k == last else None, gid=f"dem-pose-{k}")
     return _path_title(ax, view)
+
+
+def _draw_bodies(ax: Axes, sc: Scenario, q: np.ndarray, k: int, last: int, g: float,
+                 z: float) -> None:
+    """The bodies at pose ``k`` of ``last + 1`` (grey ``g``, z-order ``z``; gid
+    ``sm-pose-<k>-<body>``), the last one labelled and less transparent."""
+    for b, poly in enumerate(body_polygons(sc.model, sc.dem, q)):
+        ax.add_patch(Polygon(poly, closed=True, facecolor=(g, g, g, 0.2 if k == last else 0.04),
+                             edgecolor=(g, g, g), lw=0.9, zorder=z,
+                             label="space manipulator (darker towards the goal)"
+                             if k == last and b == 0 else None, gid=f"sm-pose-{k}-{b}"))
 
 
 def _plot_tree_path(ax: Axes, sc: Scenario, Q: np.ndarray, idx: np.ndarray) -> None:
@@ -257,11 +264,7 @@ def _plot_tree_path(ax: Axes, sc: Scenario, Q: np.ndarray, idx: np.ndarray) -> N
     for k, i in enumerate(idx):
         g = pose_grey(k, len(idx))
         z = 7 + 2 * k / len(idx)
-        for b, poly in enumerate(body_polygons(sc.model, sc.dem, Q[i])):
-            ax.add_patch(Polygon(poly, closed=True, facecolor=(g, g, g, 0.2 if k == last else 0.04),
-                                 edgecolor=(g, g, g), lw=0.9, zorder=z,
-                                 label="space manipulator (darker towards the goal)"
-                                 if k == last and b == 0 else None, gid=f"sm-pose-{k}-{b}"))
+        _draw_bodies(ax, sc, Q[i], k, last, g, z)
         alpha = 0.35 + 0.65 * k / last if last else 1.0
         for j, (leaf, pts) in enumerate(arms):
             ax.plot(pts[k, :, 0], pts[k, :, 1], color=DEM_COLOR, alpha=alpha, lw=1.2,
