@@ -48,6 +48,7 @@ from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
 from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_loops
+from ffplanner.planners.rrt.loop_stations import station_loops
 from ffplanner.plans.checks import wrap_angle
 from ffplanner.plans.controls import Control
 
@@ -63,6 +64,7 @@ _LINE = np.linspace(0.0, 1.0, 33)[:, None]
 _MAX_TURNS = 40
 _PER_ROOT = 4  # loops kept per goal root (half each way round)
 _SIZED = 24  # sized candidates at most per goal root and way round
+_STATION_RADII = np.array([0.2, 0.35, 0.55])  # rad: loops round turning stations (small)
 
 
 def min_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -154,6 +156,8 @@ class ReorientSteer:
         #: why tries failed: no loop, collision, torque, tracking, arrival
         self.failures: Counter[str] = Counter()
         self._hot: list | None = None
+        #: the turning stations of :meth:`station_loops` while it sizes their loops
+        self._stations: list[np.ndarray] | None = None
         #: the arm alone (no obstacles): which loops are free of self-collision at any
         #: base attitude (the candidates' screen; the planner's world checks the motion)
         self.self_world = make_sat_world(self.sc.model, self.dem, [])
@@ -227,6 +231,11 @@ class ReorientSteer:
         entered at the stop point or at the goal joints in every direction, and the
         :meth:`hot_loops`, entered where they are nearest the stop point."""
         out = []
+        if self._stations is not None:  # station_loops: small circles round stations
+            for a_m in self._stations:
+                for u, v in self.planes():
+                    out += [(a_m + r * u, u, v, r) for r in _STATION_RADII]
+            return out
         for u, v in self.planes():
             for r in _RADII:
                 out.append((a_s, u, v, r))
@@ -475,6 +484,8 @@ class ReorientSteer:
         options: list = []
         for root in roots:
             options += self.choose_loop(theta_s, a_s, root[:n1], accept)
+        if not options:
+            options = station_loops(self, theta_s, a_s, roots, accept)
         options.sort(key=lambda s: float(self.time_estimate(
             a_s, s.base, s.base, np.array(s.radius), np.array(abs(s.turns)))))
         if not options:

@@ -7,10 +7,9 @@ trees, steering parts and verification)."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from ffplanner.planners.rrt.loop_roots import rank_roots, root_pool
 from ffplanner.planners.rrt.reorient import direct_swing
 from ffplanner.planners.rrt.tree import Tree
 
@@ -30,7 +29,7 @@ class ReorientingSearch:
             self.reorient_last = self.stats["nodes"]
         self.stats["reorient_attempts"] += 1
         x0 = self.scenario.start_state if fwd is None else fwd.states[k]
-        found = self.reorient.steer(x0, self.goal_roots, self._reorient_rng)
+        found = self.reorient.steer(x0, self.loop_roots(x0), self._reorient_rng)
         if found is None:
             return None
         controls = ([] if fwd is None else self.forward_controls(fwd, k)) + found.controls
@@ -42,6 +41,16 @@ class ReorientingSearch:
         self.stats["reorient_links"] = len(found.links)
         return controls, sim
 
+    def loop_roots(self, x0: np.ndarray) -> np.ndarray:
+        """The goal states at rest the loops from ``x0`` aim at (:mod:`.loop_roots`): a
+        pool drawn once per search (the backward tree's roots and more from the goal,
+        with the reorientation's own stream), ranked for ``x0``'s turn among the
+        obstacles."""
+        if self._loop_pool is None:
+            self._loop_pool = root_pool(self.goal, self.goal_roots, self.world,
+                                        self._reorient_rng)
+        return rank_roots(self.world, x0, self._loop_pool, self.n1)
+
     def reorient_from_start(self):
         """Before the search: when no direct swing from the start (at rest) meets the goal
         (:func:`.reorient.direct_swing` finds no shape), reorient from the start; when the
@@ -51,7 +60,10 @@ class ReorientingSearch:
         None.  Then (and for goals asking a base attitude) forward nodes whose arrival finds
         no path shape onto the goal reorient too (:meth:`try_arrive`)."""
         x0, n1, opts = self.scenario.start_state, self.n1, self.opts
-        self.reorient_due, self.reorient_kept = math.inf, None
+        # reorient_due: forward nodes before which no node reorients (0: at once);
+        # start_pending: the start's deferred loops are still to be tried (at reorient_due)
+        self.reorient_due, self.reorient_kept, self.start_pending = 0, None, False
+        self._loop_pool = None  # the loops' goal states (loop_roots), drawn when needed
         if not (self.rest and opts.reorient and np.all(x0[n1:] == 0.0)):
             return None
         swing = self.stats["direct_swing"] = direct_swing(self.arrival, x0)
@@ -68,7 +80,7 @@ class ReorientingSearch:
             return self.try_reorient(None)
         # the search alone first, for reorient_after nodes (a smaller node budget ends the
         # search before: "defer" then never loops, "fallback" returns its kept plan)
-        self.reorient_due = opts.reorient_after
+        self.reorient_due, self.start_pending = opts.reorient_after, True
         if wait == "fallback":
             self.reorient_kept = self.try_reorient(None)
             if self.reorient_kept is not None:  # counted when returned
@@ -95,8 +107,8 @@ class ReorientingSearch:
             return None
         if self.stats["nodes"] < self.reorient_due:
             return None
-        if self.reorient_due < math.inf:
-            self.reorient_due = math.inf
+        if self.start_pending:
+            self.start_pending = False
             kept = self.opts.reorient_start == "fallback"
             found = self.fallback() if kept else self.try_reorient(None)
             if found is not None:
