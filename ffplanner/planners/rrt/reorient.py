@@ -49,6 +49,8 @@ from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
 from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_loops
 from ffplanner.planners.rrt.loop_stations import station_loops
+from ffplanner.planners.rrt.loop_tree import grow, loop_closer
+from ffplanner.planners.rrt.swing import direct_swing
 from ffplanner.plans.checks import wrap_angle
 from ffplanner.plans.controls import Control
 
@@ -488,6 +490,10 @@ class ReorientSteer:
             options = station_loops(self, theta_s, a_s, roots, accept)
         options.sort(key=lambda s: float(self.time_estimate(
             a_s, s.base, s.base, np.array(s.radius), np.array(abs(s.turns)))))
+        if not options and rng is not None:
+            found = self._tree(x0, theta_s, a_s, roots, rng)
+            if found is not None:
+                return found
         if not options:
             options = self._chains(x0, theta_s, a_s, roots)
         if not options:
@@ -502,6 +508,30 @@ class ReorientSteer:
             if tried >= 4:
                 break
         return None
+
+    def _tree(self, x0: np.ndarray, theta_s: float, a_s: np.ndarray, roots: np.ndarray,
+              rng: np.random.Generator) -> Reorientation | None:
+        """Lines and one-turn loops found by :func:`.loop_tree.grow` from the stop point
+        to a rest pose with a valid direct swing onto the goal, executed, then the
+        arrival."""
+        pieces = grow(self, theta_s, a_s, roots,
+                      lambda x: direct_swing(self.arrival, x) == "valid", rng,
+                      closer=loop_closer(self))
+        if pieces is None:
+            return self._fail("no tree path")
+        segs = self._segments_timed(x0, [])
+        a = a_s
+        for pc in pieces:
+            if pc.loop is None:
+                segs.append(_Segment(_line(a, pc.end), float(np.abs(pc.end - a).sum())))
+            else:
+                segs.append(_Segment(_loop_geom(pc.loop),
+                                     2 * np.pi * pc.loop.radius * abs(pc.loop.turns)))
+            a = pc.end
+        loops = [pc.loop for pc in pieces if pc.loop is not None] or [LoopSpec(
+            base=a, u=np.eye(self.n)[0], v=np.eye(self.n)[-1], radius=0.0, turns=0,
+            rotation=0.0)]
+        return self._try(x0, segs, loops, rng)
 
     def _chains(self, x0: np.ndarray, theta_s: float, a_s: np.ndarray, roots: np.ndarray
                 ) -> list[list[LoopSpec]]:
@@ -565,21 +595,3 @@ class ReorientSteer:
     def _fail(self, why: str) -> None:
         self.failures[why] += 1
         return None
-
-
-def direct_swing(arrival: ArrivalSteer, x0: np.ndarray) -> str:
-    """Whether a direct (bent) swing from rest state ``x0`` meets the goal's position and
-    attitude conditions within the joint limits: the arrival's shape solve
-    (:meth:`~.arrive.ArrivalSteer.shape`, smallest bend, shortest time) from each of its
-    initial final angles.  ``"valid"`` when one such path's poses are valid in the
-    planner's world, ``"collides"`` when all collide, ``"no shape"`` when none meets the
-    goal.  Reads nothing random and changes no counter."""
-    w0 = np.zeros(arrival.n)
-    T = arrival.opts.arrive_min_time
-    shaped = [z for z in (arrival.shape(x0, T, w0, guess) for guess in
-                          arrival._initial_ends(x0)) if z is not None]
-    if not shaped:
-        return "no shape"
-    if any(arrival._poses_valid(x0, T, a1, w) for a1, w in shaped):
-        return "valid"
-    return "collides"

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ffplanner.planners.rrt.loop_roots import rank_roots, root_pool
-from ffplanner.planners.rrt.reorient import direct_swing
+from ffplanner.planners.rrt.swing import direct_swing
 from ffplanner.planners.rrt.tree import Tree
 
 __all__ = ["ReorientingSearch"]

@@ -1,0 +1,133 @@
+"""Where the loops go and when the search reorients among obstacles (issue 20): forward
+nodes reorient after the start's (deferred or not), the loops' goal configurations are
+ranked by a clear turn of the base, turning stations are clear by construction."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ffplanner.core.angles import wrap_angle
+from ffplanner.core.momentum import attitude_along
+from ffplanner.planners.rrt import PlannerOptions
+from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT
+from ffplanner.planners.rrt.loop_roots import rank_roots, root_pool, sweep_clear
+from ffplanner.planners.rrt.loop_stations import turning_stations
+from ffplanner.problem.scenario import load_scenario, scenario_from_dict
+
+#: a box next to the CoM (benchmarks/bench_reorient.py boxes task 1): the start has no
+#: direct swing onto the goal ("no shape")
+BOX = {"model": "uarm-e",
+       "obstacles": [{"box": {"center": [0.28238498250362637, 0.19398299096950236],
+                              "size": [0.08429801911277945, 0.04057662259545673],
+                              "angle": 1.4557546044223966}}],
+       "start": {"q": [-2.194810594828093, 1.4908451013818813, 1.190184468840005]},
+       "goal": {"end_effector": [-0.4084938332601101, -0.14733757673384557],
+                "tolerance": 0.01, "max_rate": 0.01}}
+
+
+def _search(sc, **opts) -> KinodynamicRRT:
+    pl = KinodynamicRRT(sc, PlannerOptions(**opts), np.random.default_rng(0))
+    pl.goal_roots = pl.goal_states()
+    return pl
+
+
+def _gating(sc, **opts):
+    """The reorientations the search asks for: (node count, from a node?) per call of
+    try_reorient while reorient_node is called every 100 nodes up to 4000."""
+    pl = _search(sc, **opts)
+    calls = []
+
+    def record(fwd, k=0):
+        calls.append((pl.stats["nodes"], fwd is not None))
+        if fwd is not None:  # the real method's spacing
+            if pl.stats["nodes"] - pl.reorient_last < pl.opts.reorient_every:
+                return None
+            pl.reorient_last = pl.stats["nodes"]
+        return None
+
+    pl.try_reorient = record
+    pl.reorient_last = -pl.opts.reorient_every
+    assert pl.reorient_from_start() is None
+    for nodes in range(100, 4001, 100):
+        pl.stats["nodes"] = nodes
+        pl.reorient_node(object(), 0)
+    return pl, calls
+
+
+def test_forward_nodes_reorient_after_the_start_without_a_shape():
+    """No direct swing from the start: the start's loops at once, then forward nodes
+    (every call; try_reorient spaces them by reorient_every), not only the first."""
+    pl, calls = _gating(scenario_from_dict(BOX))
+    assert pl.stats["direct_swing"] == "no shape"
+    assert calls[0] == (0, False)
+    nodes = [n for n, from_node in calls if from_node]
+    assert nodes == list(range(100, 4001, 100))
+
+
+def test_forward_nodes_reorient_after_the_deferred_start():
+    """The paper task's swing collides: nothing before reorient_after nodes, then the
+    start's loops once, and forward nodes from then on (not only once)."""
+    pl, calls = _gating(load_scenario("paper_task"), reorient_after=1000)
+    assert pl.stats["direct_swing"] == "collides"
+    assert calls[0] == (1000, False)
+    assert [n for n, f in calls if f] == list(range(1000, 4001, 100))
+    assert sum(1 for _, f in calls if not f) == 1
+
+
+def test_sweep_clear_blocks_the_turn_through_a_box():
+    """At the start joints of BOX, the base turns the short way (away from the box)
+    clear, and a full turn is not clear; in free space any turn is."""
+    sc = scenario_from_dict(BOX)
+    pl = _search(sc)
+    th, a = float(sc.start_q[0]), sc.start_q[1:]
+    assert sweep_clear(pl.world, th, a, -0.5)
+    assert not sweep_clear(pl.world, th, a, 2 * math.pi)
+    free = _search(scenario_from_dict({**BOX, "obstacles": []}))
+    assert sweep_clear(free.world, th, a, 2 * math.pi)
+
+
+def test_ranked_roots_put_clear_turns_first():
+    """rank_roots: every root kept is from the pool; those before the first unclear one
+    have a clear turn (one way round) with the start's joints or the goal's."""
+    sc = scenario_from_dict(BOX)
+    pl = _search(sc)
+    pool = root_pool(pl.goal, pl.goal_roots, pl.world, np.random.default_rng(1))
+    assert len(pool) > len(pl.goal_roots)
+    assert np.all(pl.world.valid(pool[:, :pl.n1]))
+    x0 = sc.start_state
+    ranked = rank_roots(pl.world, x0, pool, pl.n1, count=len(pool))
+    assert sorted(map(tuple, ranked)) == sorted(map(tuple, pool))
+
+    def clear(root):
+        need = float(wrap_angle(root[0] - x0[0]))
+        ways = (need, need - 2 * math.pi * math.copysign(1.0, need))
+        return any(sweep_clear(pl.world, float(x0[0]), x0[1:3], w)
+                   or sweep_clear(pl.world, float(root[0]), root[1:3], -w) for w in ways)
+    flags = [clear(r) for r in ranked]
+    assert flags[0]
+    assert flags == sorted(flags, reverse=True)  # clear ones first
+
+
+def test_turning_stations_are_reached_and_left_on_valid_lines():
+    """Each station's line from the start, its turn (joints held) and its line on to the
+    goal joints (ending at the goal attitude) are valid; the turn closes the attitude."""
+    sc = scenario_from_dict(BOX)
+    pl = _search(sc, clearance=0.0)
+    reo, x0 = pl.reorient, sc.start_state
+    a_s, th_s = x0[1:3], float(x0[0])
+    found = []
+    for root in pl.goal_roots:
+        for a_m, turn in turning_stations(reo, th_s, a_s, root[:3]):
+            found.append(1)
+            line1 = a_s + np.linspace(0, 1, 33)[:, None] * (a_m - a_s)
+            th1 = attitude_along(sc.dem, th_s, line1)
+            assert np.all(pl.world.valid(np.column_stack([th1, line1])))
+            assert sweep_clear(pl.world, float(th1[-1]), a_m, turn)
+            line2 = a_m + np.linspace(0, 1, 33)[:, None] * (root[1:3] - a_m)
+            th2 = attitude_along(sc.dem, float(th1[-1]) + turn, line2)
+            assert np.all(pl.world.valid(np.column_stack([th2, line2])))
+            k = (th2[-1] - root[0]) / (2 * np.pi)
+            assert abs(k - round(k)) < 1e-9
+    assert found
