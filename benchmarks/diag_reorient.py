@@ -25,8 +25,7 @@ from bench_reorient import make_task  # noqa: E402
 
 from ffplanner.collision.world import collision_report  # noqa: E402
 from ffplanner.errors import InputError  # noqa: E402
-from ffplanner.planners.rrt import kinodynamic, reorient  # noqa: E402
-from ffplanner.planners.rrt import plan  # noqa: E402
+from ffplanner.planners.rrt import kinodynamic, plan, reorient  # noqa: E402
 from ffplanner.problem.scenario import scenario_from_dict  # noqa: E402
 
 CPU: Counter = Counter()
@@ -98,7 +97,7 @@ def main() -> int:
     ap.add_argument("--cpu-limit", type=float, default=30.0)
     args = ap.parse_args()
     reorient.ReorientSteer.poses_valid = explain_poses
-    for name in ("steer", "choose_loop", "_chains", "_try", "hot_loops"):
+    for name in ("steer", "choose_loop", "_try", "hot_loops"):
         timed(reorient.ReorientSteer, name)
     timed(kinodynamic.KinodynamicRRT, "verify")
     timed(kinodynamic.KinodynamicRRT, "try_arrive")

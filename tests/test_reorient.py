@@ -10,6 +10,7 @@ import pytest
 
 from ffplanner.planners.rrt import PlannerOptions, default_parts, plan
 from ffplanner.planners.rrt.arrive import ArrivalSteer
+from ffplanner.planners.rrt.loop_chain import chain_options
 from ffplanner.planners.rrt.reorient import LoopSpec, ReorientSteer, direct_swing
 from ffplanner.problem.scenario import load_scenario, scenario_from_dict
 from ffplanner.viz.workspace import attitude_range, workspace_maps
@@ -186,7 +187,7 @@ def test_chain_of_loops_clears_the_box_and_predicts_the_goal_attitude():
         float(x0[0]), x0[1:3], r[:3],
         lambda s, g: reo.poses_valid(float(x0[0]), reo.segments(x0, s), g))]
     assert single == []
-    chains = reo._chains(x0, float(x0[0]), x0[1:3], roots)
+    chains = chain_options(reo, x0, float(x0[0]), x0[1:3], roots)
     assert chains
     for links, a_goal in chains:
         assert len(links) >= 2 and all(s.turns >= 1 for s in links)

@@ -110,11 +110,21 @@ def test_ranked_roots_put_clear_turns_first():
     assert flags == sorted(flags, reverse=True)  # clear ones first
 
 
+#: a box behind the base (bench_reorient.py boxes task 0): stations exist from the start
+BEHIND = {"model": "uarm-e",
+          "obstacles": [{"box": {"center": [-0.406630723703423, -0.06975192101460702],
+                                 "size": [0.06545900600331239, 0.0753017933042001],
+                                 "angle": 0.8452473346956342}}],
+          "start": {"q": [2.8994269593281388, -0.44942782039177853, 0.1763249481686473]},
+          "goal": {"end_effector": [-0.13058600074125146, 0.34967857685280856],
+                   "tolerance": 0.01, "max_rate": 0.01}}
+
+
 def test_turning_stations_are_reached_and_left_on_valid_lines():
     """Each station's line from the start, its turn (joints held) and its line on to the
     goal joints (ending at the goal attitude) are valid; the turn closes the attitude."""
-    sc = scenario_from_dict(BOX)
-    pl = _search(sc, clearance=0.0)
+    sc = scenario_from_dict(BEHIND)
+    pl = _search(sc)
     reo, x0 = pl.reorient, sc.start_state
     a_s, th_s = x0[1:3], float(x0[0])
     found = []
@@ -131,3 +141,33 @@ def test_turning_stations_are_reached_and_left_on_valid_lines():
             k = (th2[-1] - root[0]) / (2 * np.pi)
             assert abs(k - round(k)) < 1e-9
     assert found
+
+
+def test_tree_pieces_are_valid_and_end_where_a_direct_swing_is():
+    """loop_tree.grow from the start of BEHIND: every piece's poses are valid with the
+    attitude the path gives there, loop pieces bring the joints back, and the last pose
+    has a valid direct swing onto the goal (the goal test it was grown for)."""
+    from ffplanner.planners.rrt.loop_tree import grow, loop_closer
+    from ffplanner.planners.rrt.swing import direct_swing
+
+    sc = scenario_from_dict(BEHIND)
+    pl = _search(sc)
+    reo, x0 = pl.reorient, sc.start_state
+    ok = lambda x: direct_swing(reo.arrival, x) == "valid"  # noqa: E731
+    pieces = grow(reo, float(x0[0]), x0[1:3], pl.goal_roots, ok, np.random.default_rng(3),
+                  max_nodes=400, closer=loop_closer(reo))
+    assert pieces is not None and len(pieces) >= 1
+    th, a = float(x0[0]), x0[1:3].copy()
+    for pc in pieces:
+        if pc.loop is None:
+            P = a + np.linspace(0, 1, 65)[:, None] * (pc.end - a)
+        else:
+            from ffplanner.core.curvature import circle_loop
+            P = np.concatenate([circle_loop(pc.loop.base, pc.loop.u, pc.loop.v,
+                                            pc.loop.radius, np.linspace(0, 2 * np.pi, 257))]
+                               * abs(pc.loop.turns))
+            np.testing.assert_allclose(P[-1], pc.end, atol=1e-9)
+        T = attitude_along(sc.dem, th, P)
+        assert np.all(pl.world.valid(np.column_stack([T, P])))
+        th, a = float(T[-1]), P[-1]
+    assert ok(np.concatenate(([th], a, np.zeros(3))))

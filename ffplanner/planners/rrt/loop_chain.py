@@ -20,10 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ffplanner.core import detmath as dm
+from ffplanner.core.angles import wrap_angle
 from ffplanner.core.curvature import circle_loop
 from ffplanner.core.momentum import attitude_along
 
-__all__ = ["LoopSpec", "chain_loops"]
+__all__ = ["LoopSpec", "chain_loops", "chain_options"]
 
 _TURN = np.linspace(0.0, 2.0 * np.pi, 97)  # one turn's samples
 _LINE = np.linspace(0.0, 1.0, 33)[:, None]
@@ -117,3 +118,27 @@ def chain_loops(reo, theta: float, a: np.ndarray, target: float, a_goal: np.ndar
         links.append(best[0])
         theta, a = best[1], best[0].base
     return None
+
+
+def chain_options(reo, x0: np.ndarray, theta_s: float, a_s: np.ndarray, roots: np.ndarray
+                  ) -> list[tuple[list[LoopSpec], np.ndarray]]:
+    """Chains of loops (:func:`chain_loops`) to each root both ways round
+    whose whole motion from ``x0`` is valid, the straight line on to the root's joints
+    included (tracked too: the arrival then only corrects the tracking's small error);
+    (links, goal joints), at most one chain per root."""
+    n1 = reo.n1
+
+    def accept_last(theta: float, a: np.ndarray, spec: LoopSpec, a_goal) -> bool:
+        rest = np.concatenate(([theta], a, np.zeros(n1)))
+        return reo.poses_valid(theta, reo.segments(rest, spec), a_goal)
+
+    out = []
+    for root in roots:
+        need = float(wrap_angle(root[0] - theta_s))
+        for target in (theta_s + need, theta_s + need - 2.0 * np.pi * np.sign(need)):
+            links = chain_loops(reo, theta_s, a_s, target, root[1:n1], accept_last)
+            if links is not None and reo.poses_valid(
+                    float(x0[0]), reo._segments_timed(x0, links, root[1:n1])):
+                out.append((links, root[1:n1]))
+                break
+    return out

@@ -18,11 +18,11 @@ towards targets drawn over (theta, joints), half of them on the goal's surface (
 configuration's attitude less the turn of the straight line from the target joints to its
 joints).  Each extension keeps the valid piece (every pose, with its attitude, valid in
 the planner's world) that ends nearest its target.  A node whose end-effector is within
-``_NEAR`` m of the goal point and from which a direct swing onto the goal is valid
-(``direct_swing``) ends the search: the pieces from the root to it; so does a node from
-which the straight line to a goal configuration's joints is valid and ends within
-``_ATT_NEAR`` rad of its attitude, with a valid direct swing there (the line last).  A
-quarter of the targets are the goal configurations themselves.
+``_NEAR`` m of the goal point that meets the goal at rest, or from which a direct swing
+onto the goal is valid (``direct_swing``), ends the search: the pieces from the root to
+it; so does a node from which the straight line to a goal configuration's joints is
+valid and ends within ``_ATT_NEAR`` rad of its attitude, with a valid direct swing there
+(the line last).  A quarter of the targets are the goal configurations themselves.
 """
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ _RADII = (0.3, 0.6, 0.9, 1.2)  # rad: radii of the one-turn loop pieces
 _LINE = np.linspace(0.0, 1.0, 17)[:, None]
 _PHI = np.linspace(0.0, 2.0 * np.pi, 65)
 _W_ATT = 3.0  # joint rad per attitude rad in the nearest-node distance
-_NEAR = 0.12  # m: nodes this close to the goal point try the direct swing
+_NEAR = 0.06  # m: nodes this close to the goal point try the direct swing
 _ATT_NEAR = 0.25  # rad: nodes whose line on to a root's joints ends this near its attitude
 _CLOSE, _CLOSES = 0.8, 8  # rad, count: closing loops tried (exactly sized) per tree
 _LINES, _LOOPS = 4, 8  # random pieces per extension (besides the line to the target)
@@ -129,7 +129,8 @@ def grow(reo, theta_s: float, a_s: np.ndarray, roots: np.ndarray, swing_ok,
             d = end_effector(reo.dem, q) - goal_point
             if math.hypot(float(d[0]), float(d[1])) > _NEAR:
                 return False
-        return bool(swing_ok(np.concatenate((q, np.zeros(n1)))))
+        x = np.concatenate((q, np.zeros(n1)))
+        return bool(reo.arrival.goal.report(x).met or swing_ok(x))
 
     def add(k: int, th: float, piece: Piece) -> int:
         TH.append(th)

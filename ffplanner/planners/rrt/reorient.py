@@ -47,7 +47,7 @@ from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
 from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
-from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_loops
+from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_options
 from ffplanner.planners.rrt.loop_stations import station_loops
 from ffplanner.planners.rrt.loop_tree import grow, loop_closer
 from ffplanner.planners.rrt.swing import direct_swing
@@ -67,6 +67,7 @@ _MAX_TURNS = 40
 _PER_ROOT = 4  # loops kept per goal root (half each way round)
 _SIZED = 24  # sized candidates at most per goal root and way round
 _STATION_RADII = np.array([0.2, 0.35, 0.55])  # rad: loops round turning stations (small)
+_TREE_REST, _TREE_MOVING = 1500, 300  # loop_tree nodes from a rest state (the start) / a node
 
 
 def min_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -495,7 +496,7 @@ class ReorientSteer:
             if found is not None:
                 return found
         if not options:
-            options = self._chains(x0, theta_s, a_s, roots)
+            options = chain_options(self, x0, theta_s, a_s, roots)
         if not options:
             return self._fail("no loop")
         tried = 0
@@ -511,12 +512,14 @@ class ReorientSteer:
 
     def _tree(self, x0: np.ndarray, theta_s: float, a_s: np.ndarray, roots: np.ndarray,
               rng: np.random.Generator) -> Reorientation | None:
-        """Lines and one-turn loops found by :func:`.loop_tree.grow` from the stop point
-        to a rest pose with a valid direct swing onto the goal, executed, then the
-        arrival."""
-        pieces = grow(self, theta_s, a_s, roots,
-                      lambda x: direct_swing(self.arrival, x) == "valid", rng,
-                      closer=loop_closer(self))
+        """Lines and one-turn loops found by :func:`.loop_tree.grow` (``_TREE_REST`` nodes
+        from a state at rest, ``_TREE_MOVING`` from a moving one) from the stop point to a
+        rest pose on the goal or with a valid direct swing onto it, executed, then the
+        arrival (unless the goal is met)."""
+        budget = _TREE_REST if not np.any(x0[self.n1:]) else _TREE_MOVING
+        pieces = grow(self, theta_s, a_s, roots,  # (its own stream: rng's draws unchanged)
+                      lambda x: direct_swing(self.arrival, x) == "valid", rng.spawn(1)[0],
+                      max_nodes=budget, closer=loop_closer(self))
         if pieces is None:
             return self._fail("no tree path")
         segs = self._segments_timed(x0, [])
@@ -532,29 +535,6 @@ class ReorientSteer:
             base=a, u=np.eye(self.n)[0], v=np.eye(self.n)[-1], radius=0.0, turns=0,
             rotation=0.0)]
         return self._try(x0, segs, loops, rng)
-
-    def _chains(self, x0: np.ndarray, theta_s: float, a_s: np.ndarray, roots: np.ndarray
-                ) -> list[list[LoopSpec]]:
-        """Chains of loops (:func:`.loop_chain.chain_loops`) to each root both ways round
-        whose whole motion from ``x0`` is valid, the straight line on to the root's joints
-        included (tracked too: the arrival then only corrects the tracking's small error);
-        (links, goal joints), at most one chain per root."""
-        n1 = self.n1
-
-        def accept_last(theta: float, a: np.ndarray, spec: LoopSpec, a_goal) -> bool:
-            rest = np.concatenate(([theta], a, np.zeros(n1)))
-            return self.poses_valid(theta, self.segments(rest, spec), a_goal)
-
-        out = []
-        for root in roots:
-            need = float(wrap_angle(root[0] - theta_s))
-            for target in (theta_s + need, theta_s + need - 2.0 * np.pi * np.sign(need)):
-                links = chain_loops(self, theta_s, a_s, target, root[1:n1], accept_last)
-                if links is not None and self.poses_valid(
-                        float(x0[0]), self._segments_timed(x0, links, root[1:n1])):
-                    out.append((links, root[1:n1]))
-                    break
-        return out
 
     def _segments_timed(self, x0: np.ndarray, spec, a_end=None) -> list[_Segment]:
         """:meth:`segments` with the stop (if any) timed: its path depends on its time."""
@@ -582,6 +562,9 @@ class ReorientSteer:
         if (not np.all(self.world.valid(traj[:, :self.n1]))
                 or np.abs(traj[:, self.n1:]).max() > self.max_speed):
             return self._fail("tracking")
+        if self.arrival.goal.report(x).met:  # (a tree path may end on the goal)
+            return Reorientation(controls=controls, loop=spec, loop_duration=float(sum(
+                seg.T for seg in segs)), arrival_duration=0.0, final_state=x, links=links)
         arrival = self.arrival.steer(x, rng, tries=self.opts.arrive_tries)
         if arrival is None:
             return self._fail("arrival")
