@@ -539,7 +539,7 @@ class ReorientSteer:
     def _segments_timed(self, x0: np.ndarray, spec, a_end=None) -> list[_Segment]:
         """:meth:`segments` with the stop (if any) timed: its path depends on its time."""
         segs = self.segments(x0, spec, a_end)
-        if segs[0].v0 is not None:
+        if segs and segs[0].v0 is not None:
             self._time(segs[0])
         return segs
 
