@@ -171,3 +171,17 @@ def test_tree_pieces_are_valid_and_end_where_a_direct_swing_is():
         assert np.all(pl.world.valid(np.column_stack([T, P])))
         th, a = float(T[-1]), P[-1]
     assert ok(np.concatenate(([th], a, np.zeros(3))))
+
+
+def test_tree_path_from_rest_is_executed_onto_the_goal():
+    """The steering's tree step from the start of BEHIND (at rest: no stop segment):
+    timed, tracked through the dynamics and ended on the goal (by the arrival, or on it
+    already), the joints' and base's final state meeting every goal condition."""
+    sc = scenario_from_dict(BEHIND)
+    pl = _search(sc)
+    reo, x0 = pl.reorient, sc.start_state
+    found = reo._tree(x0, float(x0[0]), x0[1:3], pl.goal_roots, np.random.default_rng(3))
+    assert found is not None, dict(reo.failures)
+    assert pl.goal.report(found.final_state).met
+    assert found.controls and all(np.all(np.abs(c.tau) <= pl.limits + 1e-12)
+                                  for c in found.controls)
