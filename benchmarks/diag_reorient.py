@@ -3,10 +3,11 @@
     python benchmarks/diag_reorient.py --target boxes --tasks 14 [--first 0] [--cpu-limit 30]
 
 One search per task (seed 0, default options) with the reorientation instrumented: CPU time
-[s] in the steering's candidate sizing (choose_loop), chains, execution / arrival (_try) and
-the verification; and for every loop refused by its poses, which segment's pose is the first
-invalid (line in, loop turn k, line out) and why (collision_report of the planner's world).
-Prints one JSON line per task.
+[s] and calls of the steering (steer, nested: choose_loop's candidate sizing, _try's
+execution and arrival, hot_loops), the forward nodes' arrivals (try_arrive) and the
+verification; and for every loop refused by its poses, the kind of segment of its first
+invalid pose (stop, line, loop, line out) and why (collision_report of the planner's world;
+"valid" there: only a margin is broken).  Prints one JSON line per task.
 """
 
 from __future__ import annotations
