@@ -70,6 +70,16 @@ def jobs(args: argparse.Namespace) -> list[dict]:
     return out
 
 
+def _cached(job: dict, args: argparse.Namespace) -> Path | None:
+    """``--plans DIR``: where the job's plan is kept (made once, flown by every later run
+    with the same DIR, so a controller change is measured on the same plans)."""
+    if args.plans is None:
+        return None
+    args.plans.mkdir(parents=True, exist_ok=True)
+    return args.plans / f"{job['map'].replace(' ', '_')}_{Path(job['scenario']).stem}" \
+        f"_s{job['seed']}.json"
+
+
 def fly(job: dict, args: argparse.Namespace) -> dict:
     """Plan one job and fly it (mode ``refine``: its refinements too): the planning
     outcome and one record per trial."""
@@ -79,7 +89,15 @@ def fly(job: dict, args: argparse.Namespace) -> dict:
     sc = load_scenario(job["scenario"])
     opts = {**parse_set(args.set), "cpu_limit": args.cpu_limit}
     c0 = time.process_time()
-    res = plan(sc, seed=job["seed"], options=opts)
+    cached = _cached(job, args)
+    if cached is not None and cached.exists():  # --plans DIR: fly the plan made before
+        from ffplanner.plans.plan import Plan
+
+        res = Plan.load(cached)
+    else:
+        res = plan(sc, seed=job["seed"], options=opts)
+        if cached is not None:
+            res.save(cached, include_trees=False)
     rec = {**job, "solved": res.solved, "plan_cpu_s": time.process_time() - c0,
            "nodes": res.stats.get("nodes"), "trials": []}
     if not res.solved:
@@ -327,6 +345,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="CPU seconds per plan (besides the default node budget)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--plans", type=Path, default=None, metavar="DIR",
+                    help="keep the plans here and fly the kept ones on later runs "
+                    "(their planning CPU is then the load's)")
     ap.add_argument("--json", type=Path, default=None, help="write every record here")
     ap.add_argument("--write", type=Path, default=None, help="replace the section in FILE")
     ap.add_argument("--from", dest="sources", type=Path, nargs="+", default=None,
