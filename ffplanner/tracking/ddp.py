@@ -34,6 +34,7 @@ from ffplanner.tracking.controllers import Controller
 from ffplanner.tracking.jacobians import end_effector_jacobian
 from ffplanner.tracking.reference import Reference
 from ffplanner.tracking.riccati import riccati_gains
+from ffplanner.tracking.schedule import path_weights
 from ffplanner.tracking.tree_ddp import tree_ddp_gains
 
 __all__ = ["DDPWeights", "DDPController", "ddp_gains", "EndEffectorResidual"]
@@ -53,6 +54,13 @@ class DDPWeights:
     end_effector: float = 0.001  # terminal: end-effector position
     rate: float = 0.002  # terminal: every DEM rate
     attitude: float = 0.01  # terminal: base attitude (only if the goal asks for one)
+    # the schedule (:mod:`.schedule`): the end-effector path scale is end_effector_path
+    # where the plan passes within path_near [m] of an obstacle, path_far_scale [m] (inf:
+    # none) beyond path_far [m]; inf path_far: no schedule (end_effector_path along the
+    # whole plan, the controller before issue 23's third round)
+    path_near: float = 0.03
+    path_far: float = 0.06
+    path_far_scale: float = 0.01
 
 
 class EndEffectorResidual(crocoddyl.ResidualModelAbstract):
@@ -106,6 +114,7 @@ def ddp_gains(reference: Reference, weights: DDPWeights = DDPWeights()) -> np.nd
     xr = reference.x[reference.tick_starts]
     ur = reference.u[reference.tick_starts]
     bounds = list(reference.tick_starts[1:]) + [reference.steps]
+    ee_w = _path_weights(reference, xr[:, :n1], w)
     models = []
     for k, (x, u) in enumerate(zip(xr, ur)):
         costs = crocoddyl.CostModelSum(state, nu)
@@ -114,10 +123,10 @@ def ddp_gains(reference: Reference, weights: DDPWeights = DDPWeights()) -> np.nd
             crocoddyl.ResidualModelState(state, x, nu)), 1.0)
         costs.addCost("u", crocoddyl.CostModelResidual(
             state, crocoddyl.ResidualModelControl(state, u)), 1.0 / w.torque**2)
-        if np.isfinite(w.end_effector_path):
+        if ee_w[k] > 0:
             costs.addCost("ee", crocoddyl.CostModelResidual(
                 state, EndEffectorResidual(state, sc.dem, end_effector(sc.dem, x[:n1]), nu)),
-                1.0 / w.end_effector_path**2)
+                float(ee_w[k]))
         dam = crocoddyl.DifferentialActionModelFreeFwdDynamics(state, actuation, costs)
         dt = (bounds[k] - reference.tick_starts[k]) * reference.dt
         models.append(crocoddyl.IntegratedActionModelRK(dam, crocoddyl.RKType.four, dt))
@@ -133,6 +142,15 @@ def ddp_gains(reference: Reference, weights: DDPWeights = DDPWeights()) -> np.nd
         crocoddyl.DifferentialActionModelFreeFwdDynamics(state, actuation, costs), 0.0)
     problem = crocoddyl.ShootingProblem(xr[0].copy(), models, terminal)
     return riccati_gains(problem, [*xr, x_end], list(ur))
+
+
+def _path_weights(reference: Reference, Q: np.ndarray, w: DDPWeights) -> np.ndarray:
+    """The running end-effector path weight at each tick [1/m^2 per second]."""
+    if not np.isfinite(w.path_far):  # no schedule: the same cost everywhere
+        ee = 0.0 if not np.isfinite(w.end_effector_path) else 1.0 / w.end_effector_path**2
+        return np.full(len(Q), ee)
+    return path_weights(reference.scenario, Q, w.end_effector_path, w.path_far_scale,
+                        w.path_near, w.path_far)
 
 
 class DDPController(Controller):
