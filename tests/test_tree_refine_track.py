@@ -119,7 +119,7 @@ def test_the_terminal_residuals_name_every_leaf():
 def test_tree_ddp_gains_on_a_chain_are_the_chains():
     """The tree's DDP model (its own dynamics, finite differences) gives the gains of the
     chain's Crocoddyl multibody problem on the same robot."""
-    from ffplanner.tracking.ddp import DDPWeights, _state_weights, ddp_gains
+    from ffplanner.tracking.ddp import DDPWeights, _path_weights, _state_weights, ddp_gains
     from ffplanner.tracking.reference import HarmonicPath, make_reference, rest_to_rest_plan
     from ffplanner.tracking.tree_ddp import tree_ddp_gains
 
@@ -136,7 +136,8 @@ def test_tree_ddp_gains_on_a_chain_are_the_chains():
     end_w = _state_weights(n1, (np.inf, np.inf), (w.rate, w.rate))
     tref = dataclasses.replace(ref, scenario=dataclasses.replace(
         ref.scenario, dem=compute_tree_dem(sc.model)))
-    Kt = tree_ddp_gains(tref, run_w, end_w, w)
+    Kt = tree_ddp_gains(tref, run_w, end_w, _path_weights(ref, ref.x[ref.tick_starts, :n1], w),
+                        w)
     assert Kt.shape == K.shape
     np.testing.assert_allclose(Kt, K, rtol=1e-3, atol=1e-3 * np.abs(K).max())
 

@@ -104,8 +104,9 @@ def ddp_gains(reference: Reference, weights: DDPWeights = DDPWeights()) -> np.nd
     run_w = _state_weights(n1, (w.base, w.joint), (w.base_rate, w.joint_rate))
     end_w = _state_weights(n1, (w.attitude if sc.goal.base_attitude is not None else np.inf,
                                 np.inf), (w.rate, w.rate))
+    ee_w = _path_weights(reference, reference.x[reference.tick_starts, :n1], w)
     if sc.model.is_tree:  # two arms: the same costs on the tree's own dynamics
-        return tree_ddp_gains(reference, run_w, end_w, weights)
+        return tree_ddp_gains(reference, run_w, end_w, ee_w, weights)
     pm = dem_pin_model(sc.model, sc.dem)
     pm.names[1] = "root_joint"  # ActuationModelFloatingBase: this joint is passive
     state = crocoddyl.StateMultibody(pm)
@@ -114,7 +115,6 @@ def ddp_gains(reference: Reference, weights: DDPWeights = DDPWeights()) -> np.nd
     xr = reference.x[reference.tick_starts]
     ur = reference.u[reference.tick_starts]
     bounds = list(reference.tick_starts[1:]) + [reference.steps]
-    ee_w = _path_weights(reference, xr[:, :n1], w)
     models = []
     for k, (x, u) in enumerate(zip(xr, ur)):
         costs = crocoddyl.CostModelSum(state, nu)

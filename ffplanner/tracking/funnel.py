@@ -22,12 +22,9 @@ import math
 
 import numpy as np
 
-from ffplanner.collision.distance import pair_distances
-from ffplanner.collision.tree_certificate import tree_pair_distances
-from ffplanner.collision.tree_world import make_sat_world
 from ffplanner.core.kinematics import sm_body_polygons
-from ffplanner.core.treekin import tree_absolute_angles
 from ffplanner.tracking.reference import Reference
+from ffplanner.tracking.schedule import pair_table
 from ffplanner.tracking.simulate import Trial
 
 __all__ = ["body_deviation", "max_body_deviation", "clearance_loss", "NEAR"]
@@ -57,15 +54,6 @@ def max_body_deviation(reference: Reference, trial: Trial) -> float:
     return float(body_deviation(reference, trial).max())
 
 
-def _distances(sc, Q: np.ndarray, cutoff: float) -> np.ndarray:
-    """Every checked pair's signed distance [m] (K, P) at configurations Q (K, n+1): the
-    SAT world's pairs (a tree's: every pair not joined by a joint, inter-arm included)."""
-    world = make_sat_world(sc.model, sc.dem, sc.obstacle_polygons)
-    if sc.model.is_tree:
-        return tree_pair_distances(world, tree_absolute_angles(sc.dem, Q), cutoff)
-    return pair_distances(world, np.cumsum(Q, axis=1), cutoff)
-
-
 def clearance_loss(reference: Reference, trial: Trial, near: float = NEAR
                    ) -> dict[str, float]:
     """The largest loss of distance [m] of a checked pair between the plan and the trial,
@@ -77,8 +65,8 @@ def clearance_loss(reference: Reference, trial: Trial, near: float = NEAR
     n1 = reference.scenario.model.n_bodies
     J = trial.judged_step + 1
     cutoff = 2.0 * near
-    d_plan = _distances(reference.scenario, reference.x[:J, :n1], cutoff)
-    d_real = _distances(trial.scenario, trial.trajectory[:J, :n1], cutoff)
+    d_plan = pair_table(reference.scenario, reference.x[:J, :n1], cutoff)
+    d_real = pair_table(trial.scenario, trial.trajectory[:J, :n1], cutoff)
     n_obs = n1 * len(reference.scenario.obstacle_polygons)
     out = {}
     for name, cols in (("obstacles", slice(0, n_obs)), ("self", slice(n_obs, None))):

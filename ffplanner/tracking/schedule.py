@@ -12,9 +12,9 @@ cost holds).  So the path cost is *scheduled* by the distance to the obstacles: 
 where the plan passes within ``near`` of one, the ``far`` weight beyond ``far``, a
 smoothstep in between (:func:`proximity_share`, :func:`path_weights`).
 
-Distances are the SAT world's signed pair distances (:func:`ffplanner.collision.distance.
-pair_distances`: every body against every obstacle, and the checked self pairs) of the
-NOMINAL plan at the controller's ticks [m].
+Distances are the SAT world's signed pair distances (:func:`pair_table`: every body against
+every obstacle, and the checked self pairs; chains and trees) of the NOMINAL plan at the
+controller's ticks [m].
 """
 
 from __future__ import annotations
@@ -22,21 +22,34 @@ from __future__ import annotations
 import numpy as np
 
 from ffplanner.collision.distance import pair_distances
-from ffplanner.collision.world import SATWorld
+from ffplanner.collision.tree_certificate import tree_pair_distances
+from ffplanner.collision.tree_world import make_sat_world
+from ffplanner.core.treekin import tree_absolute_angles
 from ffplanner.problem.scenario import Scenario
 
-__all__ = ["reference_clearance", "proximity_share", "path_weights"]
+__all__ = ["pair_table", "reference_clearance", "proximity_share", "path_weights"]
+
+
+def pair_table(sc: Scenario, Q: np.ndarray, cutoff: float) -> np.ndarray:
+    """Every checked pair's signed distance [m] (K, P) at configurations Q (K, n+1) [rad]:
+    the SAT world's pairs, body-obstacle pairs first (n+1 per obstacle), then the self pairs
+    (a tree's: every pair not joined by a joint, inter-arm included); pairs whose bounding
+    boxes are farther apart than ``cutoff`` [m] get their gap instead."""
+    world = make_sat_world(sc.model, sc.dem, sc.obstacle_polygons)
+    Q = np.atleast_2d(np.asarray(Q, dtype=float))
+    if sc.model.is_tree:
+        return tree_pair_distances(world, tree_absolute_angles(sc.dem, Q), cutoff)
+    return pair_distances(world, np.cumsum(Q, axis=1), cutoff)
 
 
 def reference_clearance(scenario: Scenario, Q: np.ndarray, cutoff: float
                         ) -> tuple[np.ndarray, np.ndarray]:
     """The smallest body-obstacle distance and the smallest checked self-pair distance [m]
-    of each configuration ``Q`` (K, n+1) [rad], each capped at ``cutoff`` [m] (a chain's
-    SAT world; ``cutoff`` where no pair of the kind is checked)."""
-    world = SATWorld(scenario.model, scenario.dem, scenario.obstacle_polygons)
+    of each configuration ``Q`` (K, n+1) [rad], each capped at ``cutoff`` [m]
+    (``cutoff`` where no pair of the kind is checked)."""
     Q = np.atleast_2d(np.asarray(Q, dtype=float))
-    d = pair_distances(world, np.cumsum(Q, axis=1), cutoff)
-    n_obs = Q.shape[1] * len(world.obstacles)
+    d = pair_table(scenario, Q, cutoff)
+    n_obs = scenario.model.n_bodies * len(scenario.obstacle_polygons)
     out = []
     for part in (d[:, :n_obs], d[:, n_obs:]):
         out.append(np.minimum(part.min(axis=1), cutoff) if part.shape[1]

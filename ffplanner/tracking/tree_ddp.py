@@ -110,19 +110,19 @@ class TreeTrackingModel(crocoddyl.ActionModelAbstract):
 
 
 def tree_ddp_gains(reference: Reference, run_w: np.ndarray, end_w: np.ndarray,
-                   weights) -> np.ndarray:
+                   ee_w: np.ndarray, weights) -> np.ndarray:
     """Feedback gains (ticks, n, 2(n+1)) around ``reference`` on a tree; ``run_w`` and
-    ``end_w`` the state weights (1/scale^2), ``weights`` the
+    ``end_w`` the state weights (1/scale^2), ``ee_w`` the running end-effector path weight
+    of each tick [1/m^2 per second], ``weights`` the
     :class:`~ffplanner.tracking.ddp.DDPWeights`."""
     sc = reference.scenario
     lim = sc.model.torque_limits
     xr = reference.x[reference.tick_starts]
     ur = reference.u[reference.tick_starts]
     bounds = list(reference.tick_starts[1:]) + [reference.steps]
-    w_ee_run = (1.0 / weights.end_effector_path**2
-                if np.isfinite(weights.end_effector_path) else 0.0)
     models = [TreeTrackingModel(sc.dem, x, u, (bounds[k] - reference.tick_starts[k])
-                                * reference.dt, run_w, 1.0 / weights.torque**2, w_ee_run, lim)
+                                * reference.dt, run_w, 1.0 / weights.torque**2,
+                                float(ee_w[k]), lim)
               for k, (x, u) in enumerate(zip(xr, ur))]
     x_end = reference.x[-1]
     terminal = TreeTrackingModel(sc.dem, x_end, np.zeros(len(lim)), 0.0, end_w, 0.0,
