@@ -350,6 +350,8 @@ def main(argv: list[str] | None = None) -> int:
                     "(their planning CPU is then the load's)")
     ap.add_argument("--json", type=Path, default=None, help="write every record here")
     ap.add_argument("--write", type=Path, default=None, help="replace the section in FILE")
+    ap.add_argument("--section", default=None, metavar="NAME",
+                    help="the section's marker (default robust-MODE: bench:robust-targets)")
     ap.add_argument("--from", dest="sources", type=Path, nargs="+", default=None,
                     metavar="JSONL", help="no new runs: the table of these runs' records "
                     "(their --json FILE.jsonl), merged")
@@ -366,7 +368,7 @@ def main(argv: list[str] | None = None) -> int:
         args.json.write_text(json.dumps(records, indent=1) + "\n")
     cmd = "python benchmarks/" + " ".join(shlex.quote(a) for a in
                                          [Path(sys.argv[0]).name, *(argv or sys.argv[1:])])
-    section = f"robust-{args.mode}"
+    section = args.section or f"robust-{args.mode}"
     begin, end = f"<!-- bench:{section} -->", f"<!-- /bench:{section} -->"
     table = (funnel_table(records) if args.mode == "funnel" else
              refine_table(records, args) if args.mode == "refine"

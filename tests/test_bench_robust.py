@@ -55,3 +55,30 @@ def test_from_merges_stored_runs_into_one_table(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "3 plans" in out and "| **all** | 2/3 (66.7 %) |" in out
     assert "| **all** | | | ddp | 10 % | 2/5 (40.0 %) | 1 |" in out
+
+
+def test_kept_plans_are_flown_without_planning(tmp_path, monkeypatch):
+    """``--plans DIR``: a plan kept there is loaded and flown, the planner is not called."""
+    from test_tracking import short_plan
+
+    import ffplanner.planners.rrt as rrt
+
+    mod = benchmark_module("bench_robust")
+    args = mod.main.__globals__["argparse"].Namespace(
+        plans=tmp_path / "kept", set=[], cpu_limit=1.0, mode="targets", controller=["pd"],
+        errors=[0.1], trials=2, robot_seed=0, state_error=0.01)
+    job = {"map": "paper_task", "scenario": "paper_task", "seed": 0}
+    path = mod._cached(job, args)
+    assert path == tmp_path / "kept" / "paper_task_paper_task_s0.json"
+    kept = short_plan()
+    kept["checks"]["certified_clearance_m"] = 0.02  # a planned plan's certificate
+    path.write_text(json.dumps(kept))
+
+    def no_planning(*a, **k):
+        raise AssertionError("the kept plan was planned again")
+
+    monkeypatch.setattr(rrt, "plan", no_planning)
+    rec = mod.fly(job, args)
+    assert rec["solved"] and len(rec["trials"]) == 2
+    assert rec["certified_clearance_m"] == 0.02 and rec["duration_s"] == 2.0
+    assert all(t["controller"] == "pd" for t in rec["trials"])
