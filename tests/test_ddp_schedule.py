@@ -91,13 +91,11 @@ def test_equal_scales_are_the_unscheduled_gains(reference):
 
 
 def test_the_scheduled_controller_reproduces_the_plan_on_the_nominal_robot(plan, reference):
+    """... and records its schedule in the trial file's controller options."""
     _, X = plan_trajectory(plan)
-    trial = simulate_trial(DDPController(reference), None)
+    ctrl = DDPController(reference)
+    trial = simulate_trial(ctrl, None)
     assert np.abs(trial.trajectory[reference.plan_steps] - X[-1]).max() <= 1e-9
     assert trial.success
-
-
-def test_the_schedule_is_in_the_trial_record(reference):
-    weights = DDPController(reference).describe()["weights"]
-    assert weights == dataclasses.asdict(DDPWeights())
-    assert weights["path_far_scale"] == 0.01
+    weights = trial.controller["weights"]
+    assert weights == dataclasses.asdict(DDPWeights()) and weights["path_far_scale"] == 0.01
