@@ -141,7 +141,7 @@ def fly_plan(result, sc, job: dict, args: argparse.Namespace, variant: str, rec:
     out = []
     for name in args.controller:
         c1 = time.process_time()
-        ctrl = make_controller(name, ref)
+        ctrl = make_controller(name, ref, **(parse_set(args.ddp) if name == "ddp" else {}))
         for level in args.errors:
             for i in range(args.trials):
                 p = trial_perturbation(args.robot_seed + 1000 * job["seed"], i, n1, level,
@@ -341,6 +341,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--state-error", type=float, default=0.01)
     ap.add_argument("--controller", nargs="+", default=["ddp", "pd"])
     ap.add_argument("--robot-seed", type=int, default=0)
+    ap.add_argument("--ddp", action="append", default=[], metavar="KEY=VALUE",
+                    help="a DDPWeights field for the ddp controller (path_far=.inf: the "
+                    "constant path cost of before issue 23's third round)")
     ap.add_argument("--cpu-limit", type=float, default=30.0,
                     help="CPU seconds per plan (besides the default node budget)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")

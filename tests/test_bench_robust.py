@@ -66,7 +66,7 @@ def test_kept_plans_are_flown_without_planning(tmp_path, monkeypatch):
     mod = benchmark_module("bench_robust")
     args = mod.main.__globals__["argparse"].Namespace(
         plans=tmp_path / "kept", set=[], cpu_limit=1.0, mode="targets", controller=["pd"],
-        errors=[0.1], trials=2, robot_seed=0, state_error=0.01)
+        errors=[0.1], trials=2, robot_seed=0, state_error=0.01, ddp=[])
     job = {"map": "paper_task", "scenario": "paper_task", "seed": 0}
     path = mod._cached(job, args)
     assert path == tmp_path / "kept" / "paper_task_paper_task_s0.json"
