@@ -70,6 +70,16 @@ def jobs(args: argparse.Namespace) -> list[dict]:
     return out
 
 
+def _cached(job: dict, args: argparse.Namespace) -> Path | None:
+    """``--plans DIR``: where the job's plan is kept (made once, flown by every later run
+    with the same DIR, so a controller change is measured on the same plans)."""
+    if args.plans is None:
+        return None
+    args.plans.mkdir(parents=True, exist_ok=True)
+    return args.plans / f"{job['map'].replace(' ', '_')}_{Path(job['scenario']).stem}" \
+        f"_s{job['seed']}.json"
+
+
 def fly(job: dict, args: argparse.Namespace) -> dict:
     """Plan one job and fly it (mode ``refine``: its refinements too): the planning
     outcome and one record per trial."""
@@ -79,7 +89,15 @@ def fly(job: dict, args: argparse.Namespace) -> dict:
     sc = load_scenario(job["scenario"])
     opts = {**parse_set(args.set), "cpu_limit": args.cpu_limit}
     c0 = time.process_time()
-    res = plan(sc, seed=job["seed"], options=opts)
+    cached = _cached(job, args)
+    if cached is not None and cached.exists():  # --plans DIR: fly the plan made before
+        from ffplanner.plans.plan import Plan
+
+        res = Plan.load(cached)
+    else:
+        res = plan(sc, seed=job["seed"], options=opts)
+        if cached is not None:
+            res.save(cached, include_trees=False)
     rec = {**job, "solved": res.solved, "plan_cpu_s": time.process_time() - c0,
            "nodes": res.stats.get("nodes"), "trials": []}
     if not res.solved:
@@ -123,7 +141,7 @@ def fly_plan(result, sc, job: dict, args: argparse.Namespace, variant: str, rec:
     out = []
     for name in args.controller:
         c1 = time.process_time()
-        ctrl = make_controller(name, ref)
+        ctrl = make_controller(name, ref, **(parse_set(args.ddp) if name == "ddp" else {}))
         for level in args.errors:
             for i in range(args.trials):
                 p = trial_perturbation(args.robot_seed + 1000 * job["seed"], i, n1, level,
@@ -323,12 +341,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--state-error", type=float, default=0.01)
     ap.add_argument("--controller", nargs="+", default=["ddp", "pd"])
     ap.add_argument("--robot-seed", type=int, default=0)
+    ap.add_argument("--ddp", action="append", default=[], metavar="KEY=VALUE",
+                    help="a DDPWeights field for the ddp controller (path_far=.inf: the "
+                    "constant path cost of before issue 23's third round)")
     ap.add_argument("--cpu-limit", type=float, default=30.0,
                     help="CPU seconds per plan (besides the default node budget)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--plans", type=Path, default=None, metavar="DIR",
+                    help="keep the plans here and fly the kept ones on later runs "
+                    "(their planning CPU is then the load's)")
     ap.add_argument("--json", type=Path, default=None, help="write every record here")
     ap.add_argument("--write", type=Path, default=None, help="replace the section in FILE")
+    ap.add_argument("--section", default=None, metavar="NAME",
+                    help="the section's marker (default robust-MODE: bench:robust-targets)")
     ap.add_argument("--from", dest="sources", type=Path, nargs="+", default=None,
                     metavar="JSONL", help="no new runs: the table of these runs' records "
                     "(their --json FILE.jsonl), merged")
@@ -345,7 +371,7 @@ def main(argv: list[str] | None = None) -> int:
         args.json.write_text(json.dumps(records, indent=1) + "\n")
     cmd = "python benchmarks/" + " ".join(shlex.quote(a) for a in
                                          [Path(sys.argv[0]).name, *(argv or sys.argv[1:])])
-    section = f"robust-{args.mode}"
+    section = args.section or f"robust-{args.mode}"
     begin, end = f"<!-- bench:{section} -->", f"<!-- /bench:{section} -->"
     table = (funnel_table(records) if args.mode == "funnel" else
              refine_table(records, args) if args.mode == "refine"
