@@ -19,7 +19,7 @@ import numpy as np
 
 from ffplanner.core.dynamics import mass_matrix
 from ffplanner.core.kincore import cos_sin_relative, dem_com_positions, dem_joints
-from ffplanner.core.treekin import tree_attitude_gradient
+from ffplanner.core.treekin import tree_attitude_along, tree_attitude_gradient
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.treedem import TreeDEM
 
@@ -95,14 +95,16 @@ def attitude_along(dem: DEMParameters, theta1_0: float | np.ndarray, Qa: np.ndar
 
     Trapezoidal quadrature of ``-(M_1a / M_11) . dq_a`` between the N samples (sample
     finely: the error is second order in the spacing); returns (..., N) attitudes
-    starting at ``theta1_0`` (one compiled call for a chain).
+    starting at ``theta1_0`` (one compiled call, for a chain or a tree).
     """
     Qa = np.asarray(Qa, dtype=float)
-    if not isinstance(dem, TreeDEM) and Qa.ndim >= 2 and Qa.shape[-2] > 0:
+    if Qa.ndim >= 2 and Qa.shape[-2] > 0:
         lead, (N, n) = Qa.shape[:-2], Qa.shape[-2:]
         flat = np.ascontiguousarray(Qa.reshape((-1, N, n)))
         th0 = np.ascontiguousarray(np.broadcast_to(np.asarray(theta1_0, dtype=float),
                                                    lead).reshape(-1))
+        if isinstance(dem, TreeDEM):
+            return tree_attitude_along(dem, th0, flat).reshape(lead + (N,))
         out = np.empty(flat.shape[:2])
         _along_kernel(flat, np.asarray(dem.W, float), np.asarray(dem.lc, float),
                       np.asarray(dem.mass, float), np.asarray(dem.inertia, float), th0, out)

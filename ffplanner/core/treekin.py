@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ffplanner.core.tree_momentum import tree_along_kernel, tree_gradient_kernel
 from ffplanner.core.treecore import (
     TreeArrays,
     tree_fd,
@@ -28,7 +29,7 @@ from ffplanner.model.treedem import TreeDEM
 __all__ = ["tree_absolute_angles", "tree_absolute_rates", "tree_end_effectors",
            "tree_end_effector_jacobians", "tree_body_frames", "tree_body_polygons",
            "tree_coms", "tree_base_velocity", "tree_mass_matrix", "tree_bias_forces",
-           "tree_attitude_gradient", "TreeDynamics"]
+           "tree_attitude_gradient", "tree_attitude_along", "TreeDynamics"]
 
 _ARRAYS: dict[int, tuple[TreeDEM, TreeArrays]] = {}
 
@@ -159,11 +160,23 @@ def tree_mass_matrix(dem: TreeDEM, q: np.ndarray) -> np.ndarray:
 
 
 def tree_attitude_gradient(dem: TreeDEM, Qa: np.ndarray) -> np.ndarray:
-    """d theta_1 / d q_a = -M_1a / M_11 (..., n) under zero angular momentum."""
-    Qa = np.asarray(Qa, dtype=float)
-    q = np.concatenate([np.zeros(Qa.shape[:-1] + (1,)), Qa], axis=-1)
-    M = tree_mass_matrix(dem, q)
-    return -M[..., 0, 1:] / M[..., 0, :1]
+    """d theta_1 / d q_a = -M_1a / M_11 (..., n) under zero angular momentum.
+    (Compiled, from the mass matrix's first row only: :mod:`ffplanner.core.tree_momentum`.)"""
+    a = _arrays(dem)
+    flat, lead = _flat(Qa)
+    out = np.empty(flat.shape)
+    tree_gradient_kernel(flat, *a.args(), out)
+    return out.reshape(lead + (flat.shape[-1],))
+
+
+def tree_attitude_along(dem: TreeDEM, th0: np.ndarray, Qa: np.ndarray) -> np.ndarray:
+    """Base attitude [rad] (B, N) along joint paths ``Qa`` (B, N, n) from attitudes ``th0``
+    (B,) under zero momentum (compiled trapezoid of :func:`tree_attitude_gradient`)."""
+    a = _arrays(dem)
+    Qa = np.ascontiguousarray(Qa, dtype=np.float64)
+    out = np.empty(Qa.shape[:2])
+    tree_along_kernel(Qa, *a.args(), np.ascontiguousarray(th0, dtype=np.float64), out)
+    return out
 
 
 class TreeDynamics:

@@ -42,12 +42,12 @@ import numpy as np
 
 from ffplanner.collision.tree_world import make_sat_world
 from ffplanner.core import detmath as dm
-from ffplanner.core.curvature import circle_loop
 from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
 from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
 from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_loops
+from ffplanner.planners.rrt.loop_kernels import SIZE_OK, model_tuple, size_loop
 from ffplanner.plans.checks import wrap_angle
 from ffplanner.plans.controls import Control
 
@@ -60,9 +60,15 @@ _PHI = np.linspace(0.0, 2.0 * np.pi, 129)  # circle samples (one turn) for the p
 #: cos and sin of _PHI (the C library's: numpy's loops depend on the CPU, docs/determinism.md)
 _COS_PHI, _SIN_PHI = dm.cos(_PHI), dm.sin(_PHI)
 _LINE = np.linspace(0.0, 1.0, 33)[:, None]
+_LINE1 = np.ascontiguousarray(_LINE[:, 0])
 _MAX_TURNS = 40
 _PER_ROOT = 4  # loops kept per goal root (half each way round)
 _SIZED = 24  # sized candidates at most per goal root and way round
+
+
+def _f64(a) -> np.ndarray:
+    """``a`` as a contiguous float64 array (the compiled kernels' argument)."""
+    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 def min_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -157,6 +163,9 @@ class ReorientSteer:
         #: the arm alone (no obstacles): which loops are free of self-collision at any
         #: base attitude (the candidates' screen; the planner's world checks the motion)
         self.self_world = make_sat_world(self.sc.model, self.dem, [])
+        #: the compiled loop search's model (:mod:`.loop_kernels`) and joint box [rad]
+        self._model = model_tuple(self.dem)
+        self._lo64, self._hi64 = _f64(self.lo), _f64(self.hi)
 
     # ------------------------------------------------------------------ candidates
     def planes(self) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -324,39 +333,16 @@ class ReorientSteer:
         ``th_goal`` [rad, not wrapped: which way round] with ``turns`` turns; entry points
         of centred candidates move with the radius."""
         entry, u, v, r0 = cand
-        centre = entry - r0 * u
         anchored_at_entry = bool(np.allclose(entry, a_s) or np.allclose(entry, a_goal))
-
-        def spec_of(r: float) -> LoopSpec:
-            base = entry if anchored_at_entry else centre + r * u
-            return LoopSpec(base=base, u=u, v=v * sign, radius=r, turns=turns, rotation=0.0)
-
-        def miss(r: float) -> tuple[float, float]:
-            s = spec_of(r)
-            rot = float(attitude_along(self.dem, 0.0, circle_loop(s.base, s.u, s.v, r,
-                                                                   _PHI))[-1])
-            pred = (theta_s + self._line_rotation(a_s, s.base) + turns * rot
-                    + self._line_rotation(s.base, a_goal))
-            return float(pred - th_goal), rot
-
-        r_a, r_b = 0.5 * r0, r0
-        f_a, f_b = miss(r_a)[0], miss(r_b)[0]
-        for _ in range(8):
-            if abs(f_b) < 1e-4:
-                break
-            if f_b == f_a:
-                return None
-            r_a, r_b, f_a = r_b, float(np.clip(r_b - f_b * (r_b - r_a) / (f_b - f_a),
-                                               0.05, 1.1 * r0)), f_b
-            f_b = miss(r_b)[0]
-        if abs(f_b) > 2e-3:
+        vs = v * sign
+        out, r_b, rot, base = size_loop(
+            self._model, float(theta_s), _f64(a_s), float(th_goal), _f64(a_goal),
+            _f64(entry), _f64(u), _f64(vs), float(r0), int(turns), anchored_at_entry,
+            self._lo64, self._hi64, _COS_PHI, _SIN_PHI, _LINE1)
+        if out != SIZE_OK:
             return None
-        rot = miss(r_b)[1]
-        s = spec_of(r_b)
-        loop = circle_loop(s.base, s.u, s.v, r_b, _PHI)
-        if np.any(loop < self.lo + 0.01) or np.any(loop > self.hi - 0.01):
-            return None
-        return LoopSpec(base=s.base, u=s.u, v=s.v, radius=r_b, turns=turns, rotation=rot)
+        return LoopSpec(base=entry if anchored_at_entry else base, u=u, v=vs, radius=r_b,
+                        turns=turns, rotation=rot)
 
     # ------------------------------------------------------------------ the motion
     def segments(self, x0: np.ndarray, spec: LoopSpec | list[LoopSpec], a_end=None
