@@ -291,7 +291,8 @@ class SATWorld:
 def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
     """Smallest body-to-obstacle distance [m] over configurations ``Q`` (K, n+1).
 
-    0 if any configuration collides; inf with no obstacles.  Vectorized over K.
+    0 if any configuration collides; inf with no obstacles.  One compiled pass per body and
+    obstacle (:func:`_min_distance_kernel`).
     """
     Q = np.atleast_2d(np.asarray(Q, dtype=float))
     if not world.obstacles:
@@ -300,11 +301,47 @@ def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
         return 0.0
     best = math.inf
     for poly in sm_body_polygons(world.model, world.dem, Q):  # (K, V, 2) per body
+        poly = np.ascontiguousarray(poly, dtype=np.float64)
         for o in world.obstacles:
-            o = np.asarray(o, dtype=float)
-            d1 = _vertex_edge_distance(poly, o)  # body vertices to obstacle edges
-            d2 = _vertex_edge_distance(o[None], poly)  # obstacle vertices to body edges
-            best = min(best, float(np.minimum(d1, d2).min()))
+            o = np.ascontiguousarray(o, dtype=np.float64)
+            best = min(best, _min_distance_kernel(poly, o))
+    return best
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _point_edges(px, py, A):  # pragma: no cover - compiled
+    """Smallest distance [m] from the point ``(px, py)`` to the edges of polygon ``A``
+    (E, 2): the arithmetic of :func:`_vertex_edge_distance`, operation for operation."""
+    E = A.shape[0]
+    best = math.inf
+    for e in range(E):
+        nx, ny = A[(e + 1) % E, 0], A[(e + 1) % E, 1]
+        abx, aby = nx - A[e, 0], ny - A[e, 1]
+        apx, apy = px - A[e, 0], py - A[e, 1]
+        t = (apx * abx + apy * aby) / (abx * abx + aby * aby)
+        t = min(max(t, 0.0), 1.0)
+        dx, dy = apx - t * abx, apy - t * aby
+        d = math.sqrt(dx * dx + dy * dy)
+        if d < best:
+            best = d
+    return best
+
+
+@numba.njit(cache=True, nogil=True)
+def _min_distance_kernel(P, O):  # pragma: no cover - compiled
+    """Smallest vertex-edge distance [m] between the polygons ``P[k]`` (K, V, 2) and the
+    polygon ``O`` (E, 2), both ways (body vertices to obstacle edges, obstacle vertices to
+    body edges): ``min`` of :func:`_vertex_edge_distance` both ways, the same bits."""
+    best = math.inf
+    for k in range(P.shape[0]):
+        for v in range(P.shape[1]):
+            d = _point_edges(P[k, v, 0], P[k, v, 1], O)
+            if d < best:
+                best = d
+        for v in range(O.shape[0]):
+            d = _point_edges(O[v, 0], O[v, 1], P[k])
+            if d < best:
+                best = d
     return best
 
 

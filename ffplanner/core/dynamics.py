@@ -18,14 +18,16 @@ import numpy as np
 
 from ffplanner.core import dem_unrolled as _u
 from ffplanner.core.kincore import cos_sin_relative, dem_com_jacobian, dem_com_jacobians_batch
+from ffplanner.core.model_tuple import cached_model_tuple
 from ffplanner.core.spd import cholesky_solve
+from ffplanner.core.treecore import _tree_mass
 from ffplanner.core.treekin import TreeDynamics, tree_bias_forces, tree_mass_matrix
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.loading import ArmModel
 from ffplanner.model.treedem import TreeDEM
 
 __all__ = ["DEMDynamics", "PinocchioDEM", "fd_kernel", "fd_work", "mass_matrix", "bias_forces",
-           "passive_inverse_dynamics"]
+           "passive_inverse_dynamics", "passive_id_kernel"]
 
 
 #: rows of the ``work`` scratch of :func:`fd_kernel` beyond the n rows of the mass matrix
@@ -214,17 +216,84 @@ def bias_forces(dem: DEMParameters, q: np.ndarray, dq: np.ndarray) -> np.ndarray
     return np.einsum("i,...iaj,...ia->...j", m, J, acc)
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _mass_bias(model, q, dq, work, M, h):  # pragma: no cover - compiled
+    """Full mass matrix ``M`` (n, n) and bias ``h`` (n,) at ``q``, ``dq`` (n,)."""
+    kind, W, lc, m, I, parent, moff, O, anc, K, Mt = model
+    n = M.shape[0]
+    if kind == 0:
+        mass_bias_core(q, 0, dq, 0, W, lc, m, I, work)
+        for i in range(n):
+            for j in range(i + 1):
+                M[i, j] = work[i, j]
+                M[j, i] = work[i, j]
+            h[i] = work[n + 5, i]
+        return
+    _tree_mass(q, 0, parent, moff, O, anc, K, Mt, work)
+    for i in range(n):
+        for j in range(n):
+            M[i, j] = work[i, j]
+    w = work[n + 3]
+    px = work[n + 4:n + 4 + n]
+    py = work[n + 4 + n:n + 4 + 2 * n]
+    hb = work[n + 4 + 3 * n]  # the bias in the absolute rates (as _tree_fd_core)
+    for k in range(n):
+        p = parent[k]
+        w[k] = dq[k] if p < 0 else w[p] + dq[k]
+    for i in range(n):
+        v = 0.0
+        for j in range(n):
+            if j != i:
+                v += (px[j, i] * py[i, j] - py[j, i] * px[i, j]) * w[j] * w[j]
+        hb[i] = Mt * v
+    for a in range(n):
+        v = 0.0
+        for i in range(n):
+            if anc[i, a] != 0.0:
+                v += hb[i]
+        h[a] = v
+
+
+@numba.njit(cache=True, nogil=True)
+def passive_id_kernel(model, Q, DQ, DDA, tau, dd0):  # pragma: no cover - compiled
+    """Passive-base inverse dynamics per row: ``tau`` (K, n-1) [N m] and the base
+    acceleration ``dd0`` (K,) [rad/s^2] for ``Q``, ``DQ`` (K, n) and ``DDA`` (K, n-1)."""
+    n = Q.shape[1]
+    work = np.empty((n + 4 + 4 * n, max(n, 1)))
+    M = np.empty((n, n))
+    h = np.empty(n)
+    for r in range(Q.shape[0]):
+        _mass_bias(model, Q[r], DQ[r], work, M, h)
+        s = 0.0
+        for j in range(n - 1):
+            s += M[0, j + 1] * DDA[r, j]
+        a0 = -(s + h[0]) / M[0, 0]
+        dd0[r] = a0
+        for i in range(n - 1):
+            s = 0.0
+            for j in range(n - 1):
+                s += M[i + 1, j + 1] * DDA[r, j]
+            tau[r, i] = (M[i + 1, 0] * a0 + s) + h[i + 1]
+
+
 def passive_inverse_dynamics(dem: DEMParameters, q: np.ndarray, dq: np.ndarray,
                              ddq_actuated: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Torques of the actuated joints [N m] giving the actuated accelerations
     ``ddq_actuated`` [rad/s^2] with the passive first joint free (tau_1 = 0).
 
     Returns ``(tau, ddq_passive)``: the first row of ``M ddq + h = tau`` fixes the passive
-    acceleration, the others give the torques.  Shapes (..., n) and (...).
+    acceleration, the others give the torques.  Shapes (..., n) and (...).  One compiled
+    call for chains and trees (:func:`passive_id_kernel`).
     """
-    M = mass_matrix(dem, q)
-    h = bias_forces(dem, q, dq)
-    dda = np.asarray(ddq_actuated, dtype=float)
-    dd0 = -(np.einsum("...j,...j->...", M[..., 0, 1:], dda) + h[..., 0]) / M[..., 0, 0]
-    tau = M[..., 1:, 0] * dd0[..., None] + np.einsum("...ij,...j->...i", M[..., 1:, 1:], dda)
-    return tau + h[..., 1:], dd0
+    q = np.asarray(q, dtype=np.float64)
+    lead, n1 = q.shape[:-1], q.shape[-1]
+    dda = np.asarray(ddq_actuated, dtype=np.float64)
+    lead = np.broadcast_shapes(lead, np.shape(dq)[:-1], dda.shape[:-1])
+    Q = np.ascontiguousarray(np.broadcast_to(q, lead + (n1,)).reshape(-1, n1))
+    DQ = np.ascontiguousarray(np.broadcast_to(np.asarray(dq, dtype=np.float64),
+                                              lead + (n1,)).reshape(-1, n1))
+    DDA = np.ascontiguousarray(np.broadcast_to(dda, lead + (n1 - 1,)).reshape(-1, n1 - 1))
+    tau = np.empty((Q.shape[0], n1 - 1))
+    dd0 = np.empty(Q.shape[0])
+    passive_id_kernel(cached_model_tuple(dem), Q, DQ, DDA, tau, dd0)
+    return tau.reshape(lead + (n1 - 1,)), dd0.reshape(lead)

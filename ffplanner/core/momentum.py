@@ -17,7 +17,6 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ffplanner.core.dynamics import mass_matrix
 from ffplanner.core.kincore import cos_sin_relative, dem_com_positions, dem_joints
 from ffplanner.core.treekin import tree_attitude_along, tree_attitude_gradient
 from ffplanner.model.dem import DEMParameters
@@ -117,6 +116,7 @@ def attitude_along(dem: DEMParameters, theta1_0: float | np.ndarray, Qa: np.ndar
 
 
 def base_rate(dem: DEMParameters, q: np.ndarray, dqa: np.ndarray) -> np.ndarray:
-    """Base angular rate [rad/s] that keeps the momentum zero for joint rates ``dqa``."""
-    M = mass_matrix(dem, q)
-    return -np.einsum("...j,...j->...", M[..., 0, 1:], np.asarray(dqa, dtype=float)) / M[..., 0, 0]
+    """Base angular rate [rad/s] that keeps the momentum zero for joint rates ``dqa``:
+    the connection (:func:`attitude_gradient`, the mass matrix's first row) times ``dqa``."""
+    g = attitude_gradient(dem, np.asarray(q, dtype=float)[..., 1:])
+    return np.einsum("...j,...j->...", g, np.asarray(dqa, dtype=float))

@@ -5,8 +5,9 @@ A reorientation loop is sized by the path integral of the connection
 ``A(q_a) = -M_1a / M_11`` (:mod:`ffplanner.core.momentum`) along straight joint lines and
 joint-space circles.  Each evaluation was a numpy call of a few microseconds of arithmetic
 wrapped in ~100 us of glue; here the whole secant solve of one candidate (:func:`size_loop`)
-is one call, on one model tuple (:func:`model_tuple`) that holds a chain's DEM or a tree's
-tables: the connection comes from the first row of the mass matrix only, through
+is one call, on one model tuple (:func:`ffplanner.core.model_tuple.model_tuple`) that
+holds a chain's DEM or a tree's tables: the connection comes from the first row of the
+mass matrix only, through
 :func:`ffplanner.core.momentum._gradient_kernel` (chains) or
 :func:`ffplanner.core.tree_momentum.tree_gradient_kernel` (trees).
 
@@ -24,9 +25,9 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from ffplanner.core.model_tuple import model_tuple
 from ffplanner.core.momentum import _gradient_kernel
 from ffplanner.core.tree_momentum import tree_gradient_kernel
-from ffplanner.model.treedem import TreeDEM
 
 __all__ = ["model_tuple", "path_rotation", "line_rotation", "circle_rotation",
            "size_loop", "SIZE_OK", "SIZE_FLAT", "SIZE_MISS", "SIZE_LIMITS"]
@@ -36,22 +37,6 @@ __all__ = ["model_tuple", "path_rotation", "line_rotation", "circle_rotation",
 SIZE_OK, SIZE_FLAT, SIZE_MISS, SIZE_LIMITS = 0, 1, 2, 3
 
 _jit = numba.njit(cache=True, nogil=True)
-
-
-def model_tuple(dem) -> tuple:
-    """The kernels' model: ``(kind, W, lc, m, I, parent, moff, O, anc, K, Mt)`` with kind 0
-    for a chain's DEM (the tree fields empty) and 1 for a :class:`TreeDEM` (the chain
-    fields empty); contiguous float64 / int64 arrays."""
-    f = np.float64
-    z1, z3 = np.zeros(0), np.zeros((0, 0, 2))
-    if isinstance(dem, TreeDEM):
-        return (1, z1, z1, z1, z1, np.ascontiguousarray(dem.parent, dtype=np.int64),
-                np.ascontiguousarray(dem.mount_angle, dtype=f),
-                np.ascontiguousarray(dem.O, dtype=f), np.ascontiguousarray(dem.anc, dtype=f),
-                np.ascontiguousarray(dem.K, dtype=f), float(dem.total_mass))
-    return (0, np.ascontiguousarray(dem.W, dtype=f), np.ascontiguousarray(dem.lc, dtype=f),
-            np.ascontiguousarray(dem.mass, dtype=f), np.ascontiguousarray(dem.inertia, dtype=f),
-            np.zeros(0, dtype=np.int64), z1, z3, np.zeros((0, 0)), z1, 0.0)
 
 
 @_jit
