@@ -8,6 +8,8 @@
         --out benchmarks/results/hold_locked.jsonl
     python benchmarks/bench_two_arms.py --report benchmarks/results/two_arms.jsonl ...
 
+An untimed warm-up plan first (``--no-warm-up`` skips it): numba's kernels are loaded or
+compiled before the first trial, whose CPU would otherwise include the compilation.
 Each trial: ``planners.rrt.plan`` with the scenario's own options and a process-CPU cap
 (``cpu_limit``); recorded: status, CPU [s] (``time.process_time``), nodes, the certified
 clearance [m], the base attitude's range [rad] (the proven enclosure
@@ -108,10 +110,16 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--cpu-limit", type=float, default=60.0)
     ap.add_argument("--out", default="two_arms.jsonl")
     ap.add_argument("--report", nargs="+", metavar="JSONL")
+    ap.add_argument("--no-warm-up", action="store_true",
+                    help="skip the untimed warm-up plan (two_arm_hold_base seed 1)")
     args = ap.parse_args(argv)
     if args.report:
         report(args.report)
         return 0
+    if not args.no_warm_up:  # numba's kernels loaded (or compiled) outside the timed trials
+        from ffplanner.planners.rrt import plan
+
+        plan(load("two_arm_hold_base"), seed=1)
     out = Path(args.out)
     done = set()
     if out.exists():
