@@ -41,6 +41,11 @@ docs/workspace.md): all four are solved by the search alone again (251-1,150 nod
 The arrival's and the loops' computed-torque tracking was compiled (planners/rrt/
 arrive_kernels.py): its passive inverse dynamics sums in another order, so a loop plan's
 torques differ in their last bits (about 3e-16 N m); the eight records held.
+The passive-base inverse dynamics became one compiled kernel on the forward dynamics' own
+mass and bias (core/dynamics.py ``passive_id_kernel``, chains and trees) and the base rate
+the connection from the mass matrix's first row (core/momentum.py ``base_rate``): the
+arrival's torque checks sum in another order, so paper_task-3's and narrow_passage-0's
+controls hashes changed (their counts did not; the other six held).
 """
 
 from __future__ import annotations
@@ -55,9 +60,9 @@ RECORDS = {
     "paper_task-1": ("paper_task", False, 1, {}, "solved",
         ("1930335ddffc7d49", 302, 191, 400, [153, 149])),
     "paper_task-3": ("paper_task", False, 3, {}, "solved",
-        ("e2a6a8d6e47b4601", 1150, 981, 1497, [412, 330])),
+        ("6b041b4ca4509e79", 1150, 981, 1497, [412, 330])),
     "narrow_passage-0": ("narrow_passage", False, 0, {}, "solved",
-        ("a18e4bd42a1c0645", 873, 572, 1209, [433, 440])),
+        ("2a8c2496e636089b", 873, 572, 1209, [433, 440])),
     "fly-birrt": ("paper_task", True, 2, {}, "solved",
         ("18d99b121085cb53", 1513, 934, 2004, [170, 143])),
     "rrt": ("paper_task", False, 1, {"algorithm": "rrt"}, "solved",

@@ -331,7 +331,8 @@ class ReorientSteer:
               ) -> LoopSpec | None:
         """Solve the radius (secant, in (0, 1.1 r]) for the exact predicted attitude
         ``th_goal`` [rad, not wrapped: which way round] with ``turns`` turns; entry points
-        of centred candidates move with the radius."""
+        of centred candidates move with the radius.  One compiled call
+        (:func:`.loop_kernels.size_loop`: the path integrals and the secant)."""
         entry, u, v, r0 = cand
         anchored_at_entry = bool(np.allclose(entry, a_s) or np.allclose(entry, a_goal))
         vs = v * sign
