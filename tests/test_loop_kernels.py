@@ -161,3 +161,38 @@ def test_min_clearance_kernel_equals_the_numpy_distances():
         ref = float(np.minimum(_vertex_edge_distance(P, O),
                                _vertex_edge_distance(O[None], P)).min())
         assert _min_distance_kernel(np.ascontiguousarray(P), np.ascontiguousarray(O)) == ref
+
+
+def _full_screen(self, loops, need):
+    """The screen before it was made lazy: every circle's path integral and self-collision."""
+    inside = np.all((loops >= self.lo + 0.02) & (loops <= self.hi - 0.02), axis=(1, 2))
+    inside &= self.self_world.valid_paths(
+        np.concatenate([np.zeros(loops.shape[:2] + (1,)), loops], axis=-1))
+    return attitude_along(self.dem, 0.0, loops)[:, -1], inside
+
+
+@pytest.mark.parametrize("name", ["paper_task", "two_arm_task"])
+def test_lazy_screen_chooses_the_loops_of_the_full_screen(name, monkeypatch):
+    """choose_loop screens only the circles that can be ranked: the loops it returns (radius,
+    entry, turns, rotation) are those of screening every candidate."""
+    from ffplanner.planners.rrt import PlannerOptions
+    from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT
+    from ffplanner.planners.rrt.reorient import ReorientSteer
+    from ffplanner.problem.scenario import load_scenario
+
+    sc = load_scenario(name)
+    rrt = KinodynamicRRT(sc, PlannerOptions.from_dict(sc.planner), np.random.default_rng(0))
+    reo, roots = rrt.reorient, rrt.goal_states()[:2]
+    rng = np.random.default_rng(4)
+    n1, found = reo.n1, 0
+    for _ in range(3):
+        q = np.concatenate(([rng.uniform(-3, 3)], rng.uniform(reo.lo, reo.hi)))
+        for root in roots:
+            lazy = reo.choose_loop(float(q[0]), q[1:n1], root[:n1])
+            with monkeypatch.context() as m:
+                m.setattr(ReorientSteer, "_screen", _full_screen)
+                full = reo.choose_loop(float(q[0]), q[1:n1], root[:n1])
+            assert [(s.radius, s.turns, s.rotation, tuple(s.base), tuple(s.v)) for s in lazy] \
+                == [(s.radius, s.turns, s.rotation, tuple(s.base), tuple(s.v)) for s in full]
+            found += len(lazy)
+    assert found > 0

@@ -286,19 +286,15 @@ class ReorientSteer:
         U = np.array([c[1] for c in cands])
         V = np.array([c[2] for c in cands])
         R = np.array([c[3] for c in cands])
-        inside = np.ones(len(cands), bool)
         loops = (E[:, None, :] + R[:, None, None] * ((_COS_PHI[None, :, None] - 1.0)
                  * U[:, None, :] + _SIN_PHI[None, :, None] * V[:, None, :]))
-        inside = np.all((loops >= self.lo + 0.02) & (loops <= self.hi - 0.02), axis=(1, 2))
-        inside &= self.self_world.valid_paths(
-            np.concatenate([np.zeros(loops.shape[:2] + (1,)), loops], axis=-1))
-        rho = attitude_along(self.dem, 0.0, loops)[:, -1]
         raw = (th_goal - theta_s - self._line_rotation(a_s, E)
                - self._line_rotation(E, np.broadcast_to(a_goal, E.shape)))
         need = wrap_angle(raw)
         # each candidate both ways round: the short turn, and the long one (2 pi - |need|
         # the other way) whose arm sweeps the complementary directions, past other obstacles
         need = np.concatenate([need, need - 2.0 * np.pi * np.sign(need)])
+        rho, inside = self._screen(loops, need)
         raw = np.tile(raw, 2)
         cands, rho, inside = cands + cands, np.tile(rho, 2), np.tile(inside, 2)
         E, R = np.tile(E, (2, 1)), np.tile(R, 2)
@@ -326,6 +322,29 @@ class ReorientSteer:
                     out.append(spec)
                     kept += 1
         return out
+
+    def _screen(self, loops: np.ndarray, need: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The candidate circles ``loops`` (C, S, n) [rad]: their one-turn base rotation
+        [rad] (0 where not computed) and whether they can be used: inside the joint limits
+        (by 0.02 rad) and free of self-collision.  The costly parts run only where they
+        matter: the path integral for circles inside the limits, the self-collision
+        screen for those that turn the base and need at most ``_MAX_TURNS`` turns one
+        way round or the other (``need`` (2C,) [rad]); the others are never ranked, so
+        the choice is that of screening them all."""
+        C = len(loops)
+        inside = np.all((loops >= self.lo + 0.02) & (loops <= self.hi - 0.02), axis=(1, 2))
+        rho = np.zeros(C)
+        if inside.any():
+            rho[inside] = attitude_along(self.dem, 0.0, loops[inside])[:, -1]
+        a_rho = np.maximum(np.abs(rho), 1e-12)
+        few = np.maximum(np.ceil(np.minimum(np.abs(need[:C]), np.abs(need[C:])) / a_rho), 1)
+        viable = inside & (np.abs(rho) > 1e-4) & (few <= _MAX_TURNS)
+        free = np.zeros(C, bool)
+        if viable.any():
+            sel = loops[viable]
+            free[viable] = self.self_world.valid_paths(
+                np.concatenate([np.zeros(sel.shape[:2] + (1,)), sel], axis=-1))
+        return rho, inside & free
 
     def _size(self, theta_s, a_s, th_goal, a_goal, cand, turns: int, sign: float
               ) -> LoopSpec | None:
