@@ -26,10 +26,10 @@ import numba
 import numpy as np
 
 from ffplanner.core.model_tuple import model_tuple
-from ffplanner.core.momentum import _gradient_kernel
+from ffplanner.core.momentum import _gradient_kernel, attitude_along
 from ffplanner.core.tree_momentum import tree_gradient_kernel
 
-__all__ = ["model_tuple", "path_rotation", "line_rotation", "circle_rotation",
+__all__ = ["model_tuple", "screen_loops", "path_rotation", "line_rotation", "circle_rotation",
            "size_loop", "SIZE_OK", "SIZE_FLAT", "SIZE_MISS", "SIZE_LIMITS"]
 
 #: :func:`size_loop` outcomes: sized; the secant met a flat miss; no radius within
@@ -140,3 +140,29 @@ def size_loop(model, theta_s, a_s, th_goal, a_goal, entry, u, v, r0, turns, anch
             if PC[k, j] < lo[j] + 0.01 or PC[k, j] > hi[j] - 0.01:
                 return SIZE_LIMITS, r_b, rot, base
     return SIZE_OK, r_b, rot, base.copy()
+
+
+def screen_loops(dem, self_world, lo: np.ndarray, hi: np.ndarray, loops: np.ndarray,
+                 need: np.ndarray, max_turns: int) -> tuple[np.ndarray, np.ndarray]:
+    """The candidate circles ``loops`` (C, S, n) [rad] of the reorientation's loop choice:
+    their one-turn base rotation [rad] (0 where not computed) and whether they can be used:
+    inside the joint limits ``[lo, hi]`` by 0.02 rad and free of self-collision in
+    ``self_world`` (the arm alone).  The costly parts run only where they matter: the path
+    integral for circles inside the limits, the self-collision screen for those that turn
+    the base and need at most ``max_turns`` turns one way round or the other (``need``
+    (2C,) [rad]: the short ways, then the long ways); the others are never ranked, so the
+    choice is that of screening them all."""
+    C = len(loops)
+    inside = np.all((loops >= lo + 0.02) & (loops <= hi - 0.02), axis=(1, 2))
+    rho = np.zeros(C)
+    if inside.any():
+        rho[inside] = attitude_along(dem, 0.0, loops[inside])[:, -1]
+    a_rho = np.maximum(np.abs(rho), 1e-12)
+    few = np.maximum(np.ceil(np.minimum(np.abs(need[:C]), np.abs(need[C:])) / a_rho), 1)
+    viable = inside & (np.abs(rho) > 1e-4) & (few <= max_turns)
+    free = np.zeros(C, bool)
+    if viable.any():
+        sel = loops[viable]
+        free[viable] = self_world.valid_paths(
+            np.concatenate([np.zeros(sel.shape[:2] + (1,)), sel], axis=-1))
+    return rho, inside & free

@@ -47,7 +47,7 @@ from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
 from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_loops
-from ffplanner.planners.rrt.loop_kernels import SIZE_OK, model_tuple, size_loop
+from ffplanner.planners.rrt.loop_kernels import SIZE_OK, model_tuple, screen_loops, size_loop
 from ffplanner.plans.checks import wrap_angle
 from ffplanner.plans.controls import Control
 
@@ -324,27 +324,9 @@ class ReorientSteer:
         return out
 
     def _screen(self, loops: np.ndarray, need: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The candidate circles ``loops`` (C, S, n) [rad]: their one-turn base rotation
-        [rad] (0 where not computed) and whether they can be used: inside the joint limits
-        (by 0.02 rad) and free of self-collision.  The costly parts run only where they
-        matter: the path integral for circles inside the limits, the self-collision
-        screen for those that turn the base and need at most ``_MAX_TURNS`` turns one
-        way round or the other (``need`` (2C,) [rad]); the others are never ranked, so
-        the choice is that of screening them all."""
-        C = len(loops)
-        inside = np.all((loops >= self.lo + 0.02) & (loops <= self.hi - 0.02), axis=(1, 2))
-        rho = np.zeros(C)
-        if inside.any():
-            rho[inside] = attitude_along(self.dem, 0.0, loops[inside])[:, -1]
-        a_rho = np.maximum(np.abs(rho), 1e-12)
-        few = np.maximum(np.ceil(np.minimum(np.abs(need[:C]), np.abs(need[C:])) / a_rho), 1)
-        viable = inside & (np.abs(rho) > 1e-4) & (few <= _MAX_TURNS)
-        free = np.zeros(C, bool)
-        if viable.any():
-            sel = loops[viable]
-            free[viable] = self.self_world.valid_paths(
-                np.concatenate([np.zeros(sel.shape[:2] + (1,)), sel], axis=-1))
-        return rho, inside & free
+        """:func:`.loop_kernels.screen_loops` of the candidate circles ``loops``."""
+        return screen_loops(self.dem, self.self_world, self.lo, self.hi, loops, need,
+                            _MAX_TURNS)
 
     def _size(self, theta_s, a_s, th_goal, a_goal, cand, turns: int, sign: float
               ) -> LoopSpec | None:
