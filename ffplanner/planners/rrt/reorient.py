@@ -42,12 +42,12 @@ import numpy as np
 
 from ffplanner.collision.tree_world import make_sat_world
 from ffplanner.core import detmath as dm
-from ffplanner.core.curvature import circle_loop
 from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
 from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
 from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_loops
+from ffplanner.planners.rrt.loop_kernels import SIZE_OK, model_tuple, screen_loops, size_loop
 from ffplanner.plans.checks import wrap_angle
 from ffplanner.plans.controls import Control
 
@@ -60,9 +60,15 @@ _PHI = np.linspace(0.0, 2.0 * np.pi, 129)  # circle samples (one turn) for the p
 #: cos and sin of _PHI (the C library's: numpy's loops depend on the CPU, docs/determinism.md)
 _COS_PHI, _SIN_PHI = dm.cos(_PHI), dm.sin(_PHI)
 _LINE = np.linspace(0.0, 1.0, 33)[:, None]
+_LINE1 = np.ascontiguousarray(_LINE[:, 0])
 _MAX_TURNS = 40
 _PER_ROOT = 4  # loops kept per goal root (half each way round)
 _SIZED = 24  # sized candidates at most per goal root and way round
+
+
+def _f64(a) -> np.ndarray:
+    """``a`` as a contiguous float64 array (the compiled kernels' argument)."""
+    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 def min_jerk(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -157,6 +163,9 @@ class ReorientSteer:
         #: the arm alone (no obstacles): which loops are free of self-collision at any
         #: base attitude (the candidates' screen; the planner's world checks the motion)
         self.self_world = make_sat_world(self.sc.model, self.dem, [])
+        #: the compiled loop search's model (:mod:`.loop_kernels`) and joint box [rad]
+        self._model = model_tuple(self.dem)
+        self._lo64, self._hi64 = _f64(self.lo), _f64(self.hi)
 
     # ------------------------------------------------------------------ candidates
     def planes(self) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -277,19 +286,15 @@ class ReorientSteer:
         U = np.array([c[1] for c in cands])
         V = np.array([c[2] for c in cands])
         R = np.array([c[3] for c in cands])
-        inside = np.ones(len(cands), bool)
         loops = (E[:, None, :] + R[:, None, None] * ((_COS_PHI[None, :, None] - 1.0)
                  * U[:, None, :] + _SIN_PHI[None, :, None] * V[:, None, :]))
-        inside = np.all((loops >= self.lo + 0.02) & (loops <= self.hi - 0.02), axis=(1, 2))
-        inside &= self.self_world.valid_paths(
-            np.concatenate([np.zeros(loops.shape[:2] + (1,)), loops], axis=-1))
-        rho = attitude_along(self.dem, 0.0, loops)[:, -1]
         raw = (th_goal - theta_s - self._line_rotation(a_s, E)
                - self._line_rotation(E, np.broadcast_to(a_goal, E.shape)))
         need = wrap_angle(raw)
         # each candidate both ways round: the short turn, and the long one (2 pi - |need|
         # the other way) whose arm sweeps the complementary directions, past other obstacles
         need = np.concatenate([need, need - 2.0 * np.pi * np.sign(need)])
+        rho, inside = self._screen(loops, need)
         raw = np.tile(raw, 2)
         cands, rho, inside = cands + cands, np.tile(rho, 2), np.tile(inside, 2)
         E, R = np.tile(E, (2, 1)), np.tile(R, 2)
@@ -318,45 +323,28 @@ class ReorientSteer:
                     kept += 1
         return out
 
+    def _screen(self, loops: np.ndarray, need: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`.loop_kernels.screen_loops` of the candidate circles ``loops``."""
+        return screen_loops(self.dem, self.self_world, self.lo, self.hi, loops, need,
+                            _MAX_TURNS)
+
     def _size(self, theta_s, a_s, th_goal, a_goal, cand, turns: int, sign: float
               ) -> LoopSpec | None:
         """Solve the radius (secant, in (0, 1.1 r]) for the exact predicted attitude
         ``th_goal`` [rad, not wrapped: which way round] with ``turns`` turns; entry points
-        of centred candidates move with the radius."""
+        of centred candidates move with the radius.  One compiled call
+        (:func:`.loop_kernels.size_loop`: the path integrals and the secant)."""
         entry, u, v, r0 = cand
-        centre = entry - r0 * u
         anchored_at_entry = bool(np.allclose(entry, a_s) or np.allclose(entry, a_goal))
-
-        def spec_of(r: float) -> LoopSpec:
-            base = entry if anchored_at_entry else centre + r * u
-            return LoopSpec(base=base, u=u, v=v * sign, radius=r, turns=turns, rotation=0.0)
-
-        def miss(r: float) -> tuple[float, float]:
-            s = spec_of(r)
-            rot = float(attitude_along(self.dem, 0.0, circle_loop(s.base, s.u, s.v, r,
-                                                                   _PHI))[-1])
-            pred = (theta_s + self._line_rotation(a_s, s.base) + turns * rot
-                    + self._line_rotation(s.base, a_goal))
-            return float(pred - th_goal), rot
-
-        r_a, r_b = 0.5 * r0, r0
-        f_a, f_b = miss(r_a)[0], miss(r_b)[0]
-        for _ in range(8):
-            if abs(f_b) < 1e-4:
-                break
-            if f_b == f_a:
-                return None
-            r_a, r_b, f_a = r_b, float(np.clip(r_b - f_b * (r_b - r_a) / (f_b - f_a),
-                                               0.05, 1.1 * r0)), f_b
-            f_b = miss(r_b)[0]
-        if abs(f_b) > 2e-3:
+        vs = v * sign
+        out, r_b, rot, base = size_loop(
+            self._model, float(theta_s), _f64(a_s), float(th_goal), _f64(a_goal),
+            _f64(entry), _f64(u), _f64(vs), float(r0), int(turns), anchored_at_entry,
+            self._lo64, self._hi64, _COS_PHI, _SIN_PHI, _LINE1)
+        if out != SIZE_OK:
             return None
-        rot = miss(r_b)[1]
-        s = spec_of(r_b)
-        loop = circle_loop(s.base, s.u, s.v, r_b, _PHI)
-        if np.any(loop < self.lo + 0.01) or np.any(loop > self.hi - 0.01):
-            return None
-        return LoopSpec(base=s.base, u=s.u, v=s.v, radius=r_b, turns=turns, rotation=rot)
+        return LoopSpec(base=entry if anchored_at_entry else base, u=u, v=vs, radius=r_b,
+                        turns=turns, rotation=rot)
 
     # ------------------------------------------------------------------ the motion
     def segments(self, x0: np.ndarray, spec: LoopSpec | list[LoopSpec], a_end=None
