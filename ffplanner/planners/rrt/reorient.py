@@ -46,8 +46,11 @@ from ffplanner.core.dynamics import mass_matrix, passive_inverse_dynamics
 from ffplanner.core.kinematics import dem_joint_positions
 from ffplanner.core.momentum import attitude_along, base_rate
 from ffplanner.planners.rrt.arrive import ArrivalSteer, track_reference
-from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_loops
+from ffplanner.planners.rrt.loop_chain import LoopSpec, chain_options
 from ffplanner.planners.rrt.loop_kernels import SIZE_OK, model_tuple, screen_loops, size_loop
+from ffplanner.planners.rrt.loop_stations import station_loops
+from ffplanner.planners.rrt.loop_tree import grow, loop_closer
+from ffplanner.planners.rrt.swing import direct_swing
 from ffplanner.plans.checks import wrap_angle
 from ffplanner.plans.controls import Control
 
@@ -64,6 +67,8 @@ _LINE1 = np.ascontiguousarray(_LINE[:, 0])
 _MAX_TURNS = 40
 _PER_ROOT = 4  # loops kept per goal root (half each way round)
 _SIZED = 24  # sized candidates at most per goal root and way round
+_STATION_RADII = np.array([0.2, 0.35, 0.55])  # rad: loops round turning stations (small)
+_TREE_REST, _TREE_MOVING = 1500, 300  # loop_tree nodes from a rest state (the start) / a node
 
 
 def _f64(a) -> np.ndarray:
@@ -160,6 +165,8 @@ class ReorientSteer:
         #: why tries failed: no loop, collision, torque, tracking, arrival
         self.failures: Counter[str] = Counter()
         self._hot: list | None = None
+        #: the turning stations of :meth:`station_loops` while it sizes their loops
+        self._stations: list[np.ndarray] | None = None
         #: the arm alone (no obstacles): which loops are free of self-collision at any
         #: base attitude (the candidates' screen; the planner's world checks the motion)
         self.self_world = make_sat_world(self.sc.model, self.dem, [])
@@ -236,6 +243,11 @@ class ReorientSteer:
         entered at the stop point or at the goal joints in every direction, and the
         :meth:`hot_loops`, entered where they are nearest the stop point."""
         out = []
+        if self._stations is not None:  # station_loops: small circles round stations
+            for a_m in self._stations:
+                for u, v in self.planes():
+                    out += [(a_m + r * u, u, v, r) for r in _STATION_RADII]
+            return out
         for u, v in self.planes():
             for r in _RADII:
                 out.append((a_s, u, v, r))
@@ -463,10 +475,16 @@ class ReorientSteer:
         options: list = []
         for root in roots:
             options += self.choose_loop(theta_s, a_s, root[:n1], accept)
+        if not options:
+            options = station_loops(self, theta_s, a_s, roots, accept)
         options.sort(key=lambda s: float(self.time_estimate(
             a_s, s.base, s.base, np.array(s.radius), np.array(abs(s.turns)))))
+        if not options and rng is not None:
+            found = self._tree(x0, theta_s, a_s, roots, rng)
+            if found is not None:
+                return found
         if not options:
-            options = self._chains(x0, theta_s, a_s, roots)
+            options = chain_options(self, x0, theta_s, a_s, roots)
         if not options:
             return self._fail("no loop")
         tried = 0
@@ -480,33 +498,36 @@ class ReorientSteer:
                 break
         return None
 
-    def _chains(self, x0: np.ndarray, theta_s: float, a_s: np.ndarray, roots: np.ndarray
-                ) -> list[list[LoopSpec]]:
-        """Chains of loops (:func:`.loop_chain.chain_loops`) to each root both ways round
-        whose whole motion from ``x0`` is valid, the straight line on to the root's joints
-        included (tracked too: the arrival then only corrects the tracking's small error);
-        (links, goal joints), at most one chain per root."""
-        n1 = self.n1
-
-        def accept_last(theta: float, a: np.ndarray, spec: LoopSpec, a_goal) -> bool:
-            rest = np.concatenate(([theta], a, np.zeros(n1)))
-            return self.poses_valid(theta, self.segments(rest, spec), a_goal)
-
-        out = []
-        for root in roots:
-            need = float(wrap_angle(root[0] - theta_s))
-            for target in (theta_s + need, theta_s + need - 2.0 * np.pi * np.sign(need)):
-                links = chain_loops(self, theta_s, a_s, target, root[1:n1], accept_last)
-                if links is not None and self.poses_valid(
-                        float(x0[0]), self._segments_timed(x0, links, root[1:n1])):
-                    out.append((links, root[1:n1]))
-                    break
-        return out
+    def _tree(self, x0: np.ndarray, theta_s: float, a_s: np.ndarray, roots: np.ndarray,
+              rng: np.random.Generator) -> Reorientation | None:
+        """Lines and one-turn loops found by :func:`.loop_tree.grow` (``_TREE_REST`` nodes
+        from a state at rest, ``_TREE_MOVING`` from a moving one) from the stop point to a
+        rest pose on the goal or with a valid direct swing onto it, executed, then the
+        arrival (unless the goal is met)."""
+        budget = _TREE_REST if not np.any(x0[self.n1:]) else _TREE_MOVING
+        pieces = grow(self, theta_s, a_s, roots,  # (its own stream: rng's draws unchanged)
+                      lambda x: direct_swing(self.arrival, x) == "valid", rng.spawn(1)[0],
+                      max_nodes=budget, closer=loop_closer(self))
+        if pieces is None:
+            return self._fail("no tree path")
+        segs = self._segments_timed(x0, [])
+        a = a_s
+        for pc in pieces:
+            if pc.loop is None:
+                segs.append(_Segment(_line(a, pc.end), float(np.abs(pc.end - a).sum())))
+            else:
+                segs.append(_Segment(_loop_geom(pc.loop),
+                                     2 * np.pi * pc.loop.radius * abs(pc.loop.turns)))
+            a = pc.end
+        loops = [pc.loop for pc in pieces if pc.loop is not None] or [LoopSpec(
+            base=a, u=np.eye(self.n)[0], v=np.eye(self.n)[-1], radius=0.0, turns=0,
+            rotation=0.0)]
+        return self._try(x0, segs, loops, rng)
 
     def _segments_timed(self, x0: np.ndarray, spec, a_end=None) -> list[_Segment]:
         """:meth:`segments` with the stop (if any) timed: its path depends on its time."""
         segs = self.segments(x0, spec, a_end)
-        if segs[0].v0 is not None:
+        if segs and segs[0].v0 is not None:
             self._time(segs[0])
         return segs
 
@@ -529,6 +550,9 @@ class ReorientSteer:
         if (not np.all(self.world.valid(traj[:, :self.n1]))
                 or np.abs(traj[:, self.n1:]).max() > self.max_speed):
             return self._fail("tracking")
+        if self.arrival.goal.report(x).met:  # (a tree path may end on the goal)
+            return Reorientation(controls=controls, loop=spec, loop_duration=float(sum(
+                seg.T for seg in segs)), arrival_duration=0.0, final_state=x, links=links)
         arrival = self.arrival.steer(x, rng, tries=self.opts.arrive_tries)
         if arrival is None:
             return self._fail("arrival")
@@ -542,21 +566,3 @@ class ReorientSteer:
     def _fail(self, why: str) -> None:
         self.failures[why] += 1
         return None
-
-
-def direct_swing(arrival: ArrivalSteer, x0: np.ndarray) -> str:
-    """Whether a direct (bent) swing from rest state ``x0`` meets the goal's position and
-    attitude conditions within the joint limits: the arrival's shape solve
-    (:meth:`~.arrive.ArrivalSteer.shape`, smallest bend, shortest time) from each of its
-    initial final angles.  ``"valid"`` when one such path's poses are valid in the
-    planner's world, ``"collides"`` when all collide, ``"no shape"`` when none meets the
-    goal.  Reads nothing random and changes no counter."""
-    w0 = np.zeros(arrival.n)
-    T = arrival.opts.arrive_min_time
-    shaped = [z for z in (arrival.shape(x0, T, w0, guess) for guess in
-                          arrival._initial_ends(x0)) if z is not None]
-    if not shaped:
-        return "no shape"
-    if any(arrival._poses_valid(x0, T, a1, w) for a1, w in shaped):
-        return "valid"
-    return "collides"
