@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,6 +17,45 @@ from ffplanner.model.loading import load_model
 
 settings.register_profile("ffplanner", derandomize=True, deadline=None, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ffplanner"))
+
+_WARM: dict = {}
+
+
+def _sentinels() -> dict:
+    """Kernels compiled last by each half of tests/warm_kernels.py: cached means warm."""
+    from ffplanner.core.integrators import _propagate
+    from ffplanner.planners.rrt.arrive_kernels import track_chain
+    from ffplanner.planners.rrt.expansion import _integrate_checked
+    from ffplanner.trajopt.kernels import step_calc_diff
+
+    return {"propagate": _propagate, "track_chain": track_chain,
+            "integrate_checked": _integrate_checked, "step_calc_diff": step_calc_diff}
+
+
+def pytest_configure(config):
+    """In the xdist controller, with a cold numba cache: compile the kernels into the cache
+    in two processes (tests/warm_kernels.py) before the workers start, so that they load
+    them instead of each compiling every kernel family (``FFPLANNER_NO_WARM=1``: don't)."""
+    if hasattr(config, "workerinput") or not config.getoption("numprocesses", None):
+        return
+    if os.environ.get("FFPLANNER_NO_WARM") or config.getoption("collectonly", False):
+        return
+    from ffplanner.cli.jit_cache import cold_kernels
+
+    cold = cold_kernels(_sentinels())
+    if not cold:
+        return
+    t = time.perf_counter()
+    script = Path(__file__).with_name("warm_kernels.py")
+    procs = [subprocess.Popen([sys.executable, str(script), str(part)]) for part in (0, 1)]
+    codes = [p.wait() for p in procs]
+    _WARM["line"] = (f"numba: {len(cold)} of {len(_sentinels())} sentinel kernels were cold; "
+                     f"compiled into the cache by tests/warm_kernels.py in "
+                     f"{time.perf_counter() - t:.0f} s (exit codes {codes})")
+
+
+def pytest_report_header(config):
+    return _WARM.get("line")
 
 
 @pytest.fixture(scope="session")

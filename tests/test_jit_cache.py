@@ -72,3 +72,34 @@ def test_every_kernel_module_is_stamped_before_its_first_kernel():
             continue
         head = path.read_text().split("njit", 1)[0]
         assert "from ffplanner.core" in head or "from ffplanner.collision" in head, rel
+
+
+def test_two_processes_saving_two_signatures_keep_both(tmp_path, monkeypatch):
+    """numba's index update under the lock (ffplanner.core.jit): two savers of two
+    signatures of one kernel, the first paused after reading the index, keep two entries
+    with their own data files (unlocked, the second entry is lost: both read an empty
+    index and take data file 1)."""
+    import threading
+    import time
+
+    from numba.core import caching
+
+    f = caching.IndexDataCacheFile(str(tmp_path), "kernel-1.py1", ("stamp", 1))
+    g = caching.IndexDataCacheFile(str(tmp_path), "kernel-1.py1", ("stamp", 1))
+    slow = threading.Event()
+    real = caching.IndexDataCacheFile._save_index
+
+    def save_index(self, overloads):
+        if self is f:
+            slow.set()
+            time.sleep(0.3)  # the other saver runs meanwhile
+        real(self, overloads)
+
+    monkeypatch.setattr(caching.IndexDataCacheFile, "_save_index", save_index)
+    t = threading.Thread(target=f.save, args=("sig-a", b"code of a"))
+    t.start()
+    slow.wait()
+    g.save("sig-b", b"code of b")
+    t.join()
+    assert f.load("sig-a") == b"code of a"
+    assert f.load("sig-b") == b"code of b"

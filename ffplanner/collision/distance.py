@@ -4,14 +4,10 @@ For configurations given by their absolute body angles ``phi`` (K, n+1) [rad] (t
 cumulative sum of the DEM's relative angles ``q``), :func:`pair_distances` returns, for
 every *checked pair* of a :class:`~ffplanner.collision.world.SATWorld`, the signed distance
 [m] of the two convex counter-clockwise polygons in the inertial frame
-(:func:`signed_distance`, also the refinement's, with witness points):
-
-* the exact Euclidean distance when they are disjoint (the closest vertex-edge pair of
-  both polygons, exact for disjoint convex polygons);
-* otherwise the (non-positive) best Separating Axis gap: 0 when they touch, minus the
-  penetration depth along the best edge normal when they overlap.
-
-Either way the value never exceeds the true (unsigned) distance.  With a finite ``cutoff``
+(:func:`ffplanner.collision.polydist.signed_distance`, the package's one polygon distance,
+also the refinement's, with witness points): the exact Euclidean distance when they are
+disjoint, otherwise the (non-positive) best Separating Axis gap; it never exceeds the true
+(unsigned) distance.  With a finite ``cutoff``
 pairs whose bounding boxes are farther apart than it get the boxes' gap instead (also never
 above the true distance, and above ``cutoff``).
 
@@ -28,94 +24,13 @@ import math
 import numba
 import numpy as np
 
-from ffplanner.collision.sat import edge_normal, ordered_pair
+from ffplanner.collision.polydist import signed_distance
 from ffplanner.collision.tree_world import TreeSATWorld
 from ffplanner.collision.world import SATWorld
 from ffplanner.core.kincore import cos_sin_absolute, place_bodies, placement_scratch, sm_origins
 from ffplanner.core.treecore import tree_origins
 
 __all__ = ["pair_distances", "pair_labels", "pair_bodies", "signed_distance"]
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _segment_closest(px, py, ax, ay, bx, by):  # pragma: no cover - compiled
-    """Closest point on segment a-b to p."""
-    ex = bx - ax
-    ey = by - ay
-    ee = ex * ex + ey * ey
-    t = 0.0 if ee == 0.0 else ((px - ax) * ex + (py - ay) * ey) / ee
-    t = min(1.0, max(0.0, t))
-    return ax + t * ex, ay + t * ey
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _put_witnesses(wit, flip, px, py, qx, qy):  # pragma: no cover - compiled
-    """wit[0:4] = (p_A, p_B) = (p, q), or (q, p) when ``flip``."""
-    if flip:
-        px, py, qx, qy = qx, qy, px, py
-    wit[0] = px
-    wit[1] = py
-    wit[2] = qx
-    wit[3] = qy
-
-
-@numba.njit(cache=True, nogil=True)
-def signed_distance(A, na, B, nb, wit):  # pragma: no cover - compiled
-    """Signed distance [m] of convex CCW polygons A (na vertices) and B (see the module);
-    witnesses into ``wit`` = [pA_x, pA_y, pB_x, pB_y, n_x, n_y] (n: unit, from B towards A).
-    """
-    # SAT: the largest separation over the edge normals of both polygons
-    best = -math.inf
-    for which in range(2):
-        P, npp, Q, nq = ordered_pair(which, A, na, B, nb)
-        for i in range(npp):
-            mx, my, le = edge_normal(P, npp, i)  # outward normal of P's edge i (CCW)
-            if le == 0.0:
-                continue
-            c = mx * P[i, 0] + my * P[i, 1]  # max over P of m . x
-            k_min = 0
-            v_min = math.inf
-            for k in range(nq):
-                v = mx * Q[k, 0] + my * Q[k, 1]
-                if v < v_min:
-                    v_min = v
-                    k_min = k
-            sep = v_min - c
-            if sep > best:
-                best = sep
-                # the deepest vertex of Q and its projection on P's edge line; m points
-                # from A to B when P is A (n = -m), from B to A otherwise (n = m)
-                qx = Q[k_min, 0]
-                qy = Q[k_min, 1]
-                _put_witnesses(wit, which == 1, qx - sep * mx, qy - sep * my, qx, qy)
-                sign = -1.0 if which == 0 else 1.0
-                wit[4] = sign * mx
-                wit[5] = sign * my
-    if best <= 0.0:
-        return best  # overlapping (or touching): minus the penetration depth
-    return _closest_pair(A, na, B, nb, wit)
-
-
-@numba.njit(cache=True, nogil=True)
-def _closest_pair(A, na, B, nb, wit):  # pragma: no cover - compiled
-    """Distance of disjoint convex polygons: the closest vertex-edge pair, both ways."""
-    d2 = math.inf
-    for which in range(2):
-        P, npp, Q, nq = ordered_pair(which, A, na, B, nb)
-        for k in range(nq):
-            for i in range(npp):
-                j = i + 1 if i + 1 < npp else 0
-                cx, cy = _segment_closest(Q[k, 0], Q[k, 1], P[i, 0], P[i, 1], P[j, 0], P[j, 1])
-                dx = Q[k, 0] - cx
-                dy = Q[k, 1] - cy
-                dd = dx * dx + dy * dy
-                if dd < d2:
-                    d2 = dd  # which 0: Q is B's vertex, the closest point is on A
-                    _put_witnesses(wit, which == 1, cx, cy, Q[k, 0], Q[k, 1])
-    d = math.sqrt(d2)
-    wit[4] = (wit[0] - wit[2]) / d
-    wit[5] = (wit[1] - wit[3]) / d
-    return d
 
 
 @numba.njit(cache=True, nogil=True, inline="always")

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from ffplanner.collision.polydist import polygon_distance, polygon_distances
 from ffplanner.collision.sat import _sat_pair_nb, pack_polygons, sat_collide
 from ffplanner.core.kincore import place_bodies, placement_scratch, sm_frames, sm_lengths
 from ffplanner.core.kinematics import sm_body_polygons
@@ -60,24 +61,6 @@ def inflate_polygon(poly: np.ndarray, margin: float) -> np.ndarray:
     straight = np.abs(det) <= 1e-12
     out[straight] = poly[straight] + margin * n[straight]
     return out
-
-
-def _vertex_edge_distance(P: np.ndarray, A: np.ndarray) -> np.ndarray:
-    """Min distance [m] from the vertices of polygons P (..., V, 2) to the edges of the
-    polygons A (..., E, 2) (broadcast over the leading axes)."""
-    ab = np.roll(A, -1, axis=-2) - A  # (..., E, 2)
-    ap = P[..., :, None, :] - A[..., None, :, :]  # (..., V, E, 2)
-    t = np.clip((ap * ab[..., None, :, :]).sum(-1) / (ab * ab).sum(-1)[..., None, :],
-                0.0, 1.0)
-    diff = ap - t[..., None] * ab[..., None, :, :]
-    return np.sqrt((diff**2).sum(-1)).min(axis=(-1, -2))
-
-
-def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
-    """Minimum distance [m] between two disjoint convex polygons (0 if they overlap)."""
-    if sat_collide(a, b):
-        return 0.0
-    return float(min(_vertex_edge_distance(b, a), _vertex_edge_distance(a, b)))
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -301,10 +284,7 @@ def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
     best = math.inf
     for poly in sm_body_polygons(world.model, world.dem, Q):  # (K, V, 2) per body
         for o in world.obstacles:
-            o = np.asarray(o, dtype=float)
-            d1 = _vertex_edge_distance(poly, o)  # body vertices to obstacle edges
-            d2 = _vertex_edge_distance(o[None], poly)  # obstacle vertices to body edges
-            best = min(best, float(np.minimum(d1, d2).min()))
+            best = min(best, float(polygon_distances(poly, o).min()))
     return best
 
 

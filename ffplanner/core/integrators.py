@@ -185,7 +185,9 @@ class BatchPropagator:
         if taus.shape[1] != n1 - 1:
             raise ValueError(f"taus must have {n1 - 1} columns, got {taus.shape[1]}")
         x0 = np.asarray(x0, dtype=np.float64)
-        X0 = np.ascontiguousarray(np.broadcast_to(x0, (B, 2 * n1)))
+        # writable and C-contiguous either way (one compiled signature, not a read-only one
+        # for a (B, 2N) x0): np.require copies a broadcast view
+        X0 = np.require(np.broadcast_to(x0, (B, 2 * n1)), requirements=("C", "W"))
         full = np.zeros((B, n1))
         full[:, 1:] = taus
         out = np.empty((B, steps, 2 * n1))

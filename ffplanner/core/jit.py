@@ -10,15 +10,27 @@ front of numba's own for the package's files: the same cache folders (``__pycach
 ``.py`` file of the package that defines numba kernels.  Any change to any of them makes
 every cached entry stale; numba then recompiles, and ``ffplanner plan``'s cold-cache notice
 (:mod:`ffplanner.cli.jit_cache`) says so, since it reads the same index.
+
+Several processes may fill one cache at once (the test workers and the test suite's warm-up):
+numba writes each file atomically, but its index update (read the index, take the first free
+data file, write both) is not, so two processes saving two signatures of one kernel could
+both take data file 1 and leave an index entry naming the other's machine code.  This
+module makes that update hold an exclusive lock on ``<index>.lock`` (POSIX ``flock``).
 """
 
 from __future__ import annotations
 
 import functools
 import hashlib
+import os
 from pathlib import Path
 
 from numba.core import caching
+
+try:  # POSIX; elsewhere numba's own (unlocked) update
+    import fcntl
+except ImportError:  # pragma: no cover - Windows
+    fcntl = None
 
 __all__ = ["PACKAGE_ROOT", "kernel_files", "kernel_sources_hash"]
 
@@ -77,12 +89,29 @@ _LOCATORS = [PackageUserProvidedCacheLocator, PackageInTreeCacheLocator,
              PackageUserWideCacheLocator]
 
 
+_unlocked_save = caching.IndexDataCacheFile.save
+
+
+def _locked_save(self, key, data) -> None:
+    """numba's ``IndexDataCacheFile.save`` (index entry, then data file) under an exclusive
+    ``flock`` of ``<index>.lock`` (see the module)."""
+    os.makedirs(self._cache_path, exist_ok=True)
+    with open(self._index_path + ".lock", "ab") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            _unlocked_save(self, key, data)
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
 def _install() -> None:
     classes = caching.CacheImpl._locator_classes
     for cls in reversed(_LOCATORS):
         if not any(c.__name__ == cls.__name__ and c.__module__ == cls.__module__
                    for c in classes):
             classes.insert(0, cls)
+    if fcntl is not None and caching.IndexDataCacheFile.save is _unlocked_save:
+        caching.IndexDataCacheFile.save = _locked_save
 
 
 _install()

@@ -82,7 +82,9 @@ def track_chain(x, ref, k0, n_track, steps, dt, method, limits, kp, kd, rate_tol
         for i in range(2 * n1):
             X[0, i] = x[i]
         for st in range(steps):
-            dem_step(X, TAU, rows, 1, W, lc, m, I, dt, method, Ks, XT, ACC, wk)
+            # rows.shape[0] (1), not a literal 1: numba would type it Literal[int](1) and
+            # compile every unrolled step kernel a second time for that signature
+            dem_step(X, TAU, rows, rows.shape[0], W, lc, m, I, dt, method, Ks, XT, ACC, wk)
             for i in range(2 * n1):
                 traj[1 + k * steps + st, i] = X[0, i]
         for i in range(2 * n1):
