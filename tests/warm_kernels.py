@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -92,11 +91,20 @@ def _arrival() -> None:
 
 
 def _verify() -> None:
-    """Every check of a plan (re-simulation, DOP853, the clearance certificate)."""
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from test_viewer import hand_plan
+    """The verification's kernels: DOP853, the clearance certificate, the pair and polygon
+    distances (on a short motion of the paper task)."""
+    from ffplanner.collision.certificate import certify_clearance
+    from ffplanner.collision.tree_world import make_sat_world
+    from ffplanner.collision.world import min_clearance
+    from ffplanner.core.dop853 import dop853_controls
+    from ffplanner.problem.scenario import load_scenario
 
-    hand_plan().verify()
+    sc = load_scenario("paper_task")
+    taus = np.full((2, 2), 0.01)
+    traj = dop853_controls(sc.dem, sc.start_state, taus, np.array([3, 3]), 0.01)
+    world = make_sat_world(sc.model, sc.dem, sc.obstacle_polygons)
+    certify_clearance(world, traj, 0.01, np.repeat(taus, 3, axis=0))
+    min_clearance(world, traj[:, :3])
 
 
 def _tree() -> None:
