@@ -274,7 +274,8 @@ class SATWorld:
 def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
     """Smallest body-to-obstacle distance [m] over configurations ``Q`` (K, n+1).
 
-    0 if any configuration collides; inf with no obstacles.  Vectorized over K.
+    0 if any configuration collides; inf with no obstacles.  One compiled pass per body and
+    obstacle (:func:`~ffplanner.collision.polydist.polygon_distances`).
     """
     Q = np.atleast_2d(np.asarray(Q, dtype=float))
     if not world.obstacles:
@@ -283,6 +284,7 @@ def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
         return 0.0
     best = math.inf
     for poly in sm_body_polygons(world.model, world.dem, Q):  # (K, V, 2) per body
+        poly = np.ascontiguousarray(poly, dtype=np.float64)
         for o in world.obstacles:
             best = min(best, float(polygon_distances(poly, o).min()))
     return best
