@@ -146,23 +146,6 @@ def test_size_loop_equals_the_numpy_secant(dem):
     assert solved >= 8  # the law is exercised, not only the failures
 
 
-def test_min_clearance_kernel_equals_the_numpy_distances():
-    """The compiled smallest body-obstacle distance of min_clearance is the numpy
-    vertex-edge computation's minimum both ways, bit for bit, on random convex polygons."""
-    from ffplanner.collision.world import _min_distance_kernel, _vertex_edge_distance
-
-    rng = np.random.default_rng(2)
-    for _ in range(20):
-        ang = np.sort(rng.uniform(0, 2 * np.pi, 5))
-        body = np.stack([np.cos(ang), np.sin(ang)], -1) * rng.uniform(0.05, 0.2)
-        P = body[None] + rng.uniform(-1, 1, (30, 1, 2))
-        ango = np.sort(rng.uniform(0, 2 * np.pi, 4))
-        O = np.stack([np.cos(ango), np.sin(ango)], -1) * 0.3 + rng.uniform(-1, 1, 2)
-        ref = float(np.minimum(_vertex_edge_distance(P, O),
-                               _vertex_edge_distance(O[None], P)).min())
-        assert _min_distance_kernel(np.ascontiguousarray(P), np.ascontiguousarray(O)) == ref
-
-
 def _full_screen(self, loops, need):
     """The screen before it was made lazy: every circle's path integral and self-collision."""
     inside = np.all((loops >= self.lo + 0.02) & (loops <= self.hi - 0.02), axis=(1, 2))

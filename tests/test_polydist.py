@@ -51,3 +51,23 @@ def test_the_batch_is_each_distance():
     sq = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     polys = np.stack([sq + [2.0, 0.0], sq + [0.5, 0.5], sq + [3.0, 4.0]])
     np.testing.assert_array_equal(polygon_distances(polys, sq), [1.0, 0.0, np.hypot(2.0, 3.0)])
+
+
+def test_min_clearance_is_the_smallest_body_obstacle_distance():
+    """collision.world.min_clearance on its compiled distances against the numpy oracle
+    over every configuration, body and obstacle of random valid configurations."""
+    from ffplanner.collision.tree_world import make_sat_world
+    from ffplanner.collision.world import min_clearance
+    from ffplanner.core.kinematics import sm_body_polygons
+    from ffplanner.problem.scenario import load_scenario
+
+    sc = load_scenario("paper_task")
+    world = make_sat_world(sc.model, sc.dem, sc.obstacle_polygons)
+    rng = np.random.default_rng(3)
+    Q = np.column_stack([rng.uniform(-np.pi, np.pi, 200), rng.uniform(-1.5, 1.5, (200, 2))])
+    Q = Q[world.valid(Q)][:40]
+    assert len(Q) >= 10
+    want = min(min(_vertex_edge(p, np.asarray(o)), _vertex_edge(np.asarray(o), p))
+               for body in sm_body_polygons(sc.model, sc.dem, Q) for p in body
+               for o in world.obstacles)
+    assert min_clearance(world, Q) == pytest.approx(want, rel=1e-12)
