@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from ffplanner.collision.polydist import polygon_distance, polygon_distances
 from ffplanner.collision.sat import _sat_pair_nb, pack_polygons, sat_collide
 from ffplanner.core.kincore import place_bodies, placement_scratch, sm_frames, sm_lengths
 from ffplanner.core.kinematics import sm_body_polygons
@@ -60,24 +61,6 @@ def inflate_polygon(poly: np.ndarray, margin: float) -> np.ndarray:
     straight = np.abs(det) <= 1e-12
     out[straight] = poly[straight] + margin * n[straight]
     return out
-
-
-def _vertex_edge_distance(P: np.ndarray, A: np.ndarray) -> np.ndarray:
-    """Min distance [m] from the vertices of polygons P (..., V, 2) to the edges of the
-    polygons A (..., E, 2) (broadcast over the leading axes)."""
-    ab = np.roll(A, -1, axis=-2) - A  # (..., E, 2)
-    ap = P[..., :, None, :] - A[..., None, :, :]  # (..., V, E, 2)
-    t = np.clip((ap * ab[..., None, :, :]).sum(-1) / (ab * ab).sum(-1)[..., None, :],
-                0.0, 1.0)
-    diff = ap - t[..., None] * ab[..., None, :, :]
-    return np.sqrt((diff**2).sum(-1)).min(axis=(-1, -2))
-
-
-def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
-    """Minimum distance [m] between two disjoint convex polygons (0 if they overlap)."""
-    if sat_collide(a, b):
-        return 0.0
-    return float(min(_vertex_edge_distance(b, a), _vertex_edge_distance(a, b)))
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -292,7 +275,7 @@ def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
     """Smallest body-to-obstacle distance [m] over configurations ``Q`` (K, n+1).
 
     0 if any configuration collides; inf with no obstacles.  One compiled pass per body and
-    obstacle (:func:`_min_distance_kernel`).
+    obstacle (:func:`~ffplanner.collision.polydist.polygon_distances`).
     """
     Q = np.atleast_2d(np.asarray(Q, dtype=float))
     if not world.obstacles:
@@ -303,45 +286,7 @@ def min_clearance(world: SATWorld, Q: np.ndarray) -> float:
     for poly in sm_body_polygons(world.model, world.dem, Q):  # (K, V, 2) per body
         poly = np.ascontiguousarray(poly, dtype=np.float64)
         for o in world.obstacles:
-            o = np.ascontiguousarray(o, dtype=np.float64)
-            best = min(best, _min_distance_kernel(poly, o))
-    return best
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _point_edges(px, py, A):  # pragma: no cover - compiled
-    """Smallest distance [m] from the point ``(px, py)`` to the edges of polygon ``A``
-    (E, 2): the arithmetic of :func:`_vertex_edge_distance`, operation for operation."""
-    E = A.shape[0]
-    best = math.inf
-    for e in range(E):
-        nx, ny = A[(e + 1) % E, 0], A[(e + 1) % E, 1]
-        abx, aby = nx - A[e, 0], ny - A[e, 1]
-        apx, apy = px - A[e, 0], py - A[e, 1]
-        t = (apx * abx + apy * aby) / (abx * abx + aby * aby)
-        t = min(max(t, 0.0), 1.0)
-        dx, dy = apx - t * abx, apy - t * aby
-        d = math.sqrt(dx * dx + dy * dy)
-        if d < best:
-            best = d
-    return best
-
-
-@numba.njit(cache=True, nogil=True)
-def _min_distance_kernel(P, O):  # pragma: no cover - compiled
-    """Smallest vertex-edge distance [m] between the polygons ``P[k]`` (K, V, 2) and the
-    polygon ``O`` (E, 2), both ways (body vertices to obstacle edges, obstacle vertices to
-    body edges): ``min`` of :func:`_vertex_edge_distance` both ways, the same bits."""
-    best = math.inf
-    for k in range(P.shape[0]):
-        for v in range(P.shape[1]):
-            d = _point_edges(P[k, v, 0], P[k, v, 1], O)
-            if d < best:
-                best = d
-        for v in range(O.shape[0]):
-            d = _point_edges(O[v, 0], O[v, 1], P[k])
-            if d < best:
-                best = d
+            best = min(best, float(polygon_distances(poly, o).min()))
     return best
 
 
