@@ -20,7 +20,7 @@ from ffplanner.core import dem_unrolled as _u
 from ffplanner.core.kincore import cos_sin_relative, dem_com_jacobian, dem_com_jacobians_batch
 from ffplanner.core.model_tuple import cached_model_tuple
 from ffplanner.core.spd import cholesky_solve
-from ffplanner.core.treecore import _tree_mass
+from ffplanner.core.treecore import _tree_mass, tree_abs_bias
 from ffplanner.core.treekin import TreeDynamics, tree_bias_forces, tree_mass_matrix
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.loading import ArmModel
@@ -237,15 +237,7 @@ def _mass_bias(model, q, dq, work, M, h):  # pragma: no cover - compiled
     px = work[n + 4:n + 4 + n]
     py = work[n + 4 + n:n + 4 + 2 * n]
     hb = work[n + 4 + 3 * n]  # the bias in the absolute rates (as _tree_fd_core)
-    for k in range(n):
-        p = parent[k]
-        w[k] = dq[k] if p < 0 else w[p] + dq[k]
-    for i in range(n):
-        v = 0.0
-        for j in range(n):
-            if j != i:
-                v += (px[j, i] * py[i, j] - py[j, i] * px[i, j]) * w[j] * w[j]
-        hb[i] = Mt * v
+    tree_abs_bias(dq, 0, parent, px, py, Mt, w, hb)
     for a in range(n):
         v = 0.0
         for i in range(n):

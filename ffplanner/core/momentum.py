@@ -18,6 +18,7 @@ import numba
 import numpy as np
 
 from ffplanner.core.kincore import cos_sin_relative, dem_com_positions, dem_joints
+from ffplanner.core.tree_momentum import running_trapezoid
 from ffplanner.core.treekin import tree_attitude_along, tree_attitude_gradient
 from ffplanner.model.dem import DEMParameters
 from ffplanner.model.treedem import TreeDEM
@@ -78,14 +79,7 @@ def _along_kernel(Qa, W, lc, m, I, th0, out):  # pragma: no cover - compiled
     g = np.empty((N, n))
     for b in range(B):
         _gradient_kernel(Qa[b], W, lc, m, I, g)
-        acc = 0.0
-        out[b, 0] = th0[b] + 0.0
-        for k in range(N - 1):
-            s = 0.0
-            for j in range(n):
-                s += (g[k + 1, j] + g[k, j]) * (Qa[b, k + 1, j] - Qa[b, k, j])
-            acc += 0.5 * s
-            out[b, k + 1] = th0[b] + acc
+        running_trapezoid(g, Qa[b], th0[b], out[b])
 
 
 def attitude_along(dem: DEMParameters, theta1_0: float | np.ndarray, Qa: np.ndarray

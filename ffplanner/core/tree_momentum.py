@@ -20,7 +20,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ffplanner.core.treecore import tree_angles
+from ffplanner.core.treecore import tree_abs_inertia, tree_angles
 
 __all__ = ["tree_first_row", "tree_gradient_kernel", "tree_along_kernel"]
 
@@ -37,16 +37,7 @@ def tree_first_row(q, parent, moff, O, anc, K, Mt, work, row):  # pragma: no cov
     px = work[3:3 + n]
     py = work[3 + n:3 + 2 * n]
     hm = work[3 + 2 * n:3 + 3 * n]
-    for k in range(n):
-        for j in range(n):
-            px[k, j] = c[j] * O[k, j, 0] - s[j] * O[k, j, 1]
-            py[k, j] = s[j] * O[k, j, 0] + c[j] * O[k, j, 1]
-    for i in range(n):
-        hm[i, i] = K[i]
-        for j in range(i):
-            v = -Mt * (px[j, i] * px[i, j] + py[j, i] * py[i, j])
-            hm[i, j] = v
-            hm[j, i] = v
+    tree_abs_inertia(c, s, O, K, Mt, px, py, hm)
     for b in range(n):  # M[b, 0] as _tree_mass sums it (its lower triangle)
         v = 0.0
         for i in range(n):
@@ -56,6 +47,23 @@ def tree_first_row(q, parent, moff, O, anc, K, Mt, work, row):  # pragma: no cov
                 if anc[j, 0] != 0.0:
                     v += hm[i, j]
         row[b] = v
+
+
+@numba.njit(cache=True, nogil=True)
+def running_trapezoid(g, Qa, th0, out):  # pragma: no cover - compiled
+    """The attitude [rad] along one joint path ``Qa`` (N, m) from ``th0`` into ``out`` (N,):
+    the trapezoid of the connection ``g`` (N, m) between samples and the running sum, in
+    numpy's order (``0.5 * sum_j (g_k+1 + g_k)_j dQ_kj``, then the cumulative sum); the
+    one integral of chains (:mod:`ffplanner.core.momentum`) and trees."""
+    N, m = Qa.shape
+    acc = 0.0
+    out[0] = th0 + 0.0
+    for k in range(N - 1):
+        s = 0.0
+        for j in range(m):
+            s += (g[k + 1, j] + g[k, j]) * (Qa[k + 1, j] - Qa[k, j])
+        acc += 0.5 * s
+        out[k + 1] = th0 + acc
 
 
 @numba.njit(cache=True, nogil=True)
@@ -83,11 +91,4 @@ def tree_along_kernel(Qa, parent, moff, O, anc, K, Mt, th0, out):  # pragma: no 
     g = np.empty((N, m))
     for b in range(B):
         tree_gradient_kernel(Qa[b], parent, moff, O, anc, K, Mt, g)
-        acc = 0.0
-        out[b, 0] = th0[b] + 0.0
-        for k in range(N - 1):
-            s = 0.0
-            for j in range(m):
-                s += (g[k + 1, j] + g[k, j]) * (Qa[b, k + 1, j] - Qa[b, k, j])
-            acc += 0.5 * s
-            out[b, k + 1] = th0[b] + acc
+        running_trapezoid(g, Qa[b], th0[b], out[b])

@@ -98,6 +98,40 @@ def tree_fd_work(n: int) -> np.ndarray:
 
 
 @_jit
+def tree_abs_inertia(c, s, O, K, Mt, px, py, hm):  # pragma: no cover - compiled
+    """The inertial vectors ``px``, ``py`` (n, n) [m] (``px[k, j]``: x of Rot(phi_j)
+    ``O[k, j]``) and the mass matrix ``hm`` (n, n) [kg m^2] in the absolute angles' rates,
+    from the bodies' absolute-angle cosines ``c`` and sines ``s`` (n,)."""
+    n = c.shape[0]
+    for k in range(n):
+        for j in range(n):
+            px[k, j] = c[j] * O[k, j, 0] - s[j] * O[k, j, 1]
+            py[k, j] = s[j] * O[k, j, 0] + c[j] * O[k, j, 1]
+    for i in range(n):
+        hm[i, i] = K[i]
+        for j in range(i):
+            v = -Mt * (px[j, i] * px[i, j] + py[j, i] * py[i, j])
+            hm[i, j] = v
+            hm[j, i] = v
+
+
+@_jit
+def tree_abs_bias(da, do, parent, px, py, Mt, w, hb):  # pragma: no cover - compiled
+    """The bias ``hb`` (n,) [N m] in the absolute angles' rates for the relative rates
+    ``da[do:do+n]`` [rad/s]: ``w`` (n,) receives the absolute rates."""
+    n = parent.shape[0]
+    for k in range(n):
+        p = parent[k]
+        w[k] = da[do + k] if p < 0 else w[p] + da[do + k]
+    for i in range(n):
+        v = 0.0
+        for j in range(n):
+            if j != i:
+                v += (px[j, i] * py[i, j] - py[j, i] * px[i, j]) * w[j] * w[j]
+        hb[i] = Mt * v
+
+
+@_jit
 def _tree_mass(qa, qo, parent, moff, O, anc, K, Mt, work):  # pragma: no cover - compiled
     """Joint-space mass matrix into ``work[0:n]`` (full, symmetric); fills the rows of
     cos, sin, phi and the inertial vectors ``P`` (rows n+4 .., x then y per body)."""
@@ -109,16 +143,7 @@ def _tree_mass(qa, qo, parent, moff, O, anc, K, Mt, work):  # pragma: no cover -
     px = work[n + 4:n + 4 + n]  # px[k, j] = x of Rot(phi_j) O[k, j]
     py = work[n + 4 + n:n + 4 + 2 * n]
     hm = work[n + 4 + 2 * n:n + 4 + 3 * n]  # H in the absolute rates
-    for k in range(n):
-        for j in range(n):
-            px[k, j] = c[j] * O[k, j, 0] - s[j] * O[k, j, 1]
-            py[k, j] = s[j] * O[k, j, 0] + c[j] * O[k, j, 1]
-    for i in range(n):
-        hm[i, i] = K[i]
-        for j in range(i):
-            v = -Mt * (px[j, i] * px[i, j] + py[j, i] * py[i, j])
-            hm[i, j] = v
-            hm[j, i] = v
+    tree_abs_inertia(c, s, O, K, Mt, px, py, hm)
     for a in range(n):
         for b in range(a + 1):
             v = 0.0
@@ -143,15 +168,7 @@ def _tree_fd_core(qa, qo, da, do, tau, parent, moff, O, anc, K, Mt, out,
     px = work[n + 4:n + 4 + n]
     py = work[n + 4 + n:n + 4 + 2 * n]
     hb = work[n + 4 + 3 * n]  # h in the absolute rates (row 0 of the last block)
-    for k in range(n):
-        p = parent[k]
-        w[k] = da[do + k] if p < 0 else w[p] + da[do + k]
-    for i in range(n):
-        v = 0.0
-        for j in range(n):
-            if j != i:
-                v += (px[j, i] * py[i, j] - py[j, i] * px[i, j]) * w[j] * w[j]
-        hb[i] = Mt * v
+    tree_abs_bias(da, do, parent, px, py, Mt, w, hb)
     for a in range(n):
         v = tau[a]
         for i in range(n):
