@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from reorient_cases import BOX  # the start has no direct swing onto the goal
 
 from ffplanner.core.angles import wrap_angle
 from ffplanner.core.momentum import attitude_along
@@ -15,16 +16,6 @@ from ffplanner.planners.rrt.kinodynamic import KinodynamicRRT
 from ffplanner.planners.rrt.loop_roots import rank_roots, root_pool, sweep_clear
 from ffplanner.planners.rrt.loop_stations import turning_stations
 from ffplanner.problem.scenario import load_scenario, scenario_from_dict
-
-#: a box next to the CoM (benchmarks/bench_reorient.py boxes task 1): the start has no
-#: direct swing onto the goal ("no shape")
-BOX = {"model": "uarm-e",
-       "obstacles": [{"box": {"center": [0.28238498250362637, 0.19398299096950236],
-                              "size": [0.08429801911277945, 0.04057662259545673],
-                              "angle": 1.4557546044223966}}],
-       "start": {"q": [-2.194810594828093, 1.4908451013818813, 1.190184468840005]},
-       "goal": {"end_effector": [-0.4084938332601101, -0.14733757673384557],
-                "tolerance": 0.01, "max_rate": 0.01}}
 
 
 def _search(sc, **opts) -> KinodynamicRRT:

@@ -12,7 +12,7 @@ import numpy as np
 
 from ffplanner.model.treedem import TreeDEM
 
-__all__ = ["model_tuple"]
+__all__ = ["model_tuple", "cached_model_tuple", "per_object"]
 
 _CACHE: dict[int, tuple] = {}
 
@@ -33,12 +33,18 @@ def model_tuple(dem) -> tuple:
             np.zeros(0, dtype=np.int64), z1, z3, np.zeros((0, 0)), z1, 0.0)
 
 
+def per_object(cache: dict, obj, make):
+    """``make(obj)``, built once per live object ``obj`` and kept in ``cache`` (keyed by
+    ``id``, checked by identity; cleared past 64 entries)."""
+    hit = cache.get(id(obj))
+    if hit is None or hit[0] is not obj:
+        if len(cache) > 64:
+            cache.clear()
+        hit = (obj, make(obj))
+        cache[id(obj)] = hit
+    return hit[1]
+
+
 def cached_model_tuple(dem) -> tuple:
     """:func:`model_tuple` of ``dem``, built once per DEM object."""
-    hit = _CACHE.get(id(dem))
-    if hit is None or hit[0] is not dem:
-        if len(_CACHE) > 64:
-            _CACHE.clear()
-        hit = (dem, model_tuple(dem))
-        _CACHE[id(dem)] = hit
-    return hit[1]
+    return per_object(_CACHE, dem, model_tuple)

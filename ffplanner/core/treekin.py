@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ffplanner.core.model_tuple import per_object
 from ffplanner.core.tree_momentum import tree_along_kernel, tree_gradient_kernel
 from ffplanner.core.treecore import (
     TreeArrays,
@@ -35,13 +36,7 @@ _ARRAYS: dict[int, tuple[TreeDEM, TreeArrays]] = {}
 
 
 def _arrays(dem: TreeDEM) -> TreeArrays:
-    hit = _ARRAYS.get(id(dem))
-    if hit is None or hit[0] is not dem:
-        if len(_ARRAYS) > 64:
-            _ARRAYS.clear()
-        hit = (dem, TreeArrays(dem))
-        _ARRAYS[id(dem)] = hit
-    return hit[1]
+    return per_object(_ARRAYS, dem, TreeArrays)
 
 
 def _flat(q: np.ndarray) -> tuple[np.ndarray, tuple[int, ...]]:
