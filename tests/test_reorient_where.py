@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from reorient_cases import BOX  # the start has no direct swing onto the goal
 
 from ffplanner.core.angles import wrap_angle
@@ -176,3 +177,41 @@ def test_tree_path_from_rest_is_executed_onto_the_goal():
     assert pl.goal.report(found.final_state).met
     assert found.controls and all(np.all(np.abs(c.tau) <= pl.limits + 1e-12)
                                   for c in found.controls)
+
+
+def _node_attempts(backoff: float) -> list[int]:
+    """Node counts at which the real try_reorient steers from a forward node, up to
+    4000 nodes asked every 50, when every steering finds nothing (a stub)."""
+    from types import SimpleNamespace
+
+    sc = scenario_from_dict(BOX)
+    pl = _search(sc, reorient_backoff=backoff)
+    steered: list[int] = []
+
+    def steer(x0, roots, rng):
+        steered.append(pl.stats["nodes"])
+        return None
+
+    pl.reorient.steer = steer
+    pl.loop_roots = lambda x0: np.zeros((0, pl.n1))
+    pl.reorient_last = -pl.opts.reorient_every
+    assert pl.reorient_from_start() is None  # the start's loops (no shape): one miss-free try
+    steered.clear()
+    node = SimpleNamespace(states=[sc.start_state])
+    for nodes in range(50, 4001, 50):
+        pl.stats["nodes"] = nodes
+        assert pl.try_reorient(node, 0) is None
+    return steered
+
+
+def test_failed_node_reorientations_back_off():
+    """Each node reorientation that finds no plan doubles the gap to the next (default
+    reorient_backoff 2): gaps of 400, 800, 1600 nodes after the first; 1 keeps the fixed
+    200-node gap."""
+    assert _node_attempts(2.0) == [50, 450, 1250, 2850]
+    assert _node_attempts(1.0) == list(range(50, 4001, 200))
+
+
+def test_reorient_backoff_below_one_is_refused():
+    with pytest.raises(ValueError, match="reorient_backoff"):
+        PlannerOptions.from_dict({"reorient_backoff": 0.5})

@@ -41,8 +41,8 @@ GROUPS: dict[str, tuple[str, tuple[str, ...]]] = {
                 ("goal_stop", "arrive", "arrive_radius", "arrive_stop", "arrive_every",
                  "arrive_tries", "arrive_period", "arrive_gain", "arrive_torque_share",
                  "arrive_min_time", "arrive_settle", "arrive_bump", "arrive_bump_weight",
-                 "arrive_iterations", "reorient", "reorient_every", "reorient_start",
-                 "reorient_after")),
+                 "arrive_iterations", "reorient", "reorient_every", "reorient_backoff",
+                 "reorient_start", "reorient_after")),
 }
 
 
@@ -171,6 +171,9 @@ class PlannerOptions:
     #   such swing collides, joint loops turn the base (from the start, then from forward
     #   nodes; see reorient_start); false: never
     reorient_every: int = 200  # forward nodes between two reorientations from tree nodes
+    reorient_backoff: float = 2.0  # the gap between two reorientations from tree nodes grows
+    #   by this factor after each one that finds no plan (1: a fixed reorient_every gap);
+    #   keeps loops that cannot help from taking the search's CPU (docs/workspace.md)
     reorient_start: str = "defer"  # when the start's direct swing onto the goal exists but
     #   collides: "defer" (the search alone for reorient_after forward nodes, then loops from
     #   the start and from nodes: shorter motions where the search finds one), "now" (loops
@@ -283,6 +286,8 @@ class PlannerOptions:
                           ("reorient_after", "at once")):
             if getattr(self, fld) < 0:
                 bad(fld, f"must be >= 0 (0: {zero})")
+        if not (math.isfinite(self.reorient_backoff) and self.reorient_backoff >= 1):
+            bad("reorient_backoff", "must be finite and >= 1 (1: a fixed gap)")
         if self.k < 2:
             bad("k", "must be >= 2")
         if not 1 <= self.m < self.k:

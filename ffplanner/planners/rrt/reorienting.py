@@ -21,20 +21,24 @@ class ReorientingSearch:
 
     def try_reorient(self, fwd: Tree | None, k: int = 0):
         """Reorientation (:mod:`.reorient`: loops that turn the base, then the arrival)
-        from forward node ``k`` (at most every ``reorient_every`` forward nodes), or from
-        the start (``fwd`` None); the joined plan must pass the verification."""
+        from forward node ``k``, or from the start (``fwd`` None); the joined plan must
+        pass the verification.  Node reorientations are ``reorient_every`` forward nodes
+        apart, the gap grown by ``reorient_backoff`` after each that found no plan (a
+        count of nodes, so the same seed gives the same plan)."""
         if fwd is not None:
-            if self.stats["nodes"] - self.reorient_last < self.opts.reorient_every:
+            gap = self.opts.reorient_every * self.opts.reorient_backoff ** self.reorient_misses
+            if self.stats["nodes"] - self.reorient_last < gap:
                 return None
             self.reorient_last = self.stats["nodes"]
         self.stats["reorient_attempts"] += 1
         x0 = self.scenario.start_state if fwd is None else fwd.states[k]
         found = self.reorient.steer(x0, self.loop_roots(x0), self._reorient_rng)
-        if found is None:
-            return None
-        controls = ([] if fwd is None else self.forward_controls(fwd, k)) + found.controls
-        sim = self.verify(controls)
+        sim = None
+        if found is not None:
+            controls = ([] if fwd is None else self.forward_controls(fwd, k)) + found.controls
+            sim = self.verify(controls)
         if sim is None:
+            self.reorient_misses += fwd is not None
             return None
         self.stats["reorient_successes"] += 1
         self.stats["reorient_turns"] = found.turns
@@ -63,6 +67,7 @@ class ReorientingSearch:
         # reorient_due: forward nodes before which no node reorients (0: at once);
         # start_pending: the start's deferred loops are still to be tried (at reorient_due)
         self.reorient_due, self.reorient_kept, self.start_pending = 0, None, False
+        self.reorient_misses = 0  # node reorientations that found no plan (the back-off)
         self._loop_pool = None  # the loops' goal states (loop_roots), drawn when needed
         if not (self.rest and opts.reorient and np.all(x0[n1:] == 0.0)):
             return None
