@@ -26,8 +26,7 @@ class ReorientingSearch:
         apart, the gap grown by ``reorient_backoff`` after each that found no plan (a
         count of nodes, so the same seed gives the same plan)."""
         if fwd is not None:
-            gap = self.opts.reorient_every * self.opts.reorient_backoff ** self.reorient_misses
-            if self.stats["nodes"] - self.reorient_last < gap:
+            if self.stats["nodes"] - self.reorient_last < self.reorient_gap:
                 return None
             self.reorient_last = self.stats["nodes"]
         self.stats["reorient_attempts"] += 1
@@ -38,7 +37,8 @@ class ReorientingSearch:
             controls = ([] if fwd is None else self.forward_controls(fwd, k)) + found.controls
             sim = self.verify(controls)
         if sim is None:
-            self.reorient_misses += fwd is not None
+            if fwd is not None:  # the back-off: the next node's gap grows
+                self.reorient_gap *= self.opts.reorient_backoff
             return None
         self.stats["reorient_successes"] += 1
         self.stats["reorient_turns"] = found.turns
@@ -67,7 +67,7 @@ class ReorientingSearch:
         # reorient_due: forward nodes before which no node reorients (0: at once);
         # start_pending: the start's deferred loops are still to be tried (at reorient_due)
         self.reorient_due, self.reorient_kept, self.start_pending = 0, None, False
-        self.reorient_misses = 0  # node reorientations that found no plan (the back-off)
+        self.reorient_gap = float(opts.reorient_every)  # nodes to the next node's loops
         self._loop_pool = None  # the loops' goal states (loop_roots), drawn when needed
         if not (self.rest and opts.reorient and np.all(x0[n1:] == 0.0)):
             return None
